@@ -1,0 +1,59 @@
+cmake_minimum_required(VERSION 3.25)
+project(exozero VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Debian's SimTKcommon is built without NDEBUG and its State layout differs under NDEBUG: code
+# compiled with -DNDEBUG segfaults inside State (DESIGN.md section 9). Strip it everywhere.
+foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+endforeach()
+
+option(EXOZERO_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+option(EXOZERO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(EXOZERO_BUILD_TESTS "Build the test suites" ON)
+option(EXOZERO_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wstringop-overflow inside fmt 9's fill_t when fmt::format is inlined at
+# -O2/-O3 (a known GCC 12 false positive); it is not in our code.
+add_compile_options(-Wno-stringop-overflow)
+if(EXOZERO_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(EXOZERO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Simbody REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+
+include(cmake/exozero_helpers.cmake)
+
+# One folder = one library target (DESIGN.md section 1). Folders are added in dependency order;
+# a folder joins the build once it has a CMakeLists.txt.
+set(EXOZERO_LIBRARY_FOLDERS core meshes exo_model human_model coupling control learning scenarios)
+foreach(folder IN LISTS EXOZERO_LIBRARY_FOLDERS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
+    add_subdirectory(${folder})
+  endif()
+endforeach()
+add_subdirectory(app)
+
+if(EXOZERO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EXOZERO_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
