@@ -1,0 +1,241 @@
+#include "exo_model/exo_builder.h"
+
+#include "core/error.h"
+
+namespace exo {
+
+using SimTK::MobilizedBody;
+using SimTK::Rotation;
+using SimTK::Transform;
+using SimTK::Vec3;
+
+SimTK::Inertia toInertia(const Matrix3& I) {
+  return SimTK::Inertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+}
+
+namespace {
+
+Transform makeTransform(const Matrix3& R, const Vector3& p) {
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
+  return Transform(Rotation(m, true), toVec3(p));
+}
+
+/// X_{k,k+1}(q = 0) of the seed-dh chain: eqs. 3-7 at zero joint angle, eq. 3 with the fix of
+/// DESIGN.md item 1 (translation [r sin q0, -r cos q0, 0]). Each T(q) = Rz(q) T(0), so a Pin
+/// about z of DH frame k with outboard frame M = T(0)^-1 in link k's body reproduces it.
+Transform seedDhZeroTransform(const SeedDhLengths& d, int k) {
+  Matrix3 R;
+  Vector3 p;
+  switch (k) {
+    case 0: R << 1, 0, 0, 0, 0, -1, 0, 1, 0; p << 0, -d.r, 0; break;          // eq. 3 (fixed)
+    case 1: R.setIdentity(); p << d.scap, 0, 0; break;                          // eq. 4
+    case 2: R << 0, 0, 1, -1, 0, 0, 0, -1, 0; p << d.link, 0, 0; break;         // eq. 5
+    case 3: R << 0, 0, -1, 0, 1, 0, 1, 0, 0; p << -d.unit, 0, 0; break;         // eq. 6
+    default: R.setIdentity(); p << 0, 0, -d.fullarm; break;                     // eq. 7
+  }
+  return makeTransform(R, p);
+}
+
+/// Joint-axis frames of the anatomical chain (docs/conventions.md). A Pin turns about z of its
+/// F and M frames; these rotations put that z on the anatomical axis, with F = M so every link
+/// frame is parallel to ground at the zero posture.
+Transform anatomicalJointFrame(const ExoParams& p, int k, bool inboard) {
+  const Rotation zToMinusX(-SimTK::Pi / 2, SimTK::YAxis);  // z -> -x
+  const Rotation zToPlusY(-SimTK::Pi / 2, SimTK::XAxis);   // z -> +y
+  switch (k) {
+    case 0: return Transform();                             // flexion about +z at the shoulder
+    case 1: return Transform(zToMinusX);                    // abduction about -x
+    case 2: return Transform(zToPlusY);                     // internal rotation about +y
+    case 3: return inboard ? Transform(Vec3(0, -p.upperArmLength, 0)) : Transform();  // elbow +z
+    default: return Transform(zToPlusY);                    // pronation about +y of the forearm
+  }
+}
+
+/// Viscous + smoothed Coulomb friction on the five joints: f = -b qdot - Fc tanh(qdot / v0).
+class JointFriction : public SimTK::Force::Custom::Implementation {
+ public:
+  JointFriction(const SimTK::SimbodyMatterSubsystem& matter,
+                std::array<SimTK::MobilizedBodyIndex, kNumJoints> links,
+                std::array<ActuatorParams, kNumJoints> act)
+      : m_matter(matter), m_links(links), m_act(act) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&,
+                 SimTK::Vector_<Vec3>&, SimTK::Vector& mobilityForces) const override {
+    for (int i = 0; i < kNumJoints; ++i) {
+      const auto& mb = m_matter.getMobilizedBody(m_links[static_cast<std::size_t>(i)]);
+      const ActuatorParams& a = m_act[static_cast<std::size_t>(i)];
+      const double u = mb.getOneU(s, SimTK::MobilizerUIndex(0));
+      mb.applyOneMobilityForce(
+          s, SimTK::MobilizerUIndex(0),
+          -a.viscous * u - a.coulomb * std::tanh(u / a.coulombVelocity), mobilityForces);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem& m_matter;
+  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
+  std::array<ActuatorParams, kNumJoints> m_act;
+};
+
+}  // namespace
+
+ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+                       const ExoParams& params)
+    : m_matter(matter), m_params(params), m_actuation(forces, matter) {
+  validate(m_params);
+  MobilizedBody parent = matter.Ground();
+  for (int k = 0; k < kNumJoints; ++k) {
+    const LinkInertia& L = m_params.links[static_cast<std::size_t>(k)];
+    const SimTK::Inertia I_origin =
+        toInertia(L.inertiaCom).shiftFromMassCenter(-toVec3(L.com), L.mass);
+    SimTK::Body::Rigid body(SimTK::MassProperties(L.mass, toVec3(L.com), I_origin));
+    Transform X_PF, X_BM;
+    if (m_params.preset == KinematicPreset::kSeedDh) {
+      X_PF = Transform();
+      X_BM = ~seedDhZeroTransform(m_params.seedDh, k);
+    } else {
+      X_PF = anatomicalJointFrame(m_params, k, true);
+      X_BM = anatomicalJointFrame(m_params, k, false);
+    }
+    MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
+    m_links[static_cast<std::size_t>(k)] = pin.getMobilizedBodyIndex();
+    parent = pin;
+  }
+
+  for (int k = 0; k < kNumJoints; ++k) {
+    const auto& link = matter.getMobilizedBody(m_links[static_cast<std::size_t>(k)]);
+    const ActuatorParams& a = m_params.actuators[static_cast<std::size_t>(k)];
+    if (m_params.reflectedInertia && a.reflectedInertia() > 0) {
+      const double J = a.reflectedInertia();
+      // Rotor on ground, centred on its axis (no gravity work), 1:1 with the joint angle.
+      SimTK::Body::Rigid rotorBody(SimTK::MassProperties(1e-3, Vec3(0), SimTK::Inertia(J, J, J)));
+      MobilizedBody::Pin rotor(matter.Ground(), Transform(), rotorBody, Transform());
+      m_rotors[static_cast<std::size_t>(k)] = rotor.getMobilizedBodyIndex();
+      SimTK::Vector coeffs(3);
+      coeffs[0] = 1.0;
+      coeffs[1] = -1.0;
+      coeffs[2] = 0.0;
+      SimTK::Constraint::CoordinateCoupler(
+          matter, new SimTK::Function::Linear(coeffs),
+          std::vector<SimTK::MobilizedBodyIndex>{rotor.getMobilizedBodyIndex(),
+                                                 link.getMobilizedBodyIndex()},
+          std::vector<SimTK::MobilizerQIndex>{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)});
+    }
+    if (m_params.jointStops) {
+      const JointRange& r = m_params.limits[static_cast<std::size_t>(k)];
+      SimTK::Force::MobilityLinearStop(forces, link, SimTK::MobilizerQIndex(0),
+                                       m_params.stopStiffness, m_params.stopDissipation, r.lower,
+                                       r.upper);
+    }
+  }
+  if (m_params.friction) {
+    SimTK::Force::Custom(forces, new JointFriction(matter, m_links, m_params.actuators));
+  }
+}
+
+const MobilizedBody& ExoBuilder::link(int i) const {
+  EXO_DEMAND(i >= 0 && i < kNumJoints, "link index {}", i);
+  return m_matter.getMobilizedBody(m_links[static_cast<std::size_t>(i)]);
+}
+
+Vector5 ExoBuilder::getQ(const SimTK::State& s) const {
+  Vector5 q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = link(i).getOneQ(s, SimTK::MobilizerQIndex(0));
+  return q;
+}
+
+Vector5 ExoBuilder::getQDot(const SimTK::State& s) const {
+  Vector5 u;
+  for (int i = 0; i < kNumJoints; ++i) u[i] = link(i).getOneU(s, SimTK::MobilizerUIndex(0));
+  return u;
+}
+
+Vector5 ExoBuilder::getQDotDot(const SimTK::State& s) const {
+  Vector5 a;
+  for (int i = 0; i < kNumJoints; ++i) a[i] = link(i).getOneUDot(s, SimTK::MobilizerUIndex(0));
+  return a;
+}
+
+void ExoBuilder::setQ(SimTK::State& s, const Vector5& q) const {
+  for (int i = 0; i < kNumJoints; ++i) {
+    link(i).setOneQ(s, SimTK::MobilizerQIndex(0), q[i]);
+    if (m_rotors[static_cast<std::size_t>(i)].isValid())
+      m_matter.getMobilizedBody(m_rotors[static_cast<std::size_t>(i)])
+          .setOneQ(s, SimTK::MobilizerQIndex(0), q[i]);
+  }
+}
+
+void ExoBuilder::setQDot(SimTK::State& s, const Vector5& qdot) const {
+  for (int i = 0; i < kNumJoints; ++i) {
+    link(i).setOneU(s, SimTK::MobilizerUIndex(0), qdot[i]);
+    if (m_rotors[static_cast<std::size_t>(i)].isValid())
+      m_matter.getMobilizedBody(m_rotors[static_cast<std::size_t>(i)])
+          .setOneU(s, SimTK::MobilizerUIndex(0), qdot[i]);
+  }
+}
+
+void ExoBuilder::setActuatorTorques(SimTK::State& s, const Vector5& u) const {
+  for (int i = 0; i < kNumJoints; ++i)
+    m_actuation.setOneMobilityForce(s, link(i), SimTK::MobilizerUIndex(0), u[i]);
+}
+
+Vector5 ExoBuilder::getActuatorTorques(const SimTK::State& s) const {
+  Vector5 u;
+  for (int i = 0; i < kNumJoints; ++i)
+    u[i] = m_actuation.getOneMobilityForce(s, link(i), SimTK::MobilizerUIndex(0));
+  return u;
+}
+
+Transform ExoBuilder::getLinkPose(const SimTK::State& s, int i) const {
+  return link(i).getBodyTransform(s);
+}
+
+Vector3 ExoBuilder::findStationInGround(const SimTK::State& s, int l, const Vector3& p_L) const {
+  return toVector3(link(l).findStationLocationInGround(s, toVec3(p_L)));
+}
+
+Vector3 ExoBuilder::findFrameOrigin(const SimTK::State& s, const std::string& frame) const {
+  const int f = m_params.findFrame(frame);
+  EXO_THROW_UNLESS(f >= 0, "exo has no frame '{}'", frame);
+  const ExoFrameSpec& spec = m_params.frames[static_cast<std::size_t>(f)];
+  return findStationInGround(s, spec.link, spec.p_L);
+}
+
+std::array<int, kNumJoints> ExoBuilder::uIndices(const SimTK::State& s) const {
+  std::array<int, kNumJoints> idx{};
+  for (int i = 0; i < kNumJoints; ++i) idx[static_cast<std::size_t>(i)] = link(i).getFirstUIndex(s);
+  return idx;
+}
+
+Matrix35 ExoBuilder::calcStationJacobian(const SimTK::State& s, int l, const Vector3& p_L) const {
+  SimTK::Matrix JS;
+  m_matter.calcStationJacobian(s, link(l).getMobilizedBodyIndex(), toVec3(p_L), JS);
+  const auto idx = uIndices(s);
+  Matrix35 J;
+  for (int c = 0; c < kNumJoints; ++c)
+    for (int r = 0; r < 3; ++r) J(r, c) = JS(r, idx[static_cast<std::size_t>(c)]);
+  return J;
+}
+
+Matrix65 ExoBuilder::calcFrameJacobian(const SimTK::State& s, int l, const Vector3& p_L) const {
+  SimTK::Matrix JF;
+  m_matter.calcFrameJacobian(s, link(l).getMobilizedBodyIndex(), toVec3(p_L), JF);
+  const auto idx = uIndices(s);
+  Matrix65 J;
+  for (int c = 0; c < kNumJoints; ++c)
+    for (int r = 0; r < 6; ++r) J(r, c) = JF(r, idx[static_cast<std::size_t>(c)]);
+  return J;
+}
+
+ExoSystem::ExoSystem(const ExoParams& params) : m_matter(m_system), m_forces(m_system) {
+  m_exo.emplace(m_matter, m_forces, params);
+  const Vector3& g = params.gravity;
+  SimTK::Force::Gravity(m_forces, m_matter, Vec3(g[0], g[1], g[2]));
+  m_system.realizeTopology();
+  m_default = m_system.getDefaultState();
+  m_system.realize(m_default, SimTK::Stage::Position);
+}
+
+}  // namespace exo

@@ -1,0 +1,89 @@
+#pragma once
+/// Adds the exoskeleton to a SimTK::MultibodySystem (so coupling/ can put the human in the same
+/// system) and answers kinematic queries on a State of that system.
+#include "core/simbody.h"
+
+#include <array>
+#include <optional>
+
+#include "core/types.h"
+#include "exo_model/exo_params.h"
+
+namespace exo {
+
+/// The exo inside a Simbody system. Built once; holds only handles, every query takes the State.
+/// The five link mobilizers are Pins in joint order. With reflected inertia on, each joint also
+/// has a rotor body mounted on Ground, coupled 1:1 to the joint angle by a CoordinateCoupler
+/// constraint and carrying the reflected inertia J_r N^2: this adds exactly diag(J_r N^2) to the
+/// mass matrix (the "armature" of MuJoCo and Drake), and nothing else.
+class ExoBuilder {
+ public:
+  /// Adds bodies, joints, friction, stops, gravity-free actuator inputs. Gravity itself is a
+  /// system-wide force added by whoever owns the system (ExoSystem, coupling::World).
+  ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
+             const ExoParams& params);
+
+  const ExoParams& params() const { return m_params; }
+  const SimTK::MobilizedBody& link(int i) const;
+  const SimTK::SimbodyMatterSubsystem& matter() const { return m_matter; }
+
+  Vector5 getQ(const SimTK::State& s) const;
+  Vector5 getQDot(const SimTK::State& s) const;
+  /// Sets the joint angles (and the rotors' coupled angles). Invalidates Position.
+  void setQ(SimTK::State& s, const Vector5& q) const;
+  void setQDot(SimTK::State& s, const Vector5& qdot) const;
+  /// Joint accelerations; needs Stage::Acceleration.
+  Vector5 getQDotDot(const SimTK::State& s) const;
+
+  /// Actuator torque at the joints [N·m] (applied as mobility forces, zero-order hold: it is a
+  /// discrete state variable, set between steps).
+  void setActuatorTorques(SimTK::State& s, const Vector5& u) const;
+  Vector5 getActuatorTorques(const SimTK::State& s) const;
+
+  /// Pose of link i's frame in ground X_GL. Needs Stage::Position.
+  SimTK::Transform getLinkPose(const SimTK::State& s, int i) const;
+  /// Position in ground of a point p_L fixed on link i [m].
+  Vector3 findStationInGround(const SimTK::State& s, int link, const Vector3& p_L) const;
+  /// Position in ground of a named frame (params().frames).
+  Vector3 findFrameOrigin(const SimTK::State& s, const std::string& frame) const;
+  /// Translational Jacobian d p_G / d q of a point fixed on a link (3x5, exo joint order).
+  Matrix35 calcStationJacobian(const SimTK::State& s, int link, const Vector3& p_L) const;
+  /// Spatial Jacobian [omega; v] of a frame fixed on a link, about that point (6x5).
+  Matrix65 calcFrameJacobian(const SimTK::State& s, int link, const Vector3& p_L) const;
+
+  /// u indices (into the system's mobility vector) of the five joints.
+  std::array<int, kNumJoints> uIndices(const SimTK::State& s) const;
+
+ private:
+  SimTK::SimbodyMatterSubsystem& m_matter;
+  ExoParams m_params;
+  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
+  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_rotors;  // invalid when reflected inertia off
+  SimTK::Force::DiscreteForces m_actuation;
+};
+
+/// A system that holds the exo alone (fixed base, gravity): for kinematics, the nominal model's
+/// own copy, exo-only replays of the paper and tests.
+class ExoSystem {
+ public:
+  explicit ExoSystem(const ExoParams& params);
+  SimTK::MultibodySystem& system() { return m_system; }
+  const SimTK::MultibodySystem& system() const { return m_system; }
+  SimTK::SimbodyMatterSubsystem& matter() { return m_matter; }
+  const ExoBuilder& exo() const { return *m_exo; }
+  /// A realised default state (q = 0) to copy from.
+  const SimTK::State& defaultState() const { return m_default; }
+
+ private:
+  SimTK::MultibodySystem m_system;
+  SimTK::SimbodyMatterSubsystem m_matter;
+  SimTK::GeneralForceSubsystem m_forces;
+  std::optional<ExoBuilder> m_exo;
+  SimTK::State m_default;
+};
+
+inline SimTK::Vec3 toVec3(const Vector3& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
+inline Vector3 toVector3(const SimTK::Vec3& v) { return Vector3(v[0], v[1], v[2]); }
+SimTK::Inertia toInertia(const Matrix3& I);
+
+}  // namespace exo

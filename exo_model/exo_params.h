@@ -1,0 +1,110 @@
+#pragma once
+/// Parameters of the 5-DOF exoskeleton: kinematic preset, link inertias, joint ranges,
+/// actuators (DESIGN.md sections 2 and 4). Immutable plain data; validated once when a model is
+/// built. Frames and signs: docs/conventions.md.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/types.h"
+
+namespace exo {
+
+enum class KinematicPreset {
+  kSeedDh,      ///< the reference paper's eqs. 3-7 with the eq. 3 fix (exo-alone replays only)
+  kAnatomical,  ///< shoulder z,-x,y + elbow + pronation, axes through the wearer's joints
+};
+
+/// "seed-dh" or "anatomical"; throws exo::Error for anything else.
+KinematicPreset parseKinematicPreset(const std::string& name);
+const char* toString(KinematicPreset preset);
+
+/// Mass properties of one link, in the link's body frame.
+struct LinkInertia {
+  double mass{1.0};                          ///< [kg]
+  Vector3 com{Vector3::Zero()};              ///< centre of mass in the link frame [m]
+  Matrix3 inertiaCom{Matrix3::Identity() * 1e-3};  ///< inertia about the COM, link axes [kg m^2]
+};
+
+/// Motor + gear of one joint. All quantities are on the joint (output) side unless named rotor.
+struct ActuatorParams {
+  double gearRatio{80.0};          ///< N [-]
+  double rotorInertia{3.3e-6};     ///< rotor inertia on the motor side [kg m^2]
+  double viscous{0.1};             ///< viscous friction [N·m·s/rad]
+  double coulomb{0.4};             ///< Coulomb friction level [N·m]
+  double coulombVelocity{0.05};    ///< tanh smoothing velocity of the Coulomb term [rad/s]
+  double bandwidthHz{80.0};        ///< first-order torque bandwidth [Hz]; <= 0: instantaneous
+  double delay{0.001};             ///< compute/communication delay [s]
+  double torqueLimit{40.0};        ///< |u| limit at the joint [N·m]
+
+  /// Reflected rotor inertia J_r N^2 [kg m^2], added to the joint's diagonal of M.
+  double reflectedInertia() const { return rotorInertia * gearRatio * gearRatio; }
+};
+
+struct JointRange {
+  double lower{-3.0};  ///< [rad]
+  double upper{3.0};   ///< [rad]
+};
+
+/// Lengths of the seed-dh chain (paper eqs. 3-7), in metres.
+struct SeedDhLengths {
+  double r{0.06035};     ///< eq. 3 offset, 60.35 mm
+  double scap{0.100};    ///< eq. 4
+  double link{0.300};    ///< eq. 5
+  double unit{0.001};    ///< eq. 6 printed unit offset, read as 1 mm
+  double fullarm{0.250}; ///< eq. 7
+};
+
+/// A frame fixed on an exo link: cuff mounts, the handle, the end effector.
+struct ExoFrameSpec {
+  std::string name;
+  int link{4};                        ///< 0..4
+  Vector3 p_L{Vector3::Zero()};       ///< origin in the link frame [m]
+};
+
+struct ExoParams {
+  KinematicPreset preset{KinematicPreset::kAnatomical};
+  SeedDhLengths seedDh;
+  double upperArmLength{0.28};        ///< shoulder centre to elbow centre [m] (anatomical)
+  double forearmLength{0.26};         ///< elbow centre to wrist centre [m] (anatomical)
+  double upperArmCuffDistance{0.14};  ///< upper-arm cuff centre below the shoulder [m]
+  double forearmCuffDistance{0.16};   ///< forearm cuff centre below the elbow [m]
+  double handleOffset{0.07};          ///< palm (handle) beyond the wrist [m]
+
+  std::array<LinkInertia, kNumJoints> links;
+  std::array<ActuatorParams, kNumJoints> actuators;
+  std::array<JointRange, kNumJoints> limits;
+
+  double stopStiffness{200.0};    ///< joint-stop stiffness [N·m/rad]
+  double stopDissipation{1.0};    ///< Hunt-Crossley dissipation of the stops [s/rad]
+  Vector3 gravity{0.0, -9.80665, 0.0};  ///< [m/s^2] in ground
+
+  bool friction{true};            ///< viscous + smoothed Coulomb friction
+  bool reflectedInertia{true};    ///< rotor inertia J_r N^2 on M's diagonal
+  bool actuatorDynamics{true};    ///< torque bandwidth and delay (ExoActuatorModel)
+  bool jointStops{true};
+
+  /// Cuff mounts, handle and end effector. Anatomical: "upper_arm" (link 2), "forearm" (link 4),
+  /// "handle" (link 4, at the palm), "end_effector" (= handle point). Seed-dh: "end_effector" at
+  /// the origin of DH frame 5.
+  std::vector<ExoFrameSpec> frames;
+
+  int findFrame(const std::string& name) const;  ///< index into frames, or -1
+};
+
+/// Default parameters of a preset. Link lengths of the anatomical preset may be adjusted to the
+/// wearer; link inertias and frames follow the lengths.
+ExoParams makeExoParams(KinematicPreset preset, double upperArmLength = 0.28,
+                        double forearmLength = 0.26);
+
+/// Recomputes the default link inertias and frames of `p` for its current lengths.
+void applyDefaultGeometry(ExoParams& p);
+
+/// Inertia about the COM of a solid cylinder of mass m, length len and radius rad whose axis is
+/// `axis` (0 = x, 1 = y, 2 = z) of the link frame [kg m^2].
+Matrix3 solidCylinderInertia(double mass, double length, double radius, int axis);
+
+/// Throws exo::Error naming the first bad field ("exo.links.elbow_flexion.mass must be > 0 ...").
+void validate(const ExoParams& p);
+
+}  // namespace exo

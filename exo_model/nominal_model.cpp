@@ -1,0 +1,158 @@
+#include "exo_model/nominal_model.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "exo_model/exo_builder.h"
+
+namespace exo {
+
+void validate(const NominalModelErrors& e) {
+  EXO_THROW_UNLESS(std::isfinite(e.massError) && e.massError > -0.9 && e.massError < 10.0,
+                   "nominal_model.mass_error must be in (-0.9, 10), got {}", e.massError);
+  EXO_THROW_UNLESS(std::isfinite(e.comError) && e.comError > -0.9 && e.comError < 10.0,
+                   "nominal_model.com_error must be in (-0.9, 10), got {}", e.comError);
+}
+
+ExoParams perturbParams(const ExoParams& truth, const NominalModelErrors& errors) {
+  validate(errors);
+  ExoParams p = truth;
+  for (auto& L : p.links) {
+    L.mass *= 1.0 + errors.massError;
+    L.inertiaCom *= 1.0 + errors.massError;
+    L.com *= 1.0 + errors.comError;
+  }
+  return p;
+}
+
+struct NominalModel::Impl {
+  ExoParams params;     // the perturbed parameters the controller believes in
+  Vector5 armature;     // diag of the reflected rotor inertias
+  std::unique_ptr<ExoSystem> sys;
+  mutable SimTK::State state;
+  SimTK::Vector_<SimTK::SpatialVec> noBodyForces;
+  SimTK::Vector zeroMobility;
+
+  void setState(const Vector5& q, const Vector5& qdot, SimTK::Stage stage) const {
+    sys->exo().setQ(state, q);
+    sys->exo().setQDot(state, qdot);
+    sys->system().realize(state, stage);
+  }
+
+  /// Gravity as body forces at the body origins (ground frame): F = m g at the COM.
+  SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces() const {
+    const auto& matter = sys->matter();
+    SimTK::Vector_<SimTK::SpatialVec> F(matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    const SimTK::Vec3 g = toVec3(params.gravity);
+    for (int i = 0; i < kNumJoints; ++i) {
+      const auto& mb = sys->exo().link(i);
+      const double m = params.links[static_cast<std::size_t>(i)].mass;
+      const SimTK::Vec3 r = mb.getBodyRotation(state) * toVec3(params.links[static_cast<std::size_t>(i)].com);
+      F[mb.getMobilizedBodyIndex()] = SimTK::SpatialVec(r % (m * g), m * g);
+    }
+    return F;
+  }
+
+  Vector5 residual(const Vector5& qddot, bool gravity) const {
+    SimTK::Vector udot(sys->matter().getNumMobilities(), 0.0), f;
+    const auto idx = sys->exo().uIndices(state);
+    for (int i = 0; i < kNumJoints; ++i) udot[idx[static_cast<std::size_t>(i)]] = qddot[i];
+    sys->matter().calcResidualForceIgnoringConstraints(
+        state, zeroMobility, gravity ? gravityBodyForces() : noBodyForces, udot, f);
+    Vector5 out;
+    for (int i = 0; i < kNumJoints; ++i) out[i] = f[idx[static_cast<std::size_t>(i)]];
+    return out;
+  }
+};
+
+NominalModel::NominalModel(const ExoParams& params, const NominalModelErrors& errors)
+    : m_impl(std::make_unique<Impl>()) {
+  Impl& d = *m_impl;
+  d.params = perturbParams(params, errors);
+  for (int i = 0; i < kNumJoints; ++i)
+    d.armature[i] = params.reflectedInertia
+                        ? d.params.actuators[static_cast<std::size_t>(i)].reflectedInertia()
+                        : 0.0;
+  // The private system: rigid links only. Rotors are added analytically (armature), friction and
+  // stops are not part of M, C, G.
+  ExoParams rigid = d.params;
+  rigid.friction = false;
+  rigid.jointStops = false;
+  rigid.reflectedInertia = false;
+  d.sys = std::make_unique<ExoSystem>(rigid);
+  d.state = d.sys->defaultState();
+  d.noBodyForces.resize(d.sys->matter().getNumBodies());
+  d.noBodyForces.setToZero();
+  d.zeroMobility.resize(d.sys->matter().getNumMobilities());
+  d.zeroMobility.setToZero();
+}
+
+NominalModel::~NominalModel() = default;
+NominalModel::NominalModel(NominalModel&&) noexcept = default;
+NominalModel& NominalModel::operator=(NominalModel&&) noexcept = default;
+
+const ExoParams& NominalModel::params() const { return m_impl->params; }
+
+Vector5 NominalModel::calcGravity(const Vector5& q) const {
+  m_impl->setState(q, Vector5::Zero(), SimTK::Stage::Velocity);
+  return m_impl->residual(Vector5::Zero(), true);
+}
+
+Vector5 NominalModel::calcCoriolis(const Vector5& q, const Vector5& qdot) const {
+  m_impl->setState(q, qdot, SimTK::Stage::Velocity);
+  return m_impl->residual(Vector5::Zero(), false);
+}
+
+Matrix5 NominalModel::calcMassMatrix(const Vector5& q) const {
+  m_impl->setState(q, Vector5::Zero(), SimTK::Stage::Position);
+  SimTK::Matrix M;
+  m_impl->sys->matter().calcM(m_impl->state, M);
+  const auto idx = m_impl->sys->exo().uIndices(m_impl->state);
+  Matrix5 out;
+  for (int r = 0; r < kNumJoints; ++r)
+    for (int c = 0; c < kNumJoints; ++c)
+      out(r, c) = M(idx[static_cast<std::size_t>(r)], idx[static_cast<std::size_t>(c)]);
+  out.diagonal() += m_impl->armature;
+  return out;
+}
+
+Vector5 NominalModel::calcInverseDynamics(const Vector5& q, const Vector5& qdot,
+                                          const Vector5& qddot) const {
+  m_impl->setState(q, qdot, SimTK::Stage::Velocity);
+  return m_impl->residual(qddot, true) + m_impl->armature.cwiseProduct(qddot);
+}
+
+Vector5 NominalModel::calcFriction(const Vector5& qdot) const {
+  Vector5 f;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const ActuatorParams& a = m_impl->params.actuators[static_cast<std::size_t>(i)];
+    f[i] = m_impl->params.friction
+               ? a.viscous * qdot[i] + a.coulomb * std::tanh(qdot[i] / a.coulombVelocity)
+               : 0.0;
+  }
+  return f;
+}
+
+Vector3 NominalModel::calcFramePosition(const Vector5& q, const std::string& frame) const {
+  m_impl->setState(q, Vector5::Zero(), SimTK::Stage::Position);
+  return m_impl->sys->exo().findFrameOrigin(m_impl->state, frame);
+}
+
+Matrix65 NominalModel::calcFrameJacobian(const Vector5& q, const std::string& frame) const {
+  const int f = m_impl->params.findFrame(frame);
+  EXO_THROW_UNLESS(f >= 0, "exo has no frame '{}'", frame);
+  const ExoFrameSpec& spec = m_impl->params.frames[static_cast<std::size_t>(f)];
+  m_impl->setState(q, Vector5::Zero(), SimTK::Stage::Position);
+  return m_impl->sys->exo().calcFrameJacobian(m_impl->state, spec.link, spec.p_L);
+}
+
+Matrix3 NominalModel::calcLinkRotation(const Vector5& q, int link) const {
+  m_impl->setState(q, Vector5::Zero(), SimTK::Stage::Position);
+  const SimTK::Rotation R = m_impl->sys->exo().getLinkPose(m_impl->state, link).R();
+  Matrix3 out;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out(r, c) = R.asMat33()(r, c);
+  return out;
+}
+
+}  // namespace exo

@@ -1,0 +1,57 @@
+#pragma once
+/// The controller's own model of the exo (DESIGN.md section 1): G(q), C(q,q')q', M(q) and
+/// inverse dynamics, from a possibly perturbed copy of the parameters. It owns a private Simbody
+/// system and never touches the simulated plant.
+#include <memory>
+
+#include "core/types.h"
+#include "exo_model/exo_params.h"
+
+namespace exo {
+
+/// Parametric uncertainty of the nominal model: relative errors applied to every link.
+struct NominalModelErrors {
+  double massError{0.0};  ///< nominal mass = (1 + massError) * true mass (inertia scales too)
+  double comError{0.0};   ///< nominal COM = (1 + comError) * true COM (link frame)
+};
+
+void validate(const NominalModelErrors& e);
+
+/// Applies the errors to a copy of the parameters.
+ExoParams perturbParams(const ExoParams& truth, const NominalModelErrors& errors);
+
+class NominalModel {
+ public:
+  explicit NominalModel(const ExoParams& params, const NominalModelErrors& errors = {});
+  ~NominalModel();
+  NominalModel(NominalModel&&) noexcept;
+  NominalModel& operator=(NominalModel&&) noexcept;
+
+  const ExoParams& params() const;
+
+  /// Gravity torque G(q) [N·m] in the convention M q'' + C q' + G = u + tau_int.
+  Vector5 calcGravity(const Vector5& q) const;
+  /// Coriolis and centrifugal torque C(q, q') q' [N·m].
+  Vector5 calcCoriolis(const Vector5& q, const Vector5& qdot) const;
+  /// Joint-space mass matrix M(q) [kg m^2], including the reflected rotor inertias.
+  Matrix5 calcMassMatrix(const Vector5& q) const;
+  /// Inverse dynamics M q'' + C q' + G [N·m] (no friction).
+  Vector5 calcInverseDynamics(const Vector5& q, const Vector5& qdot, const Vector5& qddot) const;
+  /// Joint friction f(q') the nominal model believes in: viscous + smoothed Coulomb [N·m]
+  /// (the plant applies -f).
+  Vector5 calcFriction(const Vector5& qdot) const;
+
+  /// Position in the exo base frame (= ground) of a named exo frame at q [m].
+  Vector3 calcFramePosition(const Vector5& q, const std::string& frame) const;
+  /// Spatial Jacobian [omega; v] (6x5) of a named exo frame at q: tau = J^T w for a wrench
+  /// w = [torque; force] about that frame's origin, expressed in ground.
+  Matrix65 calcFrameJacobian(const Vector5& q, const std::string& frame) const;
+  /// Orientation of link `link` in ground at q.
+  Matrix3 calcLinkRotation(const Vector5& q, int link) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace exo
