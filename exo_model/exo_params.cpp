@@ -114,6 +114,24 @@ ExoParams makeExoParams(KinematicPreset preset, double upperArmLength, double fo
   return p;
 }
 
+void validate(const LinkInertia& L, const std::string& key) {
+  EXO_THROW_UNLESS(std::isfinite(L.mass) && L.mass > 0, "{}.mass must be > 0 kg, got {}", key,
+                   L.mass);
+  EXO_THROW_UNLESS(L.com.allFinite(), "{}.com must be finite", key);
+  const Matrix3& I = L.inertiaCom;
+  EXO_THROW_UNLESS(I.allFinite() && (I - I.transpose()).cwiseAbs().maxCoeff() <= 1e-12,
+                   "{}.inertia must be a finite symmetric matrix", key);
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
+  EXO_THROW_UNLESS(ev.minCoeff() > 0,
+                   "{}.inertia must be positive definite, smallest principal moment {} kg m^2", key,
+                   ev.minCoeff());
+  const double tol = 1e-12 * ev.maxCoeff();
+  EXO_THROW_UNLESS(ev[0] + ev[1] + tol >= ev[2],  // ascending: the largest is the binding one
+                   "{}.inertia violates the triangle inequality (principal moments {}, {}, {} "
+                   "kg m^2)",
+                   key, ev[0], ev[1], ev[2]);
+}
+
 void validate(const ExoParams& p) {
   auto positive = [](double v, const std::string& key, const char* unit) {
     EXO_THROW_UNLESS(std::isfinite(v) && v > 0, "exo.{} must be > 0 {}, got {}", key, unit, v);
@@ -133,23 +151,7 @@ void validate(const ExoParams& p) {
   positive(p.seedDh.fullarm, "seed_dh.fullarm", "m");
   for (int i = 0; i < kNumJoints; ++i) {
     const std::string j = kJointNames[static_cast<std::size_t>(i)];
-    const LinkInertia& L = p.links[static_cast<std::size_t>(i)];
-    positive(L.mass, "links." + j + ".mass", "kg");
-    EXO_THROW_UNLESS(L.com.allFinite(), "exo.links.{}.com must be finite", j);
-    const Matrix3& I = L.inertiaCom;
-    EXO_THROW_UNLESS(I.allFinite() && (I - I.transpose()).cwiseAbs().maxCoeff() <= 1e-12,
-                     "exo.links.{}.inertia must be a finite symmetric matrix", j);
-    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Matrix3>(I).eigenvalues();
-    EXO_THROW_UNLESS(ev.minCoeff() > 0,
-                     "exo.links.{}.inertia must be positive definite, smallest principal moment {} "
-                     "kg m^2",
-                     j, ev.minCoeff());
-    const double tol = 1e-12 * ev.maxCoeff();
-    EXO_THROW_UNLESS(ev[0] + ev[1] + tol >= ev[2] && ev[0] + ev[2] + tol >= ev[1] &&
-                         ev[1] + ev[2] + tol >= ev[0],
-                     "exo.links.{}.inertia violates the triangle inequality (principal moments "
-                     "{}, {}, {} kg m^2)",
-                     j, ev[0], ev[1], ev[2]);
+    validate(p.links[static_cast<std::size_t>(i)], "exo.links." + j);
     const ActuatorParams& a = p.actuators[static_cast<std::size_t>(i)];
     positive(a.gearRatio, "actuators." + j + ".gear_ratio", "");
     nonNegative(a.rotorInertia, "actuators." + j + ".rotor_inertia", "kg m^2");

@@ -104,6 +104,10 @@ void applyDefaultGeometry(ExoParams& p);
 /// `axis` (0 = x, 1 = y, 2 = z) of the link frame [kg m^2].
 Matrix3 solidCylinderInertia(double mass, double length, double radius, int axis);
 
+/// Throws exo::Error naming `key` when the link's mass, COM or inertia (symmetric, positive
+/// definite, triangle inequality) is invalid.
+void validate(const LinkInertia& link, const std::string& key);
+
 /// Throws exo::Error naming the first bad field ("exo.links.elbow_flexion.mass must be > 0 ...").
 void validate(const ExoParams& p);
 

@@ -26,19 +26,11 @@ void readLink(const YamlView& n, LinkInertia& L) {
   const auto v = in.asDoubles(6);
   Matrix3 I;
   I << v[0], v[3], v[4], v[3], v[1], v[5], v[4], v[5], v[2];
-  // Physical checks here, so the message points at the line of the offending inertia.
-  LinkInertia trial{L.mass, L.com, I};
-  ExoParams probe;
-  probe.links.fill(trial);
   try {
-    validate(probe);
+    validate(LinkInertia{L.mass, L.com, I}, "link");
   } catch (const Error& e) {
     const std::string what = e.what();
-    const auto pos = what.find("must be");
-    const auto tri = what.find("violates");
-    in.fail(pos != std::string::npos ? "inertia " + what.substr(pos)
-                                     : (tri != std::string::npos ? "inertia " + what.substr(tri)
-                                                                 : what));
+    in.fail(what.substr(what.find("inertia")));  // the message without our own key prefix
   }
   L.inertiaCom = I;
 }
