@@ -79,6 +79,49 @@ class JointFriction : public SimTK::Force::Custom::Implementation {
   std::array<ActuatorParams, kNumJoints> m_act;
 };
 
+/// Holonomic constraint q_rotor - q_link = 0 between two one-dof mobilizers, written out by hand
+/// (a CoordinateCoupler evaluates a general Function with allocating derivative calls).
+class UnitCoupler : public SimTK::Constraint::Custom::Implementation {
+ public:
+  UnitCoupler(SimTK::SimbodyMatterSubsystem& matter, const MobilizedBody& rotor,
+              const MobilizedBody& link)
+      : Implementation(matter, 1, 0, 0) {
+    m_rotor = addConstrainedMobilizer(rotor);
+    m_link = addConstrainedMobilizer(link);
+  }
+  Implementation* clone() const override { return new UnitCoupler(*this); }
+
+  void calcPositionErrors(const SimTK::State& s, const SimTK::Array_<Transform, SimTK::ConstrainedBodyIndex>&,
+                          const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
+                          SimTK::Array_<SimTK::Real>& perr) const override {
+    perr[0] = getOneQ(s, q, m_rotor, SimTK::MobilizerQIndex(0)) -
+              getOneQ(s, q, m_link, SimTK::MobilizerQIndex(0));
+  }
+  void calcPositionDotErrors(const SimTK::State& s,
+                             const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                             const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdot,
+                             SimTK::Array_<SimTK::Real>& pverr) const override {
+    pverr[0] = getOneQDot(s, qdot, m_rotor, SimTK::MobilizerQIndex(0)) -
+               getOneQDot(s, qdot, m_link, SimTK::MobilizerQIndex(0));
+  }
+  void calcPositionDotDotErrors(const SimTK::State& s,
+                                const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdd,
+                                SimTK::Array_<SimTK::Real>& paerr) const override {
+    paerr[0] = getOneQDotDot(s, qdd, m_rotor, SimTK::MobilizerQIndex(0)) -
+               getOneQDotDot(s, qdd, m_link, SimTK::MobilizerQIndex(0));
+  }
+  void addInPositionConstraintForces(const SimTK::State& s, const SimTK::Array_<SimTK::Real>& lambda,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                     SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override {
+    addInOneQForce(s, m_rotor, SimTK::MobilizerQIndex(0), lambda[0], qForces);
+    addInOneQForce(s, m_link, SimTK::MobilizerQIndex(0), -lambda[0], qForces);
+  }
+
+ private:
+  SimTK::ConstrainedMobilizerIndex m_rotor, m_link;
+};
+
 }  // namespace
 
 ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
@@ -113,15 +156,7 @@ ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForc
       SimTK::Body::Rigid rotorBody(SimTK::MassProperties(1e-3, Vec3(0), SimTK::Inertia(J, J, J)));
       MobilizedBody::Pin rotor(matter.Ground(), Transform(), rotorBody, Transform());
       m_rotors[static_cast<std::size_t>(k)] = rotor.getMobilizedBodyIndex();
-      SimTK::Vector coeffs(3);
-      coeffs[0] = 1.0;
-      coeffs[1] = -1.0;
-      coeffs[2] = 0.0;
-      SimTK::Constraint::CoordinateCoupler(
-          matter, new SimTK::Function::Linear(coeffs),
-          std::vector<SimTK::MobilizedBodyIndex>{rotor.getMobilizedBodyIndex(),
-                                                 link.getMobilizedBodyIndex()},
-          std::vector<SimTK::MobilizerQIndex>{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)});
+      SimTK::Constraint::Custom(new UnitCoupler(matter, rotor, link));
     }
     if (m_params.jointStops) {
       const JointRange& r = m_params.limits[static_cast<std::size_t>(k)];

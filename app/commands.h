@@ -1,0 +1,34 @@
+#pragma once
+/// The work behind each `exozero` subcommand. CLI11 lives only in main.cpp; these take parsed
+/// options, print to stdout and return the exit code. They throw exo::Error on bad input.
+#include <string>
+
+#include "core/types.h"
+
+namespace exo::app {
+
+int runInfo(bool json);
+
+struct KinematicsOptions {
+  std::string preset{"anatomical"};
+  Vector5 q{Vector5::Zero()};
+  bool json{false};
+};
+int runKinematics(const KinematicsOptions& opt);
+
+struct ExoSimOptions {
+  std::string preset{"seed-dh"};
+  std::string exoFile;  ///< optional exo parameter YAML (overrides preset)
+  Vector5 q{Vector5::Zero()};
+  Vector5 qdot{Vector5::Zero()};
+  double duration{3.0};
+  double controlPeriod{0.001};
+  std::string controller{"gravity"};  ///< none | gravity
+  bool json{false};
+};
+int runExoSim(const ExoSimOptions& opt);
+
+/// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
+Vector5 parseVector5(const std::string& text, const std::string& what);
+
+}  // namespace exo::app

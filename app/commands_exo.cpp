@@ -1,0 +1,199 @@
+#include <Eigen/Core>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "exo_model/actuator_model.h"
+#include "exo_model/exo_builder.h"
+#include "exo_model/exo_params_io.h"
+#include "exo_model/nominal_model.h"
+
+namespace exo::app {
+
+using nlohmann::json;
+
+Vector5 parseVector5(const std::string& text, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    EXO_THROW_UNLESS(!item.empty() && end == item.c_str() + item.size() && std::isfinite(x),
+                     "{}: expected 5 comma-separated numbers, got '{}'", what, text);
+    v.push_back(x);
+  }
+  EXO_THROW_UNLESS(v.size() == 5, "{}: expected 5 comma-separated numbers, got {} in '{}'", what,
+                   v.size(), text);
+  return Vector5(v.data());
+}
+
+namespace {
+
+json toJson(const Vector3& v) { return json::array({v[0], v[1], v[2]}); }
+json toJson(const Vector5& v) { return json::array({v[0], v[1], v[2], v[3], v[4]}); }
+
+double totalMass(const ExoParams& p) {
+  double m = 0;
+  for (const auto& l : p.links) m += l.mass;
+  return m;
+}
+
+}  // namespace
+
+int runInfo(bool asJson) {
+  int smaj = 0, smin = 0, sbuild = 0;
+  SimTK_version_simbody(&smaj, &smin, &sbuild);
+  json j;
+  j["exozero"] = kVersion;
+  j["libraries"] = {
+      {"simbody", fmt::format("{}.{}.{}", smaj, smin, sbuild)},
+      {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+      {"fmt", fmt::format("{}.{}.{}", FMT_VERSION / 10000, FMT_VERSION / 100 % 100, FMT_VERSION % 100)},
+      {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR,
+                                    NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)},
+  };
+  for (KinematicPreset preset : {KinematicPreset::kAnatomical, KinematicPreset::kSeedDh}) {
+    const ExoParams p = makeExoParams(preset);
+    json links = json::array();
+    for (int i = 0; i < kNumJoints; ++i) {
+      const auto& a = p.actuators[static_cast<std::size_t>(i)];
+      links.push_back({{"joint", kJointNames[static_cast<std::size_t>(i)]},
+                       {"mass", p.links[static_cast<std::size_t>(i)].mass},
+                       {"range", {p.limits[static_cast<std::size_t>(i)].lower, p.limits[static_cast<std::size_t>(i)].upper}},
+                       {"reflected_inertia", a.reflectedInertia()},
+                       {"torque_limit", a.torqueLimit}});
+    }
+    j["exo_presets"][toString(preset)] = {{"total_mass", totalMass(p)}, {"joints", links}};
+  }
+  if (asJson) {
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  fmt::print("exozero {}\n", kVersion);
+  for (const auto& [name, ver] : j["libraries"].items())
+    fmt::print("  {:<14} {}\n", name, ver.get<std::string>());
+  for (const auto& [name, preset] : j["exo_presets"].items()) {
+    fmt::print("exo preset {}: total link mass {:.2f} kg\n", name, preset["total_mass"].get<double>());
+    fmt::print("  {:<20} {:>8} {:>18} {:>14} {:>10}\n", "joint", "mass kg", "range rad",
+               "refl. kg m^2", "limit N m");
+    for (const auto& l : preset["joints"])
+      fmt::print("  {:<20} {:>8.2f} [{:>6.2f}, {:>6.2f}] {:>14.4f} {:>10.1f}\n",
+                 l["joint"].get<std::string>(), l["mass"].get<double>(),
+                 l["range"][0].get<double>(), l["range"][1].get<double>(),
+                 l["reflected_inertia"].get<double>(), l["torque_limit"].get<double>());
+  }
+  return 0;
+}
+
+int runKinematics(const KinematicsOptions& opt) {
+  const ExoParams p = makeExoParams(parseKinematicPreset(opt.preset));
+  ExoSystem sys(p);
+  SimTK::State s = sys.defaultState();
+  sys.exo().setQ(s, opt.q);
+  sys.system().realize(s, SimTK::Stage::Position);
+  json frames = json::array();
+  for (int i = 0; i < kNumJoints; ++i) frames.push_back(toJson(toVector3(sys.exo().getLinkPose(s, i).p())));
+  const ExoFrameSpec& ee = p.frames[static_cast<std::size_t>(p.findFrame("end_effector"))];
+  const Vector3 pe = sys.exo().findStationInGround(s, ee.link, ee.p_L);
+  const Matrix35 J = sys.exo().calcStationJacobian(s, ee.link, ee.p_L);
+  json jac = json::array();
+  for (int r = 0; r < 3; ++r) jac.push_back(toJson(Vector5(J.row(r).transpose())));
+  if (opt.json) {
+    json j = {{"preset", opt.preset}, {"q", toJson(opt.q)}, {"frames", frames},
+              {"end_effector", toJson(pe)}, {"jacobian", jac}};
+    fmt::print("{}\n", j.dump());
+    return 0;
+  }
+  fmt::print("preset {}  q = [{:.6g}] rad\n", opt.preset, fmt::join(opt.q.data(), opt.q.data() + 5, ", "));
+  fmt::print("joint frame origins in the base frame [m]:\n");
+  for (int i = 0; i < kNumJoints; ++i) {
+    const Vector3 o = toVector3(sys.exo().getLinkPose(s, i).p());
+    fmt::print("  link {} ({:<18}) {:>10.6f} {:>10.6f} {:>10.6f}\n", i,
+               kJointNames[static_cast<std::size_t>(i)], o[0], o[1], o[2]);
+  }
+  fmt::print("end effector [m]:            {:>10.6f} {:>10.6f} {:>10.6f}\n", pe[0], pe[1], pe[2]);
+  fmt::print("end-effector Jacobian d p / d q [m/rad] (rows x, y, z):\n");
+  for (int r = 0; r < 3; ++r)
+    fmt::print("  {:>10.6f} {:>10.6f} {:>10.6f} {:>10.6f} {:>10.6f}\n", J(r, 0), J(r, 1), J(r, 2),
+               J(r, 3), J(r, 4));
+  return 0;
+}
+
+int runExoSim(const ExoSimOptions& opt) {
+  EXO_THROW_UNLESS(opt.duration > 0 && opt.duration <= 3600, "--duration must be in (0, 3600] s, got {}",
+                   opt.duration);
+  EXO_THROW_UNLESS(opt.controller == "none" || opt.controller == "gravity",
+                   "--controller must be none or gravity, got '{}'", opt.controller);
+  const ExoParams p = opt.exoFile.empty() ? makeExoParams(parseKinematicPreset(opt.preset))
+                                          : loadExoParams(opt.exoFile);
+  ExoSystem sys(p);
+  const NominalModel nominal(p);
+  ExoActuatorModel actuators(p, opt.controlPeriod);
+  SimTK::State s = sys.defaultState();
+  sys.exo().setQ(s, opt.q);
+  sys.exo().setQDot(s, opt.qdot);
+  SimTK::RungeKuttaMersonIntegrator integ(sys.system());
+  integ.setAccuracy(1e-6);
+  integ.setAllowInterpolation(false);  // stop exactly at each control instant (zero-order hold)
+  integ.initialize(s);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  const int steps = static_cast<int>(std::lround(opt.duration / opt.controlPeriod));
+  Vector5 peakSpeed = Vector5::Zero(), peakTorque = Vector5::Zero();
+  double peakKe = 0;
+  for (int k = 0; k < steps; ++k) {
+    SimTK::State& st = integ.updAdvancedState();
+    const Vector5 q = sys.exo().getQ(st);
+    const Vector5 u = opt.controller == "gravity" ? nominal.calcGravity(q) : Vector5::Zero();
+    const Vector5 applied = actuators.update(u);
+    sys.exo().setActuatorTorques(st, applied);
+    peakTorque = peakTorque.cwiseMax(applied.cwiseAbs());
+    const double tNext = (k + 1) * opt.controlPeriod;
+    while (integ.getTime() < tNext - 1e-12) {
+      const auto status = integ.stepTo(tNext);
+      EXO_THROW_UNLESS(status != SimTK::Integrator::EndOfSimulation && !integ.isSimulationOver(),
+                       "integration failed at t = {} s", integ.getTime());
+    }
+    const SimTK::State& cur = integ.getState();
+    const Vector5 qd = sys.exo().getQDot(cur);
+    EXO_THROW_UNLESS(qd.allFinite() && sys.exo().getQ(cur).allFinite(),
+                     "non-finite state at t = {} s", cur.getTime());
+    peakSpeed = peakSpeed.cwiseMax(qd.cwiseAbs());
+    sys.system().realize(cur, SimTK::Stage::Velocity);
+    peakKe = std::max(peakKe, sys.system().calcKineticEnergy(cur));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const SimTK::State& fin = integ.getState();
+  const Vector5 qf = sys.exo().getQ(fin), qdf = sys.exo().getQDot(fin);
+  if (opt.json) {
+    json j = {{"preset", toString(p.preset)}, {"controller", opt.controller},
+              {"duration", opt.duration}, {"q0", toJson(opt.q)}, {"qdot0", toJson(opt.qdot)},
+              {"q_final", toJson(qf)}, {"qdot_final", toJson(qdf)},
+              {"peak_speed", toJson(peakSpeed)}, {"peak_torque", toJson(peakTorque)},
+              {"peak_kinetic_energy", peakKe}, {"integrator_steps", integ.getNumStepsTaken()},
+              {"realtime_factor", opt.duration / wall}};
+    fmt::print("{}\n", j.dump(2));
+    return 0;
+  }
+  auto row = [](const char* label, const Vector5& v) {
+    fmt::print("  {:<22} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f}\n", label, v[0], v[1], v[2],
+               v[3], v[4]);
+  };
+  fmt::print("exo alone, preset {}, controller {}, {:.3g} s at a {:.3g} ms control period\n",
+             toString(p.preset), opt.controller, opt.duration, 1e3 * opt.controlPeriod);
+  row("q(0) [rad]", opt.q);
+  row("q'(0) [rad/s]", opt.qdot);
+  row("q(T) [rad]", qf);
+  row("q'(T) [rad/s]", qdf);
+  row("peak |q'| [rad/s]", peakSpeed);
+  row("peak |u| [N m]", peakTorque);
+  fmt::print("  peak kinetic energy {:.4f} J; {} integrator steps; {:.1f}x real time\n", peakKe,
+             integ.getNumStepsTaken(), opt.duration / wall);
+  return 0;
+}
+
+}  // namespace exo::app
