@@ -37,6 +37,8 @@ find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Simbody REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
 
 include(cmake/exozero_helpers.cmake)
 

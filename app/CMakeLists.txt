@@ -1,5 +1,3 @@
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json REQUIRED)
 add_executable(exozero main.cpp commands_exo.cpp)
 target_link_libraries(exozero PRIVATE exozero_exo_model CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_precompile_headers(exozero REUSE_FROM exozero_exo_model)
