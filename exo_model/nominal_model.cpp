@@ -12,14 +12,18 @@ void validate(const NominalModelErrors& e) {
                    "nominal_model.mass_error must be in (-0.9, 10), got {}", e.massError);
   EXO_THROW_UNLESS(std::isfinite(e.comError) && e.comError > -0.9 && e.comError < 10.0,
                    "nominal_model.com_error must be in (-0.9, 10), got {}", e.comError);
+  for (double s : e.linkScale)
+    EXO_THROW_UNLESS(std::isfinite(s) && s > 0, "nominal model link scale must be > 0, got {}", s);
 }
 
 ExoParams perturbParams(const ExoParams& truth, const NominalModelErrors& errors) {
   validate(errors);
   ExoParams p = truth;
-  for (auto& L : p.links) {
-    L.mass *= 1.0 + errors.massError;
-    L.inertiaCom *= 1.0 + errors.massError;
+  for (int i = 0; i < kNumJoints; ++i) {
+    LinkInertia& L = p.links[static_cast<std::size_t>(i)];
+    const double scale = (1.0 + errors.massError) * errors.linkScale[static_cast<std::size_t>(i)];
+    L.mass *= scale;
+    L.inertiaCom *= scale;
     L.com *= 1.0 + errors.comError;
   }
   return p;

@@ -2,9 +2,11 @@
 /// The controller's own model of the exo (DESIGN.md section 1): G(q), C(q,q')q', M(q) and
 /// inverse dynamics, from a possibly perturbed copy of the parameters. It owns a private Simbody
 /// system and never touches the simulated plant.
+#include <array>
 #include <memory>
 
 #include "core/types.h"
+#include "exo_model/exo_dynamics.h"
 #include "exo_model/exo_params.h"
 
 namespace exo {
@@ -13,6 +15,9 @@ namespace exo {
 struct NominalModelErrors {
   double massError{0.0};  ///< nominal mass = (1 + massError) * true mass (inertia scales too)
   double comError{0.0};   ///< nominal COM = (1 + comError) * true COM (link frame)
+  /// Per-link factor on the whole inertial set (mass, first and second moments) of that link,
+  /// on top of massError; used to build per-link regressors.
+  std::array<double, kNumJoints> linkScale{1.0, 1.0, 1.0, 1.0, 1.0};
 };
 
 void validate(const NominalModelErrors& e);
@@ -20,26 +25,26 @@ void validate(const NominalModelErrors& e);
 /// Applies the errors to a copy of the parameters.
 ExoParams perturbParams(const ExoParams& truth, const NominalModelErrors& errors);
 
-class NominalModel {
+class NominalModel final : public ExoDynamics {
  public:
   explicit NominalModel(const ExoParams& params, const NominalModelErrors& errors = {});
-  ~NominalModel();
+  ~NominalModel() override;
   NominalModel(NominalModel&&) noexcept;
   NominalModel& operator=(NominalModel&&) noexcept;
 
   const ExoParams& params() const;
 
   /// Gravity torque G(q) [N·m] in the convention M q'' + C q' + G = u + tau_int.
-  Vector5 calcGravity(const Vector5& q) const;
+  Vector5 calcGravity(const Vector5& q) const override;
   /// Coriolis and centrifugal torque C(q, q') q' [N·m].
-  Vector5 calcCoriolis(const Vector5& q, const Vector5& qdot) const;
+  Vector5 calcCoriolis(const Vector5& q, const Vector5& qdot) const override;
   /// Joint-space mass matrix M(q) [kg m^2], including the reflected rotor inertias.
-  Matrix5 calcMassMatrix(const Vector5& q) const;
+  Matrix5 calcMassMatrix(const Vector5& q) const override;
   /// Inverse dynamics M q'' + C q' + G [N·m] (no friction).
   Vector5 calcInverseDynamics(const Vector5& q, const Vector5& qdot, const Vector5& qddot) const;
   /// Joint friction f(q') the nominal model believes in: viscous + smoothed Coulomb [N·m]
   /// (the plant applies -f).
-  Vector5 calcFriction(const Vector5& qdot) const;
+  Vector5 calcFriction(const Vector5& qdot) const override;
 
   /// Position in the exo base frame (= ground) of a named exo frame at q [m].
   Vector3 calcFramePosition(const Vector5& q, const std::string& frame) const;

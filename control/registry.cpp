@@ -1,0 +1,80 @@
+#include "control/registry.h"
+
+#include "control/basic_controllers.h"
+#include "control/passivity.h"
+#include "control/sliding_mode.h"
+#include "exo_model/nominal_model.h"
+
+namespace exo::control {
+
+const std::vector<ControllerInfo>& controllerInfos() {
+  static const std::vector<ControllerInfo> infos = {
+      {"none", "u = 0: the unpowered exo", specsOf(NoneParams::table())},
+      {"gravity", "u = G^(q) from the nominal model", specsOf(GravityParams::table())},
+      {"smc", "integral sliding mode, s = E + a1 int E, u = u_eq + K1 sat(s/phi)",
+       specsOf(SmcParams::table())},
+      {"itsmc", "integral terminal sliding mode with the exponential reaching law, fixed gains",
+       specsOf(ItsmcParams::table())},
+      {"aitsmc", "itsmc with K1, K2, K3 from a gain policy every policy period",
+       specsOf(ItsmcParams::table())},
+      {"passivity", "Slotine-Li adaptive admittance controller (passivity-based baseline)",
+       specsOf(PassivityParams::table())},
+  };
+  return infos;
+}
+
+const ControllerInfo& findControllerInfo(const std::string& name) {
+  for (const auto& i : controllerInfos())
+    if (i.name == name) return i;
+  std::vector<std::string> names;
+  for (const auto& i : controllerInfos()) names.push_back(i.name);
+  EXO_THROW("unknown controller '{}'; expected one of: {}", name, fmt::join(names, ", "));
+}
+
+std::vector<FieldSpec> safetyFields() { return specsOf(SafetyParams::table()); }
+
+std::unique_ptr<ControllerStack> buildController(const ControllerConfig& config,
+                                                 const ExoParams& nominalParams,
+                                                 double controlPeriod, double policyPeriod,
+                                                 std::shared_ptr<GainPolicy> policy) {
+  findControllerInfo(config.name);  // unknown names fail here with the list
+  auto stack = std::make_unique<ControllerStack>();
+  stack->m_nominal = std::make_shared<NominalModel>(nominalParams);
+  ControllerSetup setup;
+  setup.model = stack->m_nominal.get();
+  setup.controlPeriod = controlPeriod;
+  setup.policyPeriod = policyPeriod;
+  for (int i = 0; i < kNumJoints; ++i)
+    setup.torqueLimit[i] = nominalParams.actuators[static_cast<std::size_t>(i)].torqueLimit;
+  const std::string ctx = "controller " + config.name;
+
+  std::unique_ptr<Controller> c;
+  if (config.name == "none") {
+    bindParams(NoneParams::table(), config.values, ctx);
+    c = std::make_unique<NoneController>();
+  } else if (config.name == "gravity") {
+    c = std::make_unique<GravityController>(bindParams(GravityParams::table(), config.values, ctx), setup);
+  } else if (config.name == "smc") {
+    c = std::make_unique<SmcController>(bindParams(SmcParams::table(), config.values, ctx), setup);
+  } else if (config.name == "itsmc") {
+    c = std::make_unique<ItsmcController>(bindParams(ItsmcParams::table(), config.values, ctx), setup);
+  } else if (config.name == "aitsmc") {
+    const ItsmcParams p = bindParams(ItsmcParams::table(), config.values, ctx);
+    if (!policy) policy = std::make_shared<FixedGainPolicy>(p.gains());
+    c = std::make_unique<ItsmcController>(p, setup, policy);
+  } else {  // passivity
+    std::array<std::shared_ptr<const ExoDynamics>, kNumJoints> links;
+    for (int i = 0; i < kNumJoints; ++i) {
+      NominalModelErrors doubled;
+      doubled.linkScale[static_cast<std::size_t>(i)] = 2.0;
+      links[static_cast<std::size_t>(i)] = std::make_shared<NominalModel>(nominalParams, doubled);
+    }
+    c = std::make_unique<PassivityController>(bindParams(PassivityParams::table(), config.values, ctx),
+                                              setup, links);
+  }
+  const SafetyParams safety = bindParams(SafetyParams::table(), config.safety, "controller safety");
+  stack->m_safety = std::make_unique<SafetyLayer>(std::move(c), safety, setup, nominalParams.limits);
+  return stack;
+}
+
+}  // namespace exo::control

@@ -1,0 +1,56 @@
+#pragma once
+/// The controller registry (DESIGN.md section 1): name -> documented parameter table -> built
+/// controller. The scenario loader fills ParamValues from YAML and calls buildController; it
+/// needs no knowledge of any controller's fields.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controller.h"
+#include "control/gain_policy.h"
+#include "control/param_table.h"
+#include "control/safety.h"
+#include "exo_model/exo_params.h"
+
+namespace exo::control {
+
+struct ControllerInfo {
+  std::string name;
+  std::string doc;
+  std::vector<FieldSpec> fields;
+};
+
+/// Every controller, in a stable order: none, gravity, smc, itsmc, aitsmc, passivity.
+const std::vector<ControllerInfo>& controllerInfos();
+const ControllerInfo& findControllerInfo(const std::string& name);  ///< throws for unknown names
+std::vector<FieldSpec> safetyFields();
+
+struct ControllerConfig {
+  std::string name{"itsmc"};
+  ParamValues values;        ///< controller parameters (defaults for the rest)
+  ParamValues safety;        ///< safety-layer parameters
+};
+
+/// A controller ready to run, owning its nominal model(s) and its safety layer.
+class ControllerStack {
+ public:
+  Controller& controller() { return *m_safety; }
+  SafetyLayer& safety() { return *m_safety; }
+  const ExoDynamics& nominal() const { return *m_nominal; }
+
+ private:
+  friend std::unique_ptr<ControllerStack> buildController(const ControllerConfig&, const ExoParams&,
+                                                          double, double, std::shared_ptr<GainPolicy>);
+  std::shared_ptr<const ExoDynamics> m_nominal;
+  std::unique_ptr<SafetyLayer> m_safety;
+};
+
+/// Builds the named controller on a nominal model of `nominalParams` (the controller's belief:
+/// the plant parameters with the scenario's model errors already applied, see perturbParams).
+/// `policy` feeds aitsmc; without one aitsmc uses its fixed gains k1, k2, k3 (say so in outputs).
+std::unique_ptr<ControllerStack> buildController(const ControllerConfig& config,
+                                                 const ExoParams& nominalParams,
+                                                 double controlPeriod, double policyPeriod,
+                                                 std::shared_ptr<GainPolicy> policy = nullptr);
+
+}  // namespace exo::control

@@ -1,0 +1,98 @@
+#pragma once
+/// Sliding-mode force controllers of the paper, with the corrections of DESIGN.md section 2.
+///  - smc:    s = E + a1 int E (eq. 13);  u = u_eq + K1 sat(s/phi)
+///  - itsmc:  s = E + a1 int E + a2 int |E|^gamma sign E (eq. 14);  u = u_eq + u_sw (eqs. 19-22)
+///  - aitsmc: itsmc whose K1, K2, K3 come from a GainPolicy every policy period (eqs. 45-48)
+/// with E = tau_int - tau_d, tau_d = 0 (eq. 10, sign convention of item 4) and
+///   u_eq = G^(q) + C^(q,q') q' + kappa M^(q) q''^ + a1 int E + a2 int |E|^gamma sign E  (item 7)
+///   u_sw = (K1 + s0 (K3^(|s|/s0) - 1)) sign(s) + K2 |s|^0.5 sign(s)                    (item 3)
+/// q''^ is a first-order low-pass (cut-off accel_cutoff_hz) of the backward difference of the
+/// encoder velocity. The integrals are controller state, reset per episode, with anti-windup:
+/// conditional integration (an integral does not grow while the command is saturated in the
+/// direction it pushes) and a clamp |a1 int E + a2 int ...| <= the torque limit.
+#include <memory>
+
+#include "control/controller.h"
+#include "control/gain_policy.h"
+#include "control/param_table.h"
+
+namespace exo::control {
+
+struct SmcParams {
+  double alpha1{5.0};          ///< [1/s]
+  Vector5 k1{Vector5::Constant(1.0)};  ///< [N·m]
+  double boundaryLayer{0.5};   ///< phi [N·m]; 0 = pure sign()
+  double kappa{0.0};           ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
+  double accelCutoffHz{20.0};  ///< [Hz]
+  static const std::vector<FieldBinding<SmcParams>>& table();
+};
+
+struct ItsmcParams {
+  double alpha1{5.0};          ///< [1/s]
+  double alpha2{2.0};          ///< [N·m^(1-gamma)/s]
+  double gamma{0.6};           ///< 0 < gamma < 2
+  double s0{1.0};              ///< [N·m], scale of the K3 exponent
+  Vector5 k1{Vector5::Constant(0.2)};  ///< K1 [N·m] (fixed gains / aitsmc fallback)
+  Vector5 k2{Vector5::Constant(0.5)};  ///< K2 [N·m^0.5]
+  Vector5 k3{Vector5::Constant(1.5)};  ///< K3 [-], > 1
+  double boundaryLayer{0.5};   ///< phi [N·m] on the K1 sign term; 0 = pure sign()
+  double kappa{0.0};
+  double accelCutoffHz{20.0};
+  double k1Max{20.0}, k2Max{20.0}, k3Max{3.0};  ///< aitsmc safety bounds on policy gains
+  Gains gains() const { return Gains{k1, k2, k3}; }
+  GainBounds bounds() const { return GainBounds{k1Max, k2Max, k3Max}; }
+  static const std::vector<FieldBinding<ItsmcParams>>& table();
+};
+
+/// Integral states and the acceleration estimate shared by the sliding-mode laws.
+class SlidingModeCore {
+ public:
+  SlidingModeCore(const ControllerSetup& setup, double kappa, double accelCutoffHz);
+  void reset();
+  /// Updates q''^ from the encoder velocity; returns G^ + C^ q' + kappa M^ q''^.
+  Vector5 modelTerm(const Observation& obs);
+  const ControllerSetup& setup() const { return m_setup; }
+  bool first() const { return m_first; }
+
+ private:
+  ControllerSetup m_setup;
+  double m_kappa, m_filterAlpha;
+  Vector5 m_prevQdot{Vector5::Zero()}, m_qddot{Vector5::Zero()};
+  bool m_first{true};
+};
+
+class SmcController final : public Controller {
+ public:
+  SmcController(const SmcParams& p, const ControllerSetup& setup);
+  std::string name() const override { return "smc"; }
+  void reset() override;
+  Vector5 update(const Observation& obs) override;
+
+ private:
+  SmcParams m_p;
+  SlidingModeCore m_core;
+  Vector5 m_intE{Vector5::Zero()};
+};
+
+class ItsmcController final : public Controller {
+ public:
+  /// With a policy it is the aitsmc controller (name "aitsmc"); without, itsmc with fixed gains.
+  ItsmcController(const ItsmcParams& p, const ControllerSetup& setup,
+                  std::shared_ptr<GainPolicy> policy = nullptr);
+  std::string name() const override { return m_policy ? "aitsmc" : "itsmc"; }
+  void reset() override;
+  Vector5 update(const Observation& obs) override;
+  const ItsmcParams& params() const { return m_p; }
+  /// Steps between policy decisions (policy period / control period, at least 1).
+  int policyEvery() const { return m_policyEvery; }
+
+ private:
+  ItsmcParams m_p;
+  SlidingModeCore m_core;
+  std::shared_ptr<GainPolicy> m_policy;
+  Gains m_gains;
+  Vector5 m_intE{Vector5::Zero()}, m_intPow{Vector5::Zero()};
+  int m_step{0}, m_policyEvery{1};
+};
+
+}  // namespace exo::control
