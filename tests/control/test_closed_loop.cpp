@@ -1,0 +1,104 @@
+// Closed-loop behaviour on the hand-written 1-DOF exo + 1-DOF arm world (one_dof_world.h).
+#include <gtest/gtest.h>
+
+#include "control/basic_controllers.h"
+#include "control/passivity.h"
+#include "control/sliding_mode.h"
+#include "one_dof_world.h"
+
+namespace exo::control {
+namespace {
+
+using test::OneDofModel;
+using test::OneDofPlant;
+using test::runOneDof;
+
+ControllerSetup setupFor(const ExoDynamics& m) {
+  ControllerSetup s;
+  s.model = &m;
+  s.torqueLimit = Vector5::Constant(25.0);
+  return s;
+}
+
+TEST(ClosedLoop1Dof, ItsmcKeepsInteractionTorqueWellBelowGravityCompensation) {
+  const OneDofPlant plant;
+  const OneDofModel exact(plant, 0.0);
+  GravityController gravity(GravityParams{}, setupFor(exact));
+  NoneController none;
+  const double gRms = runOneDof(plant, &gravity, 10.0).rmsTauInt;
+  const double nRms = runOneDof(plant, &none, 10.0).rmsTauInt;
+  ItsmcController itsmc(ItsmcParams{}, setupFor(exact));
+  const auto r = runOneDof(plant, &itsmc, 10.0);
+  ASSERT_TRUE(r.finite);
+  std::printf("rms tau_int [N m]: none %.4f gravity %.4f itsmc %.4f\n", nRms, gRms, r.rmsTauInt);
+  EXPECT_LT(gRms, nRms);
+  EXPECT_LT(r.rmsTauInt, 0.5 * gRms);  // "well below": at most half
+}
+
+TEST(ClosedLoop1Dof, ItsmcStaysStableForNominalMassErrorsOfBothSigns) {
+  const OneDofPlant plant;
+  const OneDofModel exact(plant, 0.0);
+  GravityController gravity(GravityParams{}, setupFor(exact));
+  const double gRms = runOneDof(plant, &gravity, 10.0).rmsTauInt;
+  for (double e : {-0.3, -0.15, 0.15, 0.3}) {
+    const OneDofModel wrong(plant, e);
+    ItsmcController itsmc(ItsmcParams{}, setupFor(wrong));
+    const auto r = runOneDof(plant, &itsmc, 10.0);
+    SCOPED_TRACE(e);
+    ASSERT_TRUE(r.finite);
+    std::printf("mass error %+.2f: rms tau_int %.4f N m, max |q| %.3f rad\n", e, r.rmsTauInt, r.maxAbsQe);
+    EXPECT_LT(r.maxAbsQe, 2.0);
+    EXPECT_LT(r.rmsTauInt, 0.5 * gRms);
+  }
+}
+
+TEST(ClosedLoop1Dof, SmcIsStableAndBetterThanGravity) {
+  const OneDofPlant plant;
+  const OneDofModel exact(plant, 0.0);
+  GravityController gravity(GravityParams{}, setupFor(exact));
+  SmcController smc(SmcParams{}, setupFor(exact));
+  const double gRms = runOneDof(plant, &gravity, 10.0).rmsTauInt;
+  const auto r = runOneDof(plant, &smc, 10.0);
+  std::printf("smc rms tau_int %.4f N m (gravity %.4f)\n", r.rmsTauInt, gRms);
+  ASSERT_TRUE(r.finite);
+  EXPECT_LT(r.rmsTauInt, gRms);
+}
+
+TEST(ClosedLoop1Dof, PassivityEstimatesConvergeAndTrackingErrorDecays) {
+  OneDofPlant plant;
+  const double massError = -0.3;  // the controller believes the exo is 30% lighter
+  auto nominal = std::make_shared<OneDofModel>(plant, massError);
+  std::array<std::shared_ptr<const ExoDynamics>, kNumJoints> links;
+  for (int i = 0; i < kNumJoints; ++i)  // only joint 3 has a link with inertia in this world
+    links[static_cast<std::size_t>(i)] =
+        std::make_shared<OneDofModel>(plant, massError, i == 3 ? 2.0 : 1.0);
+  PassivityParams pp;
+  pp.adaptationGain = 2.0;
+  pp.frictionCompensation = 1.0;
+  PassivityController ctrl(pp, setupFor(*nominal), links);
+  // theta for link 3 should approach m_true / m_nominal = 1 / 0.7.
+  std::vector<double> sigmaEarly, sigmaLate;
+  auto r = runOneDof(plant, &ctrl, 40.0, [&](double t, double, double) {
+    const double s = std::abs(ctrl.diagnostics().s[3]);
+    if (t > 1 && t < 5) sigmaEarly.push_back(s);
+    if (t > 35) sigmaLate.push_back(s);
+  });
+  ASSERT_TRUE(r.finite);
+  const double theta = ctrl.theta()[3];
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+  };
+  std::printf("theta %.4f (truth %.4f); mean |sigma| early %.5f late %.5f rad/s\n", theta, 1 / 0.7,
+              mean(sigmaEarly), mean(sigmaLate));
+  EXPECT_NEAR(theta, 1.0 / 0.7, 0.05 / 0.7);  // within 5% of the truth
+  EXPECT_LT(mean(sigmaLate), 0.5 * mean(sigmaEarly));
+  for (int i = 0; i < kNumJoints; ++i)
+    if (i != 3) {
+      EXPECT_EQ(ctrl.theta()[i], 1.0);  // no excitation, no drift
+    }
+}
+
+}  // namespace
+}  // namespace exo::control

@@ -1,0 +1,186 @@
+// Each control law against values computed by hand in the test, sign terms and integrals
+// included.
+#include <gtest/gtest.h>
+
+#include "control/basic_controllers.h"
+#include "control/reaching_law.h"
+#include "control/sliding_mode.h"
+#include "one_dof_world.h"
+
+namespace exo::control {
+namespace {
+
+/// G = g0 (constant), C = 0, M = 2 I, f = 0.
+class ConstantModel final : public ExoDynamics {
+ public:
+  explicit ConstantModel(Vector5 g0) : m_g0(std::move(g0)) {}
+  Vector5 calcGravity(const Vector5&) const override { return m_g0; }
+  Vector5 calcCoriolis(const Vector5&, const Vector5& qd) const override { return 0.1 * qd.cwiseProduct(qd); }
+  Matrix5 calcMassMatrix(const Vector5&) const override { return 2.0 * Matrix5::Identity(); }
+  Vector5 calcFriction(const Vector5&) const override { return Vector5::Zero(); }
+
+ private:
+  Vector5 m_g0;
+};
+
+ControllerSetup makeSetup(const ExoDynamics& m) {
+  ControllerSetup s;
+  s.model = &m;
+  s.torqueLimit = Vector5::Constant(10.0);
+  s.controlPeriod = 0.001;
+  s.policyPeriod = 0.010;
+  return s;
+}
+
+Observation obsWith(const Vector5& E, const Vector5& qd = Vector5::Zero()) {
+  Observation o;
+  o.tauInt = E;
+  o.qdot = qd;
+  return o;
+}
+
+TEST(ReachingLaw, MatchesTheCorrectedEquationAndIsOddInS) {
+  const double k1 = 0.3, k2 = 0.7, k3 = 1.4, s0 = 2.0;
+  for (double s : {-5.0, -0.3, 0.2, 3.0}) {
+    const double expected = (k1 + s0 * (std::pow(k3, std::abs(s) / s0) - 1)) * (s > 0 ? 1 : -1) +
+                            k2 * std::sqrt(std::abs(s)) * (s > 0 ? 1 : -1);
+    EXPECT_NEAR(reachingLaw(s, k1, k2, k3, s0, 0.0), expected, 1e-14) << s;
+    EXPECT_NEAR(reachingLaw(-s, k1, k2, k3, s0, 0.0), -expected, 1e-14) << s;
+  }
+  EXPECT_EQ(reachingLaw(0.0, k1, k2, k3, s0, 0.0), 0.0);
+  // Boundary layer: the K1 term is linear inside |s| < phi.
+  EXPECT_NEAR(reachingLaw(0.1, k1, 0.0, 1.0, s0, 0.5), k1 * 0.2, 1e-15);
+  // Small |s|: the K3 term is about |s| ln K3 (DESIGN.md item 3).
+  EXPECT_NEAR(reachingLaw(1e-4, 0.0, 0.0, k3, s0, 0.0), 1e-4 * std::log(k3), 1e-8);
+}
+
+TEST(ControlLaws, GravityAndNone) {
+  Vector5 g0;
+  g0 << 1, -2, 3, -4, 20;
+  const ConstantModel m(g0);
+  GravityController g(GravityParams{}, makeSetup(m));
+  const Vector5 u = g.update(obsWith(Vector5::Ones()));
+  EXPECT_EQ(u.head<4>(), g0.head<4>());
+  EXPECT_EQ(u[4], 10.0);  // saturated at the limit
+  NoneController n;
+  EXPECT_EQ(n.update(obsWith(Vector5::Ones())), Vector5::Zero());
+}
+
+TEST(ControlLaws, SmcFirstAndSecondStepByHand) {
+  Vector5 g0 = Vector5::Constant(0.5);
+  const ConstantModel m(g0);
+  SmcParams p;
+  p.alpha1 = 4.0;
+  p.k1 = Vector5::Constant(0.8);
+  p.boundaryLayer = 0.5;
+  SmcController c(p, makeSetup(m));
+  Vector5 E;
+  E << 1.0, -0.2, 0.0, 3.0, -3.0;
+  const Vector5 qd = Vector5::Constant(0.5);
+  double I[5] = {0, 0, 0, 0, 0};
+  for (int step = 0; step < 2; ++step) {
+    const Vector5 u = c.update(obsWith(E, qd));
+    for (int i = 0; i < 5; ++i) {
+      I[i] += E[i] * 0.001;
+      const double s = E[i] + 4.0 * I[i];
+      const double sat = std::clamp(s / 0.5, -1.0, 1.0);
+      const double expected = 0.5 + 0.1 * 0.25 + 4.0 * I[i] + 0.8 * sat;
+      EXPECT_NEAR(u[i], expected, 1e-12) << "step " << step << " joint " << i;
+      EXPECT_NEAR(c.diagnostics().s[i], s, 1e-12);
+    }
+  }
+}
+
+TEST(ControlLaws, ItsmcByHandWithTerminalIntegralAndExponentialTerm) {
+  const ConstantModel m(Vector5::Zero());
+  ItsmcParams p;
+  p.alpha1 = 3.0;
+  p.alpha2 = 2.0;
+  p.gamma = 0.5;
+  p.s0 = 1.5;
+  p.k1 = Vector5::Constant(0.2);
+  p.k2 = Vector5::Constant(0.4);
+  p.k3 = Vector5::Constant(1.8);
+  p.boundaryLayer = 0.0;
+  ItsmcController c(p, makeSetup(m));
+  Vector5 E;
+  E << 2.0, -0.5, 0.0, 0.04, -4.0;
+  double I1[5] = {}, I2[5] = {};
+  for (int step = 0; step < 3; ++step) {
+    const Vector5 u = c.update(obsWith(E));
+    for (int i = 0; i < 5; ++i) {
+      const double sg = (E[i] > 0) - (E[i] < 0);
+      I1[i] += 0.001 * E[i];
+      I2[i] += 0.001 * std::pow(std::abs(E[i]), 0.5) * sg;
+      const double integral = 3.0 * I1[i] + 2.0 * I2[i];
+      const double s = E[i] + integral;
+      const double ss = (s > 0) - (s < 0);
+      const double usw = (0.2 + 1.5 * (std::pow(1.8, std::abs(s) / 1.5) - 1)) * ss +
+                         0.4 * std::sqrt(std::abs(s)) * ss;
+      EXPECT_NEAR(u[i], std::clamp(integral + usw, -10.0, 10.0), 1e-12) << step << "," << i;
+    }
+  }
+}
+
+TEST(ControlLaws, IntegralsDoNotWindUpWhileSaturated) {
+  const ConstantModel m(Vector5::Constant(9.9));  // G alone almost at the 10 N m limit
+  ItsmcParams p;
+  ItsmcController c(p, makeSetup(m));
+  for (int k = 0; k < 2000; ++k) c.update(obsWith(Vector5::Constant(5.0)));
+  // Saturated in the direction E pushes: the integrals stopped after the first steps.
+  const double integral = c.diagnostics().uEq[0] - 9.9;
+  EXPECT_LT(integral, 0.05);
+  // The error reverses: the command leaves saturation at once instead of unwinding for seconds.
+  const Vector5 u = c.update(obsWith(Vector5::Constant(-5.0)));
+  EXPECT_LT(u[0], 9.9);
+}
+
+class CountingPolicy final : public GainPolicy {
+ public:
+  std::string name() const override { return "counting"; }
+  Gains decide(const PolicyFrame& f) override {
+    ++calls;
+    last = f;
+    Gains g;
+    g.k1 = Vector5::Constant(1e6);  // absurd: must be clamped
+    g.k3 = Vector5::Constant(0.5);  // below 1: must be clamped
+    return g;
+  }
+  int calls{0};
+  PolicyFrame last;
+};
+
+TEST(ControlLaws, AitsmcAsksThePolicyEveryPolicyPeriodAndClampsItsGains) {
+  const ConstantModel m(Vector5::Zero());
+  auto policy = std::make_shared<CountingPolicy>();
+  ItsmcParams p;
+  ItsmcController c(p, makeSetup(m), policy);
+  EXPECT_EQ(c.name(), "aitsmc");
+  EXPECT_EQ(c.policyEvery(), 10);
+  for (int k = 0; k < 25; ++k) {
+    Observation o = obsWith(Vector5::Constant(0.1));
+    o.t = k * 0.001;
+    c.update(o);
+  }
+  EXPECT_EQ(policy->calls, 3);  // steps 0, 10, 20
+  EXPECT_NEAR(policy->last.t, 0.020, 1e-15);
+  EXPECT_EQ(c.diagnostics().k1[0], p.k1Max);
+  EXPECT_EQ(c.diagnostics().k3[0], 1.0);
+}
+
+TEST(ControlLaws, ScheduleInterpolatesBetweenKnots) {
+  Gains a, b;
+  a.k1 = Vector5::Constant(1.0);
+  b.k1 = Vector5::Constant(3.0);
+  ScheduleGainPolicy s({1.0, 2.0}, {a, b});
+  PolicyFrame f;
+  f.t = 0.0;
+  EXPECT_EQ(s.decide(f).k1[0], 1.0);
+  f.t = 1.25;
+  EXPECT_NEAR(s.decide(f).k1[0], 1.5, 1e-15);
+  f.t = 5.0;
+  EXPECT_EQ(s.decide(f).k1[0], 3.0);
+}
+
+}  // namespace
+}  // namespace exo::control
