@@ -1,0 +1,1 @@
+exozero_add_test(NAME test_learning_gradients SOURCES test_gradients.cpp LIBS exozero_learning)
