@@ -1,0 +1,67 @@
+// The inference path (Policy::act) must not allocate once its workspace is sized: it runs in a
+// controller's real-time loop. malloc itself is interposed (glibc's __libc_malloc does the work)
+// so both operator new and Eigen's allocator (which calls std::malloc) are counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/rng.h"
+#include "learning/policy.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+extern "C" void* calloc(std::size_t a, std::size_t b) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(a, b);
+}
+
+namespace exo::learning {
+namespace {
+
+TEST(PolicyInference, ActDoesNotAllocateAfterTheFirstCall) {
+  NetworkSpec s;
+  s.inputDim = 20;
+  s.window = 16;
+  s.actionDim = 3;
+  s.lstmHidden = 32;
+  s.dense = {32};
+  const Policy p(ActorCritic<double>(s, 1), RunningNormalizer(20),
+                 ActionMap({{BoundKind::kSoftplus, 0, 0},
+                            {BoundKind::kSoftplus, 0, 0},
+                            {BoundKind::kSigmoid, 1, 3}}),
+                 {});
+  Policy::Workspace ws;
+  Eigen::MatrixXd w = Eigen::MatrixXd::Random(20, 16);
+  Eigen::VectorXd a(3);
+  p.act(w, ws, a);  // sizes the workspace
+  const long before = g_allocations.load();
+  for (int k = 0; k < 100; ++k) {
+    w(k % 20, k % 16) += 0.01;
+    p.act(w, ws, a);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(a.allFinite());
+  // The counter sees Eigen's allocations (so the zero above can fail).
+  const long c0 = g_allocations.load();
+  Eigen::VectorXd v = Eigen::VectorXd::Random(1000);
+  EXPECT_GT(g_allocations.load(), c0);
+  EXPECT_TRUE(v.allFinite());
+}
+
+}  // namespace
+}  // namespace exo::learning
