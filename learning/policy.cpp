@@ -21,13 +21,14 @@ Policy::Policy(ActorCritic<double> net, RunningNormalizer normalizer, ActionMap 
 }
 
 void Policy::act(const Eigen::Ref<const Eigen::MatrixXd>& rawWindow, Workspace& ws,
-                 Eigen::Ref<Eigen::VectorXd> action) const {
+                 Eigen::Ref<Eigen::VectorXd> action, int validFrames) const {
   const int D = inputDim(), W = window();
   EXO_THROW_UNLESS(rawWindow.rows() == D && rawWindow.cols() == W,
                    "policy window must be {}x{} (frames x window), got {}x{}", D, W,
                    rawWindow.rows(), rawWindow.cols());
   ws.normalized.resize(D, W);
   m_norm.normalize(rawWindow, ws.normalized);
+  if (validFrames >= 0 && validFrames < W) ws.normalized.leftCols(W - validFrames).setZero();
   m_net.forward(ws.normalized, 1, ws.net, false);
   ws.u.resize(actionDim());
   ws.u = ws.net.mean().col(0);

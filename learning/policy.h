@@ -44,8 +44,10 @@ class Policy {
     Eigen::VectorXd u;
   };
   /// Deterministic action a = map(mean) for a window of raw frames (D x W, oldest first).
+  /// validFrames < W (episode start): only the newest validFrames columns are real frames; the
+  /// older ones are set to zero after normalisation (the running mean), as in training.
   void act(const Eigen::Ref<const Eigen::MatrixXd>& rawWindow, Workspace& ws,
-           Eigen::Ref<Eigen::VectorXd> action) const;
+           Eigen::Ref<Eigen::VectorXd> action, int validFrames = -1) const;
 
   /// Throws exo::Error naming every key whose pinned value differs from `expected` (or is
   /// missing on either side); `who` names the caller in the message.

@@ -1,3 +1,4 @@
 exozero_add_test(NAME test_learning_gradients SOURCES test_gradients.cpp LIBS exozero_learning)
 exozero_add_test(NAME test_learning_optim_policy SOURCES test_optim_policy.cpp LIBS exozero_learning)
 exozero_add_test(NAME test_learning_inference_alloc SOURCES test_inference_alloc.cpp LIBS exozero_learning)
+exozero_add_test(NAME test_learning_ppo SOURCES test_ppo.cpp LIBS exozero_learning)
