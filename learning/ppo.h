@@ -130,7 +130,8 @@ class PpoTrainer {
   PpoTrainer(const PpoTrainer&) = delete;
   PpoTrainer& operator=(const PpoTrainer&) = delete;
 
-  /// Replaces the default eq. 37 cost (lyapunovBeta, lyapunovLambda on lyapunovState).
+  /// Replaces the default eq. 37 cost (lyapunovBeta, lyapunovLambda on lyapunovState). It is
+  /// called from the worker threads concurrently, so it must be thread-safe.
   void setStepCost(std::function<double(const StepResult&)> cost);
 
   /// One rollout and one optimisation; appends to the CSV and checkpoints when due.

@@ -158,3 +158,180 @@ TEST(PpoMemory, LstmAttentionRecallsACueThatOnlyOlderFramesCarry) {
 
 }  // namespace
 }  // namespace exo::learning
+
+namespace exo::learning {
+namespace {
+
+PpoConfig smallLstmConfig(std::uint64_t seed) {
+  PpoConfig c = pointMassConfig(seed);
+  c.network.trunk = TrunkKind::kLstmAttention;
+  c.network.window = 4;
+  c.network.lstmHidden = 8;
+  c.network.dense = {16};
+  c.stepsPerWorker = 64;
+  c.minibatchSize = 32;
+  c.epochs = 3;
+  c.totalUpdates = 4;
+  c.targetKl = 0.05;
+  c.loss.clipValueLoss = true;
+  c.loss.entropyCoef = 0.01;
+  return c;
+}
+
+bool sameParams(const ActorCritic<double>& a, const ActorCritic<double>& b) {
+  return a.numParams() == b.numParams() &&
+         std::memcmp(a.params().data(), b.params().data(), sizeof(double) * a.numParams()) == 0;
+}
+
+TEST(PpoDeterminism, SameSeedAndWorkersGiveIdenticalCurvesAndParameters) {
+  for (int workers : {1, 3}) {
+    PpoConfig c = smallLstmConfig(8);
+    c.numWorkers = workers;
+    PpoTrainer a(c, factoryOf<PointMassReach>()), b(c, factoryOf<PointMassReach>());
+    const auto sa = a.train(), sb = b.train();
+    ASSERT_EQ(sa.size(), sb.size());
+    for (std::size_t k = 0; k < sa.size(); ++k)
+      EXPECT_EQ(sa[k].deterministicFields(), sb[k].deterministicFields()) << "update " << k;
+    EXPECT_TRUE(sameParams(a.network(), b.network())) << workers << " workers";
+    // A different seed gives a different run (the comparison above can fail).
+    c.seed = 9;
+    PpoTrainer other(c, factoryOf<PointMassReach>());
+    other.train();
+    EXPECT_FALSE(sameParams(a.network(), other.network()));
+  }
+}
+
+TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
+  const fs::path d = freshDir("ppo_ckpt");
+  PpoConfig c = smallLstmConfig(4);
+  c.numWorkers = 2;
+  c.checkpointPath = d / "run.ckpt";
+  c.checkpointEvery = 2;
+  c.csvLog = d / "log.csv";
+  PpoTrainer full(c, factoryOf<PointMassReach>());
+  const auto sf = full.train();  // 4 updates; checkpoints after 2 and 4
+  ASSERT_TRUE(fs::exists(c.checkpointPath));
+
+  PpoConfig c2 = c;
+  c2.checkpointPath = d / "half.ckpt";
+  c2.csvLog.clear();
+  c2.checkpointEvery = 0;
+  std::vector<UpdateStats> sr;
+  {
+    PpoTrainer first(c2, factoryOf<PointMassReach>());
+    sr.push_back(first.update());
+    sr.push_back(first.update());
+    first.saveCheckpoint(c2.checkpointPath);
+  }  // the first process ends here
+  PpoTrainer resumed(c2, factoryOf<PointMassReach>());
+  resumed.loadCheckpoint(c2.checkpointPath);
+  EXPECT_EQ(resumed.updatesDone(), 2);
+  for (auto& s : resumed.train()) sr.push_back(s);
+  ASSERT_EQ(sr.size(), sf.size());
+  for (std::size_t k = 0; k < sf.size(); ++k)
+    EXPECT_EQ(sr[k].deterministicFields(), sf[k].deterministicFields()) << "update " << k;
+  EXPECT_TRUE(sameParams(resumed.network(), full.network()));
+
+  // The last periodic checkpoint of the full run also resumes to the same state.
+  PpoTrainer fromPeriodic(c2, factoryOf<PointMassReach>());
+  fromPeriodic.loadCheckpoint(c.checkpointPath);
+  EXPECT_EQ(fromPeriodic.updatesDone(), 4);
+  EXPECT_TRUE(sameParams(fromPeriodic.network(), full.network()));
+
+  // A checkpoint of another configuration is refused with the file's name.
+  PpoConfig c3 = c2;
+  c3.numWorkers = 1;
+  PpoTrainer mismatched(c3, factoryOf<PointMassReach>());
+  try {
+    mismatched.loadCheckpoint(c.checkpointPath);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("run.ckpt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2 workers"), std::string::npos) << e.what();
+  }
+
+  // The CSV log has a header naming every diagnostic and one row per update.
+  std::ifstream csv(c.csvLog);
+  std::string header, line;
+  std::getline(csv, header);
+  for (const char* col : {"policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction",
+                          "explained_variance", "grad_norm", "mean_step_cost", "learning_rate"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+  fs::remove_all(d);
+}
+
+TEST(PpoLyapunovCost, IsSubtractedPerStepFromTheRewardAsEq37) {
+  // With beta > 0 the logged per-step cost is beta mean(1/2 |p|^2 + lambda |p|_1) over the
+  // rollout, and the policy is trained on reward - cost.
+  PpoConfig c = smallLstmConfig(3);
+  c.totalUpdates = 1;
+  c.numWorkers = 1;  // the counting hook below is not thread-safe
+  c.lyapunovBeta = 0.5;
+  c.lyapunovLambda = 0.2;
+  double expected = 0;
+  int calls = 0;
+  PpoTrainer t(c, factoryOf<PointMassReach>());
+  t.setStepCost([&](const StepResult& r) {
+    const double v = 0.5 * (0.5 * r.lyapunovState.squaredNorm() +
+                            0.2 * r.lyapunovState.lpNorm<1>());
+    expected += v;
+    ++calls;
+    return v;
+  });
+  const UpdateStats s = t.update();
+  EXPECT_EQ(calls, c.numWorkers * c.stepsPerWorker);
+  EXPECT_NEAR(s.meanStepCost, expected / calls, 1e-12);
+  EXPECT_GT(s.meanStepCost, 0.0);
+  // The built-in cost gives the same numbers as the hook that re-implements it.
+  PpoTrainer builtIn(c, factoryOf<PointMassReach>());
+  const UpdateStats sb = builtIn.update();
+  EXPECT_EQ(sb.meanStepCost, s.meanStepCost);
+  EXPECT_EQ(sb.policyLoss, s.policyLoss);
+}
+
+class Exploding final : public Environment {
+ public:
+  int observationDim() const override { return 1; }
+  int actionDim() const override { return 1; }
+  Eigen::VectorXd reset(Rng&) override { m_t = 0; return Eigen::VectorXd::Zero(1); }
+  StepResult step(const Eigen::VectorXd&, Rng&) override {
+    StepResult r;
+    r.observation = Eigen::VectorXd::Constant(1, ++m_t == 5 ? std::nan("") : 1.0);
+    r.reward = 1.0;
+    return r;
+  }
+  int m_t{0};
+};
+
+TEST(PpoDivergence, NonFiniteEpisodesAreDroppedNotThrownAndTrainingGoesOn) {
+  PpoConfig c;
+  c.network.inputDim = 1;
+  c.network.trunk = TrunkKind::kLastFrameMlp;
+  c.network.dense = {4};
+  c.stepsPerWorker = 20;
+  c.minibatchSize = 10;
+  c.totalUpdates = 2;
+  PpoTrainer t(c, factoryOf<Exploding>());
+  const UpdateStats s = t.update();
+  EXPECT_EQ(s.diverged, 4);  // episodes of 5 steps end at the NaN
+  EXPECT_EQ(s.episodes, 4);
+  EXPECT_TRUE(t.network().params().allFinite());
+  EXPECT_TRUE(t.normalizer().mean().allFinite());
+}
+
+TEST(PpoConfig, BadValuesNameTheField) {
+  PpoConfig c;
+  c.gamma = 1.5;
+  try {
+    c.validate();
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ppo.gamma"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace exo::learning
