@@ -9,3 +9,15 @@ target_link_libraries(exozero_learning PUBLIC exozero_core Eigen3::Eigen Threads
 # bounds assertions on in every inner loop here. This library never touches Simbody, so turn
 # Eigen's assertions off in its own translation units (the hot code is all in .cpp files).
 target_compile_definitions(exozero_learning PRIVATE EIGEN_NO_DEBUG)
+
+# Multi-machine training (MpiAdam pattern) when MPI is available; a separate target so the core
+# library never needs MPI.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(exozero_learning_mpi mpi_communicator.cpp)
+  target_link_libraries(exozero_learning_mpi PUBLIC exozero_learning MPI::MPI_CXX)
+  set(EXOZERO_LEARNING_MPI ON PARENT_SCOPE)
+  set(EXOZERO_MPIEXEC "${MPIEXEC_EXECUTABLE}" PARENT_SCOPE)
+else()
+  message(STATUS "MPI not found: exozero_learning_mpi is not built")
+endif()
