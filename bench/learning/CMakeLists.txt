@@ -1,0 +1,3 @@
+add_executable(bench_learning bench_learning.cpp)
+target_link_libraries(bench_learning PRIVATE exozero_learning benchmark::benchmark)
+target_compile_definitions(bench_learning PRIVATE EIGEN_NO_DEBUG)

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Side-by-side benchmark of the learning library against the same network and PPO update in
+# PyTorch (bench/ppo_vs_pytorch.py), in one run on this machine:
+#   - inference latency of one decision (W = 16 frames, 20 inputs, LSTM hidden 32, attention)
+#   - one full PPO update (8192 windows, 10 epochs, minibatch 256), fp32 and fp64
+# for exozero's native-CPU build (-march=native) and its portable build (SSE2 in Eigen).
+# python3-torch and OpenBLAS are installed here for the benchmark only (apt-get); they are never
+# a dependency of exozero. Ends with the lines
+#   speedup_vs_pytorch_inference=<ratio>   (PyTorch's best inference / exozero Policy::act, fp64)
+#   speedup_vs_pytorch=<ratio>             (full update, fp32 both, native build)
+# Environment: TORCH_THREADS="1 2" to try more PyTorch thread counts (best is used; default 1,
+# the fastest setting measured for this network), PEAK_FP32/PEAK_FP64 [GFLOP/s per core].
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=/usr/bin/python3
+if ! "$PY" -c "import torch" 2>/dev/null; then
+  echo "installing python3-torch and OpenBLAS for the benchmark only" >&2
+  apt-get install -y --no-install-recommends python3-torch libopenblas0-pthread >&2
+fi
+if ! dpkg -s libopenblas0-pthread >/dev/null 2>&1; then
+  apt-get install -y --no-install-recommends libopenblas0-pthread >&2
+fi
+TORCH_THREADS=${TORCH_THREADS:-1}
+PEAK_FP32=${PEAK_FP32:-233}
+PEAK_FP64=${PEAK_FP64:-117}
+out=build-bench
+mkdir -p "$out"
+for flavour in native portable; do
+  native=OFF
+  [ "$flavour" = native ] && native=ON
+  cmake -S . -B "$out/$flavour" -DCMAKE_BUILD_TYPE=Release -DEXOZERO_NATIVE=$native \
+        -DEXOZERO_BUILD_TESTS=OFF > "$out/$flavour.cmake.log" 2>&1 || { cat "$out/$flavour.cmake.log"; exit 1; }
+  cmake --build "$out/$flavour" -j2 --target bench_learning > "$out/$flavour.build.log" 2>&1 \
+    || { tail -50 "$out/$flavour.build.log"; exit 1; }
+  echo "running exozero bench_learning ($flavour)" >&2
+  "$out/$flavour/bench/learning/bench_learning" --benchmark_format=json \
+    --benchmark_out="$out/$flavour.json" --benchmark_out_format=json > /dev/null
+done
+echo "running PyTorch (threads: $TORCH_THREADS, BLAS: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3))" >&2
+: > "$out/torch.txt"
+for t in $TORCH_THREADS; do
+  OPENBLAS_NUM_THREADS=$t OMP_NUM_THREADS=$t "$PY" bench/ppo_vs_pytorch.py "$t" >> "$out/torch.txt"
+done
+"$PY" - "$out" "$PEAK_FP32" "$PEAK_FP64" <<'PYEOF'
+import json, sys
+out, peak32, peak64 = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+def load(flavour):
+    d = json.load(open(f"{out}/{flavour}.json"))
+    r = {}
+    for b in d["benchmarks"]:
+        unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
+        r[b["name"].split("/")[0]] = dict(b, real_s=b["real_time"] * unit, cpu_s=b["cpu_time"] * unit)
+    return r
+torch = {}
+for line in open(f"{out}/torch.txt"):
+    k, v = line.strip().split("=", 1)
+    torch[k] = v
+def torch_best(prec, what):
+    vals = [float(v) for k, v in torch.items() if k.startswith(f"torch_{prec}_") and k.endswith(what)]
+    return min(vals)
+ours = {f: load(f) for f in ("native", "portable")}
+print(f"torch_version={torch['torch_version']}")
+for prec in ("fp32", "fp64"):
+    print(f"pytorch_{prec}_inference_us={torch_best(prec, '_inference_us'):.2f}")
+    print(f"pytorch_{prec}_full_update_s={torch_best(prec, '_update_s'):.3f}")
+for f, r in ours.items():
+    print(f"exozero_{f}_policy_act_fp64_us={r['BM_PolicyInference']['real_s']*1e6:.2f}")
+    print(f"exozero_{f}_actor_forward_fp32_us={r['BM_ActorForwardSingle<float>']['real_s']*1e6:.2f}")
+    print(f"exozero_{f}_actor_forward_fp64_us={r['BM_ActorForwardSingle<double>']['real_s']*1e6:.2f}")
+    for prec, T, peak in (("fp32", "float", peak32), ("fp64", "double", peak64)):
+        b = r[f"BM_FullPpoUpdate<{T}>"]
+        if f == "portable":
+            peak = peak / 4 if prec == "fp32" else peak / 4  # SSE2: 4 fp32 / 2 fp64 lanes vs 16 / 8
+        gflops = b["GFLOP_per_s"] / 1e9 if b["GFLOP_per_s"] > 1e6 else b["GFLOP_per_s"]
+        print(f"exozero_{f}_{prec}_full_update_s={b['real_s']:.3f}")
+        print(f"exozero_{f}_{prec}_samples_per_s={b['samples_per_s']:.0f}")
+        print(f"exozero_{f}_{prec}_gflops={gflops:.1f} (of {peak:.0f} peak per core = {100*gflops/peak:.0f}%; "
+              f"{b['MFLOP_per_sample']:.3f} MFLOP/sample of matrix products)")
+        print(f"speedup_vs_pytorch_{f}_{prec}={torch_best(prec, '_update_s')/b['real_s']:.2f}")
+nat = ours["native"]
+best_torch_inf = min(torch_best("fp32", "_inference_us"), torch_best("fp64", "_inference_us"))
+print(f"speedup_vs_pytorch_inference_fp32_actor={torch_best('fp32', '_inference_us')/(nat['BM_ActorForwardSingle<float>']['real_s']*1e6):.2f}")
+print(f"speedup_vs_pytorch_inference={best_torch_inf/(nat['BM_PolicyInference']['real_s']*1e6):.2f}")
+print(f"speedup_vs_pytorch={torch_best('fp32', '_update_s')/nat['BM_FullPpoUpdate<float>']['real_s']:.2f}")
+PYEOF
