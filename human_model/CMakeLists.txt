@@ -1,0 +1,12 @@
+# human_model: the human arm (anthropometry, Simbody builder, Hill-type muscles, motor control,
+# population sampler, subject YAML). DESIGN.md section 4. meshes/ is not linked yet (no meshes
+# library exists; segment inertias come from de Leva's tables).
+find_package(nlohmann_json REQUIRED)
+add_library(exozero_human_model
+  human_params.cpp
+  muscle_geometry.cpp
+  muscle_model.cpp
+  human_builder.cpp)
+target_link_libraries(exozero_human_model
+  PUBLIC exozero_core SimTKsimbody SimTKmath SimTKcommon yaml-cpp
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,386 @@
+#include "human_model/human_builder.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace exo::human {
+
+using SimTK::MobilizedBody;
+using SimTK::Rotation;
+using SimTK::SpatialVec;
+using SimTK::State;
+using SimTK::Transform;
+using SimTK::Vec3;
+
+namespace {
+
+constexpr int kNumZ = kNumMuscles + kNumTorqueActuators;
+constexpr int kNumControls = kNumMuscles + kNumTorqueActuators + kNumJoints;
+
+/// Sign of each convention coordinate relative to its mobilizer coordinate (abduction = -q1).
+constexpr std::array<double, kNumJoints> kSign = {1, -1, 1, 1, 1};
+
+SimTK::Body::Rigid makeBody(const SegmentParams& s) {
+  const Vec3 com(s.com[0], s.com[1], s.com[2]);
+  const SimTK::Inertia I_com(Vec3(s.inertia[0], s.inertia[1], s.inertia[2]));
+  // MassProperties takes the inertia about the body origin.
+  return SimTK::Body::Rigid(SimTK::MassProperties(s.mass, com, I_com.shiftFromMassCenter(com, s.mass)));
+}
+
+}  // namespace
+
+HumanArmModel::HumanArmModel(const HumanParams& p)
+    : params(p), geometry(MuscleGeometry::scaled(p.upper_arm.length, p.forearm.length)) {
+  for (int i = 0; i < kNumMuscles; ++i)
+    max_force[i] = p.muscles[static_cast<std::size_t>(i)].max_isometric_force * p.strength_factor;
+  for (int k = 0; k < kNumTorqueActuators; ++k)
+    max_torque[k] = p.torque_actuators[static_cast<std::size_t>(k)].max_torque * p.strength_factor;
+}
+
+double calcPassiveJointTorque(const JointParams& j, double q, double qd) {
+  double tau = -j.stiffness * (q - j.rest) - j.damping * qd;
+  constexpr double kRamp = 0.01;  // [rad] over which the limit damping ramps in
+  if (q > j.upper) {
+    const double pen = q - j.upper;
+    tau -= j.limit_stiffness * pen + j.limit_damping * std::min(1.0, pen / kRamp) * qd;
+  } else if (q < j.lower) {
+    const double pen = j.lower - q;
+    tau += j.limit_stiffness * pen - j.limit_damping * std::min(1.0, pen / kRamp) * qd;
+  }
+  return tau;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The force element: muscles, torque actuators, reserves, passive joints; owns the Z
+// (activations) and the control discrete variable.
+class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  HumanArmForceImpl(const SimTK::GeneralForceSubsystem& forces, HumanHandles handles)
+      : m_forces(forces), m_h(std::move(handles)) {}
+
+  void setHandlesImpl(const HumanArmForceImpl* self) { m_h.m_impl = self; }
+
+  void realizeTopology(State& s) const override {
+    m_z0 = m_forces.allocateZ(s, SimTK::Vector(kNumZ, 0.0));
+    m_dv = m_forces.allocateDiscreteVariable(
+        s, SimTK::Stage::Dynamics, new SimTK::Value<SimTK::Vector>(SimTK::Vector(kNumControls, 0.0)));
+  }
+
+  const SimTK::Vector& controls(const State& s) const {
+    return SimTK::Value<SimTK::Vector>::downcast(
+        s.getDiscreteVariable(m_forces.getMySubsystemIndex(), m_dv));
+  }
+  SimTK::Vector& updControls(State& s) const {
+    return SimTK::Value<SimTK::Vector>::updDowncast(
+        s.updDiscreteVariable(m_forces.getMySubsystemIndex(), m_dv));
+  }
+  double z(const State& s, int i) const { return m_forces.getZ(s)[m_z0 + i]; }
+  SimTK::Real& updZ(State& s, int i) const { return m_forces.updZ(s)[m_z0 + i]; }
+
+  void calcForce(const State& s, SimTK::Vector_<SpatialVec>& bodyForces, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    const HumanArmModel& m = m_h.model();
+    const SimTK::Vector& u = controls(s);
+    // Muscles.
+    const auto kin = m_h.calcMuscleKinematics(s);
+    const BodyPoses X = m_h.getBodyPoses(s);
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const double a = std::clamp(z(s, i), 0.0, 1.0);
+      const double T = a * kin[static_cast<std::size_t>(i)].active_factor +
+                       kin[static_cast<std::size_t>(i)].passive_force;
+      m_h.addPathForces(s, m.geometry.calcPath(i, X), T, bodyForces);
+    }
+    // Joint torques: torque actuators, reserves, passive joints (convention order).
+    Vector5 tau = m_h.calcPassiveJointTorques(s);
+    for (int k = 0; k < kNumTorqueActuators; ++k)
+      tau[kTorqueActuatorDofs[static_cast<std::size_t>(k)]] +=
+          std::clamp(z(s, kNumMuscles + k), -1.0, 1.0) * m.max_torque[k];
+    for (int j = 0; j < kNumJoints; ++j)
+      tau[j] += std::clamp(u[kNumMuscles + kNumTorqueActuators + j], -1.0, 1.0) *
+                m.params.reserve_max_torque;
+    applyJointTorques(s, tau, mobilityForces);
+  }
+
+  void applyJointTorques(const State& s, const Vector5& tau, SimTK::Vector& mobilityForces) const {
+    const auto& matter = *m_h.m_matter;
+    const MobilizedBody& sh = matter.getMobilizedBody(m_h.upper_arm);
+    for (int k = 0; k < 3; ++k)
+      sh.applyOneMobilityForce(s, k, kSign[static_cast<std::size_t>(k)] * tau[k], mobilityForces);
+    matter.getMobilizedBody(m_h.forearm).applyOneMobilityForce(s, 0, tau[3], mobilityForces);
+    matter.getMobilizedBody(m_h.hand).applyOneMobilityForce(s, 0, tau[4], mobilityForces);
+  }
+
+  SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
+
+  void realizeDynamics(const State& s) const override {
+    // Activation dynamics; excitations held constant over the control period.
+    const HumanParams& p = m_h.params();
+    const SimTK::Vector& u = controls(s);
+    SimTK::Vector& zdot = s.updZDot(m_forces.getMySubsystemIndex());
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const MuscleParams& mp = p.muscles[static_cast<std::size_t>(i)];
+      zdot[m_z0 + i] = activationDerivative(std::clamp(u[i], 0.0, 1.0), z(s, i),
+                                            mp.activation_time_constant,
+                                            mp.deactivation_time_constant);
+    }
+    for (int k = 0; k < kNumTorqueActuators; ++k) {
+      const double tc = p.torque_actuators[static_cast<std::size_t>(k)].time_constant;
+      zdot[m_z0 + kNumMuscles + k] =
+          (std::clamp(u[kNumMuscles + k], -1.0, 1.0) - z(s, kNumMuscles + k)) / tc;
+    }
+  }
+
+  HumanHandles& handles() { return m_h; }
+
+ private:
+  const SimTK::GeneralForceSubsystem& m_forces;
+  HumanHandles m_h;
+  mutable SimTK::ZIndex m_z0;
+  mutable SimTK::DiscreteVariableIndex m_dv;
+};
+
+// ---------------------------------------------------------------------------------------------
+
+HumanHandles addHumanToSystem(SimTK::SimbodyMatterSubsystem& matter,
+                              SimTK::GeneralForceSubsystem& forces, const HumanParams& params) {
+  validate(params);
+  HumanHandles h;
+  h.m_model = std::make_shared<const HumanArmModel>(params);
+  h.m_matter = &matter;
+  // Shoulder: Gimbal whose F frame has x_F = z_G, y_F = x_G, z_F = y_G; the same rotation for M
+  // in the upper arm keeps the segment frame parallel to G at q = 0 (docs/conventions.md).
+  const Rotation R_GF(SimTK::Mat33(0, 1, 0,  //
+                                   0, 0, 1,  //
+                                   1, 0, 0),
+                      true);
+  MobilizedBody::Gimbal upper(matter.Ground(), Transform(R_GF, Vec3(0)),
+                              makeBody(params.upper_arm), Transform(R_GF, Vec3(0)));
+  MobilizedBody::Pin fore(upper, Transform(Vec3(0, -params.upper_arm.length, 0)),
+                          makeBody(params.forearm), Transform());
+  // Pronation about the forearm's +y: a Pin turns about z of F/M, and Rx(-pi/2) maps z to y.
+  const Rotation R_y(-SimTK::Pi / 2, SimTK::XAxis);
+  MobilizedBody::Pin hand(fore, Transform(R_y, Vec3(0, -params.forearm.length, 0)),
+                          makeBody(params.hand), Transform(R_y, Vec3(0)));
+  h.upper_arm = upper.getMobilizedBodyIndex();
+  h.forearm = fore.getMobilizedBodyIndex();
+  h.hand = hand.getMobilizedBodyIndex();
+
+  auto* impl = new HumanArmForceImpl(forces, h);
+  impl->setHandlesImpl(impl);
+  SimTK::Force::Custom f(forces, impl);
+  h.force = f.getForceIndex();
+  h.m_impl = impl;
+  impl->handles().force = h.force;
+  return h;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+Vector5 HumanHandles::getJointAngles(const State& s) const {
+  const auto& sh = m_matter->getMobilizedBody(upper_arm);
+  Vector5 q;
+  for (int k = 0; k < 3; ++k) q[k] = kSign[static_cast<std::size_t>(k)] * sh.getOneQ(s, k);
+  q[3] = m_matter->getMobilizedBody(forearm).getOneQ(s, 0);
+  q[4] = m_matter->getMobilizedBody(hand).getOneQ(s, 0);
+  return q;
+}
+
+void HumanHandles::setJointAngles(State& s, const Vector5& q) const {
+  const auto& sh = m_matter->getMobilizedBody(upper_arm);
+  for (int k = 0; k < 3; ++k) sh.setOneQ(s, k, kSign[static_cast<std::size_t>(k)] * q[k]);
+  m_matter->getMobilizedBody(forearm).setOneQ(s, 0, q[3]);
+  m_matter->getMobilizedBody(hand).setOneQ(s, 0, q[4]);
+}
+
+Vector5 HumanHandles::getJointSpeeds(const State& s) const {
+  const auto& sh = m_matter->getMobilizedBody(upper_arm);
+  Vector5 u;
+  for (int k = 0; k < 3; ++k) u[k] = kSign[static_cast<std::size_t>(k)] * sh.getOneU(s, k);
+  u[3] = m_matter->getMobilizedBody(forearm).getOneU(s, 0);
+  u[4] = m_matter->getMobilizedBody(hand).getOneU(s, 0);
+  return u;
+}
+
+void HumanHandles::setJointSpeeds(State& s, const Vector5& u) const {
+  const auto& sh = m_matter->getMobilizedBody(upper_arm);
+  for (int k = 0; k < 3; ++k) sh.setOneU(s, k, kSign[static_cast<std::size_t>(k)] * u[k]);
+  m_matter->getMobilizedBody(forearm).setOneU(s, 0, u[3]);
+  m_matter->getMobilizedBody(hand).setOneU(s, 0, u[4]);
+}
+
+void HumanHandles::setControls(State& s, const HumanControls& c) const {
+  SimTK::Vector& v = m_impl->updControls(s);
+  for (int i = 0; i < kNumMuscles; ++i) v[i] = c.muscle_excitation[i];
+  for (int k = 0; k < kNumTorqueActuators; ++k) v[kNumMuscles + k] = c.torque_excitation[k];
+  for (int j = 0; j < kNumJoints; ++j) v[kNumMuscles + kNumTorqueActuators + j] = c.reserve[j];
+}
+
+HumanControls HumanHandles::getControls(const State& s) const {
+  const SimTK::Vector& v = m_impl->controls(s);
+  HumanControls c;
+  for (int i = 0; i < kNumMuscles; ++i) c.muscle_excitation[i] = v[i];
+  for (int k = 0; k < kNumTorqueActuators; ++k) c.torque_excitation[k] = v[kNumMuscles + k];
+  for (int j = 0; j < kNumJoints; ++j) c.reserve[j] = v[kNumMuscles + kNumTorqueActuators + j];
+  return c;
+}
+
+MuscleVector HumanHandles::getMuscleActivations(const State& s) const {
+  MuscleVector a;
+  for (int i = 0; i < kNumMuscles; ++i) a[i] = m_impl->z(s, i);
+  return a;
+}
+void HumanHandles::setMuscleActivations(State& s, const MuscleVector& a) const {
+  for (int i = 0; i < kNumMuscles; ++i) m_impl->updZ(s, i) = a[i];
+}
+TorqueActuatorVector HumanHandles::getTorqueActivations(const State& s) const {
+  TorqueActuatorVector a;
+  for (int k = 0; k < kNumTorqueActuators; ++k) a[k] = m_impl->z(s, kNumMuscles + k);
+  return a;
+}
+void HumanHandles::setTorqueActivations(State& s, const TorqueActuatorVector& a) const {
+  for (int k = 0; k < kNumTorqueActuators; ++k) m_impl->updZ(s, kNumMuscles + k) = a[k];
+}
+
+BodyPoses HumanHandles::getBodyPoses(const State& s) const {
+  BodyPoses X;
+  X[kGround] = Transform();
+  X[kUpperArm] = m_matter->getMobilizedBody(upper_arm).getBodyTransform(s);
+  X[kForearm] = m_matter->getMobilizedBody(forearm).getBodyTransform(s);
+  return X;
+}
+
+MuscleVector HumanHandles::calcMuscleLengths(const State& s) const {
+  const BodyPoses X = getBodyPoses(s);
+  MuscleVector L;
+  for (int i = 0; i < kNumMuscles; ++i) L[i] = m_model->geometry.calcPath(i, X).length;
+  return L;
+}
+
+MuscleVector HumanHandles::calcMuscleLengtheningSpeeds(const State& s) const {
+  const BodyPoses X = getBodyPoses(s);
+  std::array<SpatialVec, kNumPathBodies> V;
+  V[kGround] = SpatialVec(Vec3(0), Vec3(0));
+  V[kUpperArm] = m_matter->getMobilizedBody(upper_arm).getBodyVelocity(s);
+  V[kForearm] = m_matter->getMobilizedBody(forearm).getBodyVelocity(s);
+  MuscleVector v;
+  for (int i = 0; i < kNumMuscles; ++i)
+    v[i] = calcPathLengtheningSpeed(m_model->geometry.calcPath(i, X), X, V);
+  return v;
+}
+
+void HumanHandles::addPathForces(const State& s, const PathGeometry& path, double T,
+                                 SimTK::Vector_<SpatialVec>& F) const {
+  const std::array<SimTK::MobilizedBodyIndex, kNumPathBodies> mob = {
+      SimTK::GroundIndex, upper_arm, forearm};
+  const BodyPoses X = getBodyPoses(s);
+  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const PathNode& a = path.nodes[i];
+    const PathNode& b = path.nodes[i + 1];
+    if (!a.straightToNext || a.body == b.body) continue;  // cancels within one rigid body
+    const Vec3 d = b.p_G - a.p_G;
+    const double len = d.norm();
+    if (len <= 0) continue;
+    const Vec3 f = (T / len) * d;  // pulls a towards b and b towards a
+    const auto ia = static_cast<std::size_t>(a.body), ib = static_cast<std::size_t>(b.body);
+    if (a.body != kGround) m_matter->addInStationForce(s, mob[ia], ~X[ia] * a.p_G, f, F);
+    if (b.body != kGround) m_matter->addInStationForce(s, mob[ib], ~X[ib] * b.p_G, -f, F);
+  }
+}
+
+Vector5 HumanHandles::toJointForces(const State& s, const SimTK::Vector_<SpatialVec>& F) const {
+  SimTK::Vector f;
+  m_matter->multiplyBySystemJacobianTranspose(s, F, f);
+  const SimTK::UIndex u0 = m_matter->getMobilizedBody(upper_arm).getFirstUIndex(s);
+  const SimTK::UIndex ue = m_matter->getMobilizedBody(forearm).getFirstUIndex(s);
+  const SimTK::UIndex up = m_matter->getMobilizedBody(hand).getFirstUIndex(s);
+  Vector5 tau;
+  for (int k = 0; k < 3; ++k) tau[k] = kSign[static_cast<std::size_t>(k)] * f[u0 + k];
+  tau[3] = f[ue];
+  tau[4] = f[up];
+  return tau;
+}
+
+MomentArmMatrix HumanHandles::calcMomentArms(const State& s) const {
+  const BodyPoses X = getBodyPoses(s);
+  MomentArmMatrix r;
+  for (int i = 0; i < kNumMuscles; ++i) {
+    SimTK::Vector_<SpatialVec> F(m_matter->getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+    addPathForces(s, m_model->geometry.calcPath(i, X), 1.0, F);
+    r.row(i) = toJointForces(s, F).transpose();
+  }
+  return r;
+}
+
+std::array<MuscleKinematics, kNumMuscles> HumanHandles::calcMuscleKinematics(const State& s) const {
+  const MuscleVector L = calcMuscleLengths(s);
+  const MuscleVector v = calcMuscleLengtheningSpeeds(s);
+  std::array<MuscleKinematics, kNumMuscles> k;
+  for (int i = 0; i < kNumMuscles; ++i)
+    k[static_cast<std::size_t>(i)] = human::calcMuscleKinematics(
+        params().muscles[static_cast<std::size_t>(i)], params().curves, m_model->max_force[i], L[i],
+        v[i]);
+  return k;
+}
+
+MuscleVector HumanHandles::calcMuscleForces(const State& s) const {
+  const auto k = calcMuscleKinematics(s);
+  const MuscleVector a = getMuscleActivations(s);
+  MuscleVector F;
+  for (int i = 0; i < kNumMuscles; ++i)
+    F[i] = std::clamp(a[i], 0.0, 1.0) * k[static_cast<std::size_t>(i)].active_factor +
+           k[static_cast<std::size_t>(i)].passive_force;
+  return F;
+}
+
+Vector5 HumanHandles::calcPassiveJointTorques(const State& s) const {
+  const Vector5 q = getJointAngles(s), qd = getJointSpeeds(s);
+  Vector5 tau;
+  for (int j = 0; j < kNumJoints; ++j)
+    tau[j] = calcPassiveJointTorque(params().joints[static_cast<std::size_t>(j)], q[j], qd[j]);
+  return tau;
+}
+
+Vector5 HumanHandles::calcInverseDynamics(const State& s, const Vector5& qdd, double g) const {
+  SimTK::Vector_<SpatialVec> F(m_matter->getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+  for (auto idx : {upper_arm, forearm, hand}) {
+    const MobilizedBody& b = m_matter->getMobilizedBody(idx);
+    const double mass = b.getBodyMass(s);
+    m_matter->addInStationForce(s, idx, b.getBodyMassCenterStation(s), Vec3(0, -mass * g, 0), F);
+  }
+  // udot: zero except the human's mobilities (other bodies of a shared system are ignored by
+  // construction: their udot is zero and only the human's rows are read back).
+  SimTK::Vector udot(m_matter->getNumMobilities(), 0.0);
+  const SimTK::UIndex u0 = m_matter->getMobilizedBody(upper_arm).getFirstUIndex(s);
+  for (int k = 0; k < 3; ++k) udot[u0 + k] = kSign[static_cast<std::size_t>(k)] * qdd[k];
+  udot[m_matter->getMobilizedBody(forearm).getFirstUIndex(s)] = qdd[3];
+  udot[m_matter->getMobilizedBody(hand).getFirstUIndex(s)] = qdd[4];
+  SimTK::Vector residual;
+  m_matter->calcResidualForceIgnoringConstraints(s, SimTK::Vector(m_matter->getNumMobilities(), 0.0),
+                                                 F, udot, residual);
+  Vector5 tau;
+  for (int k = 0; k < 3; ++k) tau[k] = kSign[static_cast<std::size_t>(k)] * residual[u0 + k];
+  tau[3] = residual[m_matter->getMobilizedBody(forearm).getFirstUIndex(s)];
+  tau[4] = residual[m_matter->getMobilizedBody(hand).getFirstUIndex(s)];
+  return tau;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+HumanOnlySystem::HumanOnlySystem(const HumanParams& params)
+    : m_matter(m_system),
+      m_forces(m_system),
+      m_gravity(m_forces, m_matter, -SimTK::YAxis, 9.80665),
+      m_handles(addHumanToSystem(m_matter, m_forces, params)) {
+  m_system.setUpDirection(SimTK::YAxis);
+  m_system.realizeTopology();
+}
+
+State HumanOnlySystem::makeState() const {
+  State s = m_system.getDefaultState();
+  m_system.realizeModel(s);
+  return s;
+}
+
+}  // namespace exo::human

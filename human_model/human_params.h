@@ -1,0 +1,141 @@
+#pragma once
+/// Parameters of one simulated human subject (right arm): anthropometry, joints, muscles,
+/// torque actuators, motor-control options. Plain data with working defaults; validate() once
+/// when a model is built. Frames and joint order: docs/conventions.md.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "core/types.h"
+
+namespace exo::human {
+
+enum class Sex { kMale, kFemale };
+const char* toString(Sex s);
+
+inline constexpr int kNumMuscles = 6;
+/// The six arm26 muscles, in this order everywhere (moment-arm rows, activations, YAML).
+inline constexpr std::array<const char*, kNumMuscles> kMuscleNames = {
+    "BIClong", "BICshort", "BRA", "TRIlong", "TRIlat", "TRImed"};
+/// DOFs driven by lumped torque actuators: the shoulder (arm26 has no deltoid, pectoralis,
+/// rotator cuff) and pronation (arm26 has no pronator/supinator). The elbow has muscles only.
+inline constexpr int kNumTorqueActuators = 4;
+inline constexpr std::array<int, kNumTorqueActuators> kTorqueActuatorDofs = {0, 1, 2, 4};
+
+/// One rigid segment, in its own frame (parallel to G at the zero posture, origin at the
+/// proximal joint centre, the segment along -y).
+struct SegmentParams {
+  double mass{1.0};            ///< [kg]
+  double length{0.3};          ///< proximal to distal joint centre (hand: to MET3) [m]
+  Vector3 com{0, -0.15, 0};    ///< centre of mass in the segment frame [m]
+  Vector3 inertia{0.01, 0.002, 0.01};  ///< principal moments about the COM, segment axes x,y,z [kg m^2]
+};
+
+/// One Hill-type muscle-tendon unit (Thelen 2003 curves, rigid tendon). Path geometry is fixed
+/// (arm26, scaled with the segment lengths); these are the per-subject numbers.
+struct MuscleParams {
+  double max_isometric_force{500};    ///< F0 before the subject's strength factor [N]
+  double optimal_fiber_length{0.1};   ///< l0 [m]
+  double tendon_slack_length{0.1};    ///< lts [m]
+  double pennation_at_optimal{0.0};   ///< alpha0 [rad]
+  double max_contraction_velocity{10};  ///< Vmax [l0/s]
+  double activation_time_constant{0.01};    ///< [s]
+  double deactivation_time_constant{0.04};  ///< [s]
+};
+
+/// Thelen (2003) curve shape constants, as arm26 uses them.
+struct MuscleCurveParams {
+  double kshape_active{0.5};      ///< gamma of the Gaussian active force-length curve
+  double kshape_passive{4.0};     ///< k_PE of the exponential passive curve
+  double fmax_muscle_strain{0.6}; ///< passive strain at which passive force = F0
+  double af{0.3};                 ///< force-velocity shape factor
+  double flen{1.8};               ///< eccentric plateau (normalised force)
+};
+
+/// Passive behaviour and range of one joint (convention angle, docs/conventions.md).
+struct JointParams {
+  double lower{-1.0}, upper{1.0};  ///< range of motion [rad]
+  double stiffness{1.0};           ///< passive stiffness about `rest` [N m/rad]
+  double rest{0.0};                ///< passive rest angle [rad]
+  double damping{0.3};             ///< passive viscous damping [N m s/rad]
+  double limit_stiffness{100.0};   ///< stiffness beyond the range [N m/rad]
+  double limit_damping{2.0};       ///< damping beyond the range (ramps in over 0.01 rad) [N m s/rad]
+};
+
+struct TorqueActuatorParams {
+  double max_torque{30.0};      ///< |torque| at |activation| 1 before the strength factor [N m]
+  double time_constant{0.03};   ///< first-order activation time constant [s]
+};
+
+/// Velocity-dependent stretch reflex (spasticity model): extra excitation of a muscle that is
+/// being stretched faster than the threshold, seen after the reflex delay.
+struct ReflexParams {
+  bool enabled{false};
+  double gain{0.5};              ///< excitation per (l0/s) of stretch velocity above threshold
+  double velocity_threshold{0.1};///< [l0/s]
+  double delay{0.03};            ///< [s]
+};
+
+/// Tremor: band-limited torque noise (a second-order resonator driven by white noise).
+struct TremorParams {
+  bool enabled{false};
+  double frequency{6.0};   ///< centre frequency [Hz]
+  double bandwidth{2.0};   ///< -3 dB bandwidth [Hz]
+  Vector5 amplitude{0.3, 0.3, 0.2, 0.3, 0.05};  ///< RMS torque per DOF [N m]
+};
+
+struct HumanParams {
+  std::string name{"male50"};
+  Sex sex{Sex::kMale};
+  double body_mass{73.0};    ///< [kg]
+  double height{1.741};      ///< [m]
+  double strength_factor{1.0};  ///< scales every max isometric force and torque limit
+  SegmentParams upper_arm, forearm, hand;
+  std::array<JointParams, kNumJoints> joints;
+  std::array<MuscleParams, kNumMuscles> muscles;
+  MuscleCurveParams curves;
+  std::array<TorqueActuatorParams, kNumTorqueActuators> torque_actuators;
+  double reserve_max_torque{10.0};  ///< |reserve torque| at |command| 1, every DOF [N m]
+  double sensory_delay{0.04};       ///< feedback delay of the motor controller [s]
+  ReflexParams reflex;
+  TremorParams tremor;
+  std::uint64_t tremor_seed{1};
+};
+
+/// Throws exo::Error naming the field and the expected range.
+void validate(const HumanParams& p);
+
+/// de Leva (1996) Table 4 fractions for the upper arm, forearm and hand of one sex.
+struct DeLevaSegment {
+  double mass_fraction;   ///< of body mass
+  double com_fraction;    ///< of segment length, from the proximal end
+  double r_sagittal, r_transverse, r_longitudinal;  ///< radii of gyration / segment length
+  double length;          ///< mean segment length of de Leva's sample [m]
+};
+struct DeLevaTable {
+  DeLevaSegment upper_arm, forearm, hand;
+  double stature;   ///< mean stature of the sample [m]
+  double mass;      ///< mean body mass of the sample [kg]
+};
+const DeLevaTable& deLevaTable(Sex sex);
+
+/// Segment parameters of a sex/mass/height from de Leva (1996) Table 4: masses = fraction x
+/// body mass, lengths = de Leva's mean length x height / de Leva's mean stature, COM on the
+/// long axis, principal inertias m (r L)^2 with sagittal -> x (about the anteroposterior axis),
+/// transverse -> z (about the mediolateral axis), longitudinal -> y.
+SegmentParams deLevaSegment(const DeLevaSegment& s, double bodyMass, double lengthScale);
+
+/// Subject with every field derived from sex, mass and height (arm26 muscles, default joints).
+HumanParams makeSubjectFromAnthropometry(Sex sex, double bodyMass, double height,
+                                         double strengthFactor = 1.0);
+/// Presets: male50, female50, female05, male95 (values in human_model/README.md).
+HumanParams makeSubject(const std::string& preset);
+/// Names accepted by makeSubject().
+std::array<const char*, 4> subjectPresetNames();
+
+/// Default joint ranges and passive properties, convention order.
+std::array<JointParams, kNumJoints> defaultJoints();
+/// arm26 muscle parameters (Thelen2003Muscle entries of OpenSim's arm26.osim, CC BY 3.0).
+std::array<MuscleParams, kNumMuscles> arm26Muscles();
+
+}  // namespace exo::human

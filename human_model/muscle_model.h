@@ -1,0 +1,46 @@
+#pragma once
+/// Hill-type muscle: Thelen (2003) curves with a rigid tendon, first-order activation dynamics.
+/// Thelen DG (2003) Adjustment of muscle mechanics model parameters to simulate dynamic
+/// contractions in older adults. J Biomech Eng 125:70-77 (eqs. 1-6); shape constants as in
+/// OpenSim's Thelen2003Muscle and arm26 (KshapeActive 0.5, KshapePassive 4, FmaxMuscleStrain
+/// 0.6, Af 0.3, Flen 1.8).
+///
+/// Rigid-tendon formulation (stated simplification): the tendon stays at its slack length, the
+/// fibre has constant thickness l0 sin(alpha0), so the fibre length and velocity follow from the
+/// musculotendon length and velocity, and the tendon force is linear in activation:
+///   F = F0 (a fL(l) fV(v) + fPE(l)) cos(alpha).
+/// Max contraction velocity is Vmax l0 (not Thelen's activation-dependent variant), which keeps
+/// F linear in a for static optimisation.
+#include "human_model/human_params.h"
+
+namespace exo::human {
+
+/// Active force-length: exp(-(l-1)^2 / gamma), l = fibre length / l0 (Thelen eq. 4).
+double activeForceLength(double lNorm, const MuscleCurveParams& c);
+/// Passive force-length: (exp(kPE (l-1)/e0) - 1) / (exp(kPE) - 1) for l > 1, else 0 (eq. 3).
+double passiveForceLength(double lNorm, const MuscleCurveParams& c);
+/// Force-velocity multiplier at full activation and optimal length, v = fibre velocity /
+/// (Vmax l0), positive lengthening. Concentric (v <= 0): (1 + v) / (1 - v/Af), 0 below v = -1;
+/// eccentric: (1 + c Flen v) / (1 + c v), c = (2 + 2/Af) / (Flen - 1): the inverse of Thelen's
+/// eq. 6 at a fL = 1; tends to Flen for fast lengthening.
+double forceVelocity(double vNorm, const MuscleCurveParams& c);
+/// Activation derivative (Thelen eq. 1-2): (u - a) / tau, tau = tau_act (0.5 + 1.5 a) when
+/// u > a, tau_deact / (0.5 + 1.5 a) otherwise.
+double activationDerivative(double excitation, double activation, double tauAct, double tauDeact);
+
+/// Fibre kinematics and force factors of one muscle at a musculotendon length and velocity.
+struct MuscleKinematics {
+  double fiber_length{0};       ///< [m]
+  double norm_fiber_length{0};  ///< / l0
+  double norm_fiber_velocity{0};///< / (Vmax l0), positive lengthening
+  double cos_pennation{1};
+  double active_factor{0};      ///< F0 fL fV cos(alpha): tendon force per unit activation [N]
+  double passive_force{0};      ///< F0 fPE cos(alpha) [N]
+};
+
+/// `maxIsometricForce` already includes the subject's strength factor.
+MuscleKinematics calcMuscleKinematics(const MuscleParams& m, const MuscleCurveParams& c,
+                                      double maxIsometricForce, double mtLength,
+                                      double mtVelocity);
+
+}  // namespace exo::human

@@ -1,0 +1,3 @@
+exozero_add_test(NAME test_human_model
+  SOURCES test_anthropometry.cpp
+  LIBS exozero_human_model)
