@@ -60,7 +60,7 @@ using BodyPoses = std::array<SimTK::Transform, kNumPathBodies>;
 
 class MuscleGeometry {
  public:
-  /// arm26's own geometry: humerus length 0.2904 m (shoulder to elbow centre), forearm
+
   /// reference length 0.23559 m (elbow centre to the radial styloid marker).
   static MuscleGeometry arm26Reference();
   /// Geometry scaled to a subject with these upper-arm and forearm lengths [m].
@@ -78,7 +78,7 @@ class MuscleGeometry {
   BodyPoses posesForFlexion(double shoulderFlexion, double elbowFlexion) const;
 
   static constexpr double kArm26HumerusLength = 0.2904;
-  static constexpr double kArm26ForearmLength = 0.23559;
+  static constexpr double kArm26ForearmLength = 0.25376;
 
  private:
   std::array<MusclePathSpec, kNumMuscles> m_paths;

@@ -1,0 +1,276 @@
+// Muscle curves, activation dynamics, moment arms and strength of the arm26-based muscles.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "human_model/human_builder.h"
+#include "human_model/muscle_model.h"
+
+using namespace exo::human;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+exo::Vector5 posture(double q0, double q1, double q2, double q3, double q4) {
+  exo::Vector5 q;
+  q << q0, q1, q2, q3, q4;
+  return q;
+}
+
+}  // namespace
+
+// Thelen DG (2003) J Biomech Eng 125:70-77, with arm26's shape constants (KshapeActive 0.5,
+// KshapePassive 4, FmaxMuscleStrain 0.6, Af 0.3, Flen 1.8).
+TEST(MuscleCurves, ThelenCurvesHitTheirPublishedAnchorPoints) {
+  const MuscleCurveParams c;
+  // Active force-length: 1 at optimal length; Gaussian exp(-(l-1)^2/0.5), so 0.5 at
+  // l = 1 +- sqrt(0.5 ln 2).
+  EXPECT_DOUBLE_EQ(activeForceLength(1.0, c), 1.0);
+  EXPECT_NEAR(activeForceLength(1.0 + std::sqrt(0.5 * std::log(2.0)), c), 0.5, 1e-12);
+  EXPECT_NEAR(activeForceLength(1.0 - std::sqrt(0.5 * std::log(2.0)), c), 0.5, 1e-12);
+  // Passive: zero up to optimal length, F0 at strain FmaxMuscleStrain = 0.6 (l = 1.6).
+  EXPECT_EQ(passiveForceLength(1.0, c), 0.0);
+  EXPECT_EQ(passiveForceLength(0.8, c), 0.0);
+  EXPECT_NEAR(passiveForceLength(1.6, c), 1.0, 1e-12);
+  EXPECT_GT(passiveForceLength(1.3, c), 0.0);
+  EXPECT_LT(passiveForceLength(1.3, c), 0.2);
+  // Force-velocity: 1 isometric, 0 at max shortening velocity, eccentric plateau Flen = 1.8.
+  EXPECT_DOUBLE_EQ(forceVelocity(0.0, c), 1.0);
+  EXPECT_NEAR(forceVelocity(-1.0, c), 0.0, 1e-15);
+  EXPECT_NEAR(forceVelocity(1e6, c), 1.8, 1e-5);
+  // Hill hyperbola (1 + v)/(1 - v/Af) at v = -0.5: 0.5 / (1 + 0.5/0.3) = 0.1875.
+  EXPECT_NEAR(forceVelocity(-0.5, c), 0.1875, 1e-12);
+  // Continuous through zero, and monotone increasing.
+  EXPECT_NEAR(forceVelocity(1e-9, c), 1.0, 1e-7);
+  EXPECT_NEAR(forceVelocity(-1e-9, c), 1.0, 1e-7);
+  double prev = -1;
+  for (double v = -1.0; v <= 2.0; v += 0.01) {
+    const double f = forceVelocity(v, c);
+    EXPECT_GT(f, prev) << v;
+    prev = f;
+  }
+}
+
+TEST(MuscleCurves, ActivationDynamicsFollowThelenTimeConstants) {
+  // Thelen eq. 1-2: da/dt = (u - a) / tau, tau = tau_a (0.5 + 1.5 a) rising, tau_d / (0.5 + 1.5 a)
+  // falling. arm26: tau_a = 10 ms, tau_d = 40 ms.
+  EXPECT_NEAR(activationDerivative(1.0, 0.0, 0.01, 0.04), 1.0 / 0.005, 1e-9);
+  EXPECT_NEAR(activationDerivative(1.0, 0.5, 0.01, 0.04), 0.5 / (0.01 * 1.25), 1e-9);
+  EXPECT_NEAR(activationDerivative(0.0, 1.0, 0.01, 0.04), -1.0 / (0.04 / 2.0), 1e-9);
+  EXPECT_NEAR(activationDerivative(0.3, 0.3, 0.01, 0.04), 0.0, 1e-15);
+}
+
+TEST(MuscleCurves, ActivationsAreStateVariablesThatSimbodyIntegrates) {
+  // Step excitation 1 on BIClong, 0.2 on TRIlong, torque-actuator command 0.5: Simbody's
+  // integrator must reproduce an independent RK4 solution of the same ODEs.
+  const HumanParams p = makeSubject("male50");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  h.setJointAngles(s, posture(0, 0, 0, 1.2, 0));
+  HumanControls c;
+  c.muscle_excitation[0] = 1.0;
+  c.muscle_excitation[3] = 0.2;
+  c.torque_excitation[2] = 0.5;
+  h.setControls(s, c);
+  SimTK::RungeKuttaMersonIntegrator integ(sys.system());
+  integ.setAccuracy(1e-8);
+  SimTK::TimeStepper ts(sys.system(), integ);
+  ts.initialize(s);
+  ts.stepTo(0.05);
+  const MuscleVector a = h.getMuscleActivations(ts.getState());
+  auto rk4 = [](double u, double tauA, double tauD, double T) {
+    double x = 0;
+    const int n = 5000;
+    const double dt = T / n;
+    for (int i = 0; i < n; ++i) {
+      const double k1 = activationDerivative(u, x, tauA, tauD);
+      const double k2 = activationDerivative(u, x + 0.5 * dt * k1, tauA, tauD);
+      const double k3 = activationDerivative(u, x + 0.5 * dt * k2, tauA, tauD);
+      const double k4 = activationDerivative(u, x + dt * k3, tauA, tauD);
+      x += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return x;
+  };
+  EXPECT_NEAR(a[0], rk4(1.0, 0.01, 0.04, 0.05), 1e-6);
+  EXPECT_NEAR(a[3], rk4(0.2, 0.01, 0.04, 0.05), 1e-6);
+  EXPECT_EQ(a[1], 0.0);
+  EXPECT_NEAR(h.getTorqueActivations(ts.getState())[2], 0.5 * (1 - std::exp(-0.05 / 0.03)), 1e-6);
+  EXPECT_GT(a[0], 0.9);  // nearly fully active after 5 activation time constants
+}
+
+TEST(MomentArms, VirtualWorkEqualsCentralDifferenceOfPathLength) {
+  const HumanParams p = makeSubject("male50");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  const exo::Vector5 postures[] = {posture(0, 0, 0, 0.3, 0), posture(0.4, 0.3, -0.2, 1.0, 0.3),
+                                   posture(1.2, 0.8, 0.5, 1.6, -0.4), posture(-0.5, -0.2, 0.9, 2.1, 0.9),
+                                   posture(2.0, 1.2, -0.9, 0.7, 0.0)};
+  const double step = 1e-5;
+  int wrapped = 0;
+  for (const exo::Vector5& q : postures) {
+    h.setJointAngles(s, q);
+    sys.system().realize(s, SimTK::Stage::Position);
+    const MomentArmMatrix r = h.calcMomentArms(s);
+    const BodyPoses X = h.getBodyPoses(s);
+    for (int i = 0; i < kNumMuscles; ++i) wrapped += h.model().geometry.calcPath(i, X).wrapping;
+    for (int j = 0; j < exo::kNumJoints; ++j) {
+      exo::Vector5 qp = q, qm = q;
+      qp[j] += step;
+      qm[j] -= step;
+      h.setJointAngles(s, qp);
+      sys.system().realize(s, SimTK::Stage::Position);
+      const MuscleVector Lp = h.calcMuscleLengths(s);
+      h.setJointAngles(s, qm);
+      sys.system().realize(s, SimTK::Stage::Position);
+      const MuscleVector Lm = h.calcMuscleLengths(s);
+      for (int i = 0; i < kNumMuscles; ++i)
+        EXPECT_NEAR(r(i, j), -(Lp[i] - Lm[i]) / (2 * step), 1e-6)
+            << kMuscleNames[static_cast<std::size_t>(i)] << " joint " << j;
+    }
+  }
+  EXPECT_GT(wrapped, 5);  // the cylinder wrap is exercised, not only straight segments
+}
+
+TEST(MomentArms, LengtheningSpeedEqualsMinusMomentArmsTimesJointSpeeds) {
+  const HumanParams p = makeSubject("female05");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  h.setJointAngles(s, posture(0.6, 0.4, 0.3, 1.3, 0.2));
+  const exo::Vector5 qd = posture(0.7, -0.5, 0.9, -1.1, 2.0);
+  h.setJointSpeeds(s, qd);
+  sys.system().realize(s, SimTK::Stage::Velocity);
+  const MuscleVector v = h.calcMuscleLengtheningSpeeds(s);
+  const MuscleVector expected = -h.calcMomentArms(s) * qd;
+  for (int i = 0; i < kNumMuscles; ++i) EXPECT_NEAR(v[i], expected[i], 1e-12);
+}
+
+// Elbow flexion moment arms over 20..120 deg against published curves. Reference: the
+// polynomial fits of Pigeon, Yahia & Feldman (1996) J Biomech 29:1365-1370 (moment arm in cm,
+// angle a in rad), for biceps (both heads), brachialis and triceps; and for triceps the in-vivo
+// MRI values of Sugisaki et al. (2010) J Biomech 43:2844-2847: 2.39 +- 0.14 cm at 30 deg,
+// 1.74 +- 0.13 cm at 110 deg. Tolerance vs the fits: 10 mm (cadaver-to-cadaver spread of the
+// biceps moment arm is of that order, Murray et al. 1995 J Biomech 28:513-525); vs Sugisaki:
+// mean +- 3 SD. A sign, frame or scaling error fails this.
+TEST(MomentArms, ElbowMomentArmsLieWithinPublishedRanges) {
+  auto bic = [](double a) {
+    return 1.963 - 1.44 * a + 3.031 * a * a + 0.887 * std::pow(a, 3) - 1.418 * std::pow(a, 4) +
+           0.285 * std::pow(a, 5);
+  };
+  auto bra = [](double a) {
+    return 1.554 + 0.0813 * a - 1.689 * a * a + 3.523 * std::pow(a, 3) - 1.811 * std::pow(a, 4) +
+           0.276 * std::pow(a, 5);
+  };
+  auto tri = [](double a) {
+    return -2.365 - 1.015 * a + 1.92 * a * a - 1.035 * std::pow(a, 3) + 0.257 * std::pow(a, 4) -
+           0.0262 * std::pow(a, 5);
+  };
+  const HumanParams p = makeSubject("male50");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  auto elbowArms = [&](double deg) {
+    h.setJointAngles(s, posture(0, 0, 0, deg * kPi / 180, 0));
+    sys.system().realize(s, SimTK::Stage::Position);
+    return MuscleVector(h.calcMomentArms(s).col(3));
+  };
+  for (double deg = 20; deg <= 120; deg += 10) {
+    const double a = deg * kPi / 180;
+    const MuscleVector r = elbowArms(deg);
+    const double ref[kNumMuscles] = {bic(a), bic(a), bra(a), tri(a), tri(a), tri(a)};
+    for (int i = 0; i < kNumMuscles; ++i)
+      EXPECT_NEAR(r[i], ref[i] / 100, 0.010)
+          << kMuscleNames[static_cast<std::size_t>(i)] << " at " << deg << " deg";
+  }
+  for (int i = 3; i < 6; ++i) {
+    EXPECT_NEAR(-elbowArms(30)[i], 0.0239, 3 * 0.0014) << kMuscleNames[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(-elbowArms(110)[i], 0.0174, 3 * 0.0013) << kMuscleNames[static_cast<std::size_t>(i)];
+  }
+}
+
+namespace {
+
+double maxIsometricElbowFlexionTorque(const HumanParams& p) {
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  h.setJointAngles(s, posture(0, 0, 0, kPi / 2, 0));
+  sys.system().realize(s, SimTK::Stage::Velocity);
+  const MomentArmMatrix r = h.calcMomentArms(s);
+  const auto k = h.calcMuscleKinematics(s);
+  double tau = 0;
+  for (int i = 0; i < kNumMuscles; ++i) {
+    const auto& ki = k[static_cast<std::size_t>(i)];
+    tau += r(i, 3) * ki.passive_force + (r(i, 3) > 0 ? r(i, 3) * ki.active_factor : 0.0);
+  }
+  return tau;
+}
+
+}  // namespace
+
+// Maximal voluntary isometric elbow-flexion torque of healthy adult men at 90 deg is typically
+// 60-80 N m (e.g. Askew et al. 1987, Clin Orthop Relat Res 222:261-266; Kulig et al. 1984,
+// Exerc Sport Sci Rev 12:417-466, strength curves peaking near 90 deg). We accept 50-90 N m:
+// arm26 lacks brachioradialis, and the population spread is about +-20%.
+TEST(MuscleStrength, MaxIsometricElbowFlexionOfMale50IsInThePublishedRangeAndScales) {
+  const HumanParams p = makeSubject("male50");
+  const double tau = maxIsometricElbowFlexionTorque(p);
+  EXPECT_GT(tau, 50.0);
+  EXPECT_LT(tau, 90.0);
+  HumanParams weak = p;
+  weak.strength_factor = 0.6;
+  EXPECT_NEAR(maxIsometricElbowFlexionTorque(weak), 0.6 * tau, 1e-9 * tau);
+}
+
+// Cross-check of the parameter table against OpenSim's arm26.osim (CC BY 3.0), parsed here
+// with plain text matching, independent of the library.
+TEST(Arm26, MuscleParametersMatchTheReferenceModelFile) {
+  const std::string path = std::string(EXOZERO_SHARED_REFERENCE_DIR) + "/arm26.osim";
+  std::ifstream in(path);
+  if (!in) GTEST_SKIP() << "reference model not found at " << path << "; cross-check skipped";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const auto table = arm26Muscles();
+  const MuscleCurveParams curves;
+  const MuscleGeometry ref = MuscleGeometry::arm26Reference();
+  for (int i = 0; i < kNumMuscles; ++i) {
+    const std::string name = kMuscleNames[static_cast<std::size_t>(i)];
+    const auto begin = text.find("<Thelen2003Muscle name=\"" + name + "\">");
+    ASSERT_NE(begin, std::string::npos) << name;
+    const auto end = text.find("</Thelen2003Muscle>", begin);
+    const std::string block = text.substr(begin, end - begin);
+    auto value = [&](const std::string& tag) {
+      const std::regex re("<" + tag + ">\\s*([-+0-9.eE]+)\\s*</" + tag + ">");
+      std::smatch m;
+      EXPECT_TRUE(std::regex_search(block, m, re)) << name << " " << tag;
+      return std::stod(m[1].str());
+    };
+    const MuscleParams& mp = table[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(mp.max_isometric_force, value("max_isometric_force"), 1e-6) << name;
+    EXPECT_NEAR(mp.optimal_fiber_length, value("optimal_fiber_length"), 1e-9) << name;
+    EXPECT_NEAR(mp.tendon_slack_length, value("tendon_slack_length"), 1e-9) << name;
+    EXPECT_NEAR(mp.pennation_at_optimal, value("pennation_angle_at_optimal"), 1e-8) << name;
+    EXPECT_NEAR(mp.max_contraction_velocity, value("max_contraction_velocity"), 1e-12) << name;
+    EXPECT_NEAR(mp.activation_time_constant, value("activation_time_constant"), 1e-12) << name;
+    EXPECT_NEAR(mp.deactivation_time_constant, value("deactivation_time_constant"), 1e-12) << name;
+    EXPECT_NEAR(curves.kshape_active, value("KshapeActive"), 1e-12) << name;
+    EXPECT_NEAR(curves.kshape_passive, value("KshapePassive"), 1e-12) << name;
+    EXPECT_NEAR(curves.fmax_muscle_strain, value("FmaxMuscleStrain"), 1e-12) << name;
+    EXPECT_NEAR(curves.af, value("Af"), 1e-12) << name;
+    EXPECT_NEAR(curves.flen, value("Flen"), 1e-12) << name;
+    // Same number of path points as arm26's GeometryPath.
+    std::size_t n = 0;
+    for (auto pos = block.find("<PathPoint "); pos != std::string::npos;
+         pos = block.find("<PathPoint ", pos + 1))
+      ++n;
+    EXPECT_EQ(ref.path(i).points.size(), n) << name;
+  }
+}
