@@ -6,7 +6,9 @@ add_library(exozero_human_model
   human_params.cpp
   muscle_geometry.cpp
   muscle_model.cpp
-  human_builder.cpp)
+  human_builder.cpp
+  static_optimization.cpp
+  motor_control.cpp)
 target_link_libraries(exozero_human_model
   PUBLIC exozero_core SimTKsimbody SimTKmath SimTKcommon yaml-cpp
   PRIVATE nlohmann_json::nlohmann_json)

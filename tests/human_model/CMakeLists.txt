@@ -1,3 +1,3 @@
 exozero_add_test(NAME test_human_model
-  SOURCES test_anthropometry.cpp test_muscles.cpp
+  SOURCES test_anthropometry.cpp test_muscles.cpp test_motor_control.cpp
   LIBS exozero_human_model)

@@ -1,0 +1,139 @@
+#include "human_model/static_optimization.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+
+namespace exo::human {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, const VectorXd& lo,
+                       const VectorXd& hi, const VectorXd& x0, int maxIterations) {
+  const int n = static_cast<int>(x0.size());
+  const int m = static_cast<int>(A.rows());
+  EXO_DEMAND(H.rows() == n && H.cols() == n && c.size() == n && lo.size() == n && hi.size() == n &&
+                 (m == 0 || A.cols() == n),
+             "box QP dimensions");
+  BoxQpResult r;
+  r.x = x0.cwiseMax(lo).cwiseMin(hi);
+  // Working set: -1 at lower bound, +1 at upper, 0 free. Start with the variables that sit on
+  // a bound.
+  std::vector<int> ws(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    if (r.x[i] <= lo[i]) ws[static_cast<std::size_t>(i)] = -1;
+    else if (r.x[i] >= hi[i]) ws[static_cast<std::size_t>(i)] = +1;
+  }
+  const double scale = 1.0 + H.cwiseAbs().maxCoeff();
+  for (r.iterations = 0; r.iterations < maxIterations; ++r.iterations) {
+    std::vector<int> freeIdx;
+    for (int i = 0; i < n; ++i)
+      if (ws[static_cast<std::size_t>(i)] == 0) freeIdx.push_back(i);
+    const int nf = static_cast<int>(freeIdx.size());
+    const VectorXd g = H * r.x + c;
+    // Equality-constrained step on the free variables: [H_FF  A_F'; A_F 0] [p; -lambda] = [-g_F; 0].
+    MatrixXd K = MatrixXd::Zero(nf + m, nf + m);
+    VectorXd rhs = VectorXd::Zero(nf + m);
+    for (int a = 0; a < nf; ++a) {
+      for (int b = 0; b < nf; ++b) K(a, b) = H(freeIdx[a], freeIdx[b]);
+      for (int k = 0; k < m; ++k) {
+        K(a, nf + k) = A(k, freeIdx[a]);
+        K(nf + k, a) = A(k, freeIdx[a]);
+      }
+      rhs[a] = -g[freeIdx[a]];
+    }
+    VectorXd lambda = VectorXd::Zero(m);
+    VectorXd p = VectorXd::Zero(n);
+    if (nf + m > 0) {
+      const VectorXd sol = K.completeOrthogonalDecomposition().solve(rhs);
+      for (int a = 0; a < nf; ++a) p[freeIdx[a]] = sol[a];
+      lambda = -sol.tail(m);
+    }
+    if (p.cwiseAbs().maxCoeff() <= 1e-13 * (1.0 + r.x.cwiseAbs().maxCoeff())) {
+      // Stationary on this working set: check the bound multipliers mu = g - A' lambda.
+      const VectorXd mu = m > 0 ? VectorXd(g - A.transpose() * lambda) : g;
+      int worst = -1;
+      double worstVal = -1e-11 * scale;
+      for (int i = 0; i < n; ++i) {
+        const int w = ws[static_cast<std::size_t>(i)];
+        const double v = w == -1 ? mu[i] : (w == 1 ? -mu[i] : 0.0);  // must be >= 0
+        if (w != 0 && v < worstVal) {
+          worstVal = v;
+          worst = i;
+        }
+      }
+      if (worst < 0) {
+        r.converged = true;
+        return r;
+      }
+      ws[static_cast<std::size_t>(worst)] = 0;
+      continue;
+    }
+    // Step as far as the bounds allow.
+    double alpha = 1.0;
+    int blocking = -1, blockSide = 0;
+    for (int i : freeIdx) {
+      if (p[i] < 0) {
+        const double t = (lo[i] - r.x[i]) / p[i];
+        if (t < alpha) alpha = t, blocking = i, blockSide = -1;
+      } else if (p[i] > 0) {
+        const double t = (hi[i] - r.x[i]) / p[i];
+        if (t < alpha) alpha = t, blocking = i, blockSide = +1;
+      }
+    }
+    alpha = std::max(alpha, 0.0);
+    r.x += alpha * p;
+    if (blocking >= 0) {
+      r.x[blocking] = blockSide < 0 ? lo[blocking] : hi[blocking];
+      ws[static_cast<std::size_t>(blocking)] = blockSide;
+    }
+  }
+  return r;
+}
+
+StaticOptimizationResult solveStaticOptimization(const StaticOptimizationInput& in,
+                                                 double tol) {
+  constexpr int nm = kNumMuscles, nt = kNumTorqueActuators, n = nm + nt;
+  MatrixXd A = MatrixXd::Zero(kNumJoints, n);
+  for (int i = 0; i < nm; ++i) A.col(i) = in.moment_arms.row(i).transpose() * in.active_factor[i];
+  for (int k = 0; k < nt; ++k) A(kTorqueActuatorDofs[static_cast<std::size_t>(k)], nm + k) = in.max_torque[k];
+  VectorXd lo(n), hi(n);
+  lo.head(nm).setZero();
+  hi.head(nm).setOnes();
+  lo.tail(nt).setConstant(-1.0);
+  hi.tail(nt).setOnes();
+  const VectorXd tau = in.torque;
+  for (int j = 0; j < kNumJoints; ++j)
+    EXO_THROW_UNLESS(std::isfinite(tau[j]), "static optimisation: requested torque is not finite");
+
+  // Phase 1: closest reachable torque (bounded least squares).
+  const MatrixXd H1 = A.transpose() * A + 1e-12 * MatrixXd::Identity(n, n);
+  const VectorXd c1 = -A.transpose() * tau;
+  const BoxQpResult p1 = solveBoxQp(H1, c1, MatrixXd(0, n), lo, hi, VectorXd::Zero(n));
+  Vector5 residual = tau - A * p1.x;
+  StaticOptimizationResult out;
+  out.reserves_used = residual.cwiseAbs().maxCoeff() > tol;
+  // Phase 2: minimum sum of squared activations subject to A a = A a1 (the active-set steps
+  // stay in the null space of A), from phase 1's point a1: the torque is tau when feasible,
+  // otherwise the reachable torque closest to tau.
+  const BoxQpResult p2 = solveBoxQp(2.0 * MatrixXd::Identity(n, n), VectorXd::Zero(n), A, lo, hi, p1.x);
+  out.muscle_activation = p2.x.head(nm);
+  out.torque_activation = p2.x.tail(nt);
+  out.actuator_torque = A * p2.x;
+  out.iterations = p1.iterations + p2.iterations;
+  out.converged = p1.converged && p2.converged;
+  if (out.reserves_used) {
+    out.reserve_torque = tau - out.actuator_torque;
+    Vector5 cmd = out.reserve_torque / in.reserve_max_torque;
+    out.reserves_saturated = cmd.cwiseAbs().maxCoeff() > 1.0;
+    out.reserve = cmd.cwiseMax(-1.0).cwiseMin(1.0);
+    out.reserve_torque = out.reserve * in.reserve_max_torque;
+  }
+  return out;
+}
+
+}  // namespace exo::human
