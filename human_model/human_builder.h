@@ -10,7 +10,7 @@
 /// (invalidates Stage::Dynamics), set once per control period (zero-order hold) with
 /// HumanHandles::setControls(). A world loop that changes them on an integrator's advanced
 /// state must re-initialise that integrator as it does for any discrete-variable change.
-#include "core/simbody_cxx20.h"
+#include "core/simbody.h"
 
 #include <array>
 #include <memory>

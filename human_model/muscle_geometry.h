@@ -7,7 +7,7 @@
 ///
 /// Points are arm26's, mapped into our segment frames (docs/conventions.md) and scaled with the
 /// subject's segment lengths; arm26 credit: OpenSim arm26.osim, CC BY 3.0.
-#include "core/simbody_cxx20.h"
+#include "core/simbody.h"
 
 #include <array>
 #include <optional>
