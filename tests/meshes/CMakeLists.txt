@@ -1,0 +1,3 @@
+exozero_add_test(NAME test_meshes
+                 SOURCES test_mass_properties.cpp
+                 LIBS exozero_meshes)
