@@ -3,10 +3,51 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "meshes/mesh_inertia.h"
+
+namespace {
+
+/// `exozero mesh-inertia FILE [--density RHO | --mass M] [--scale S] [--z-up] [--repair] [--json]`
+void addMeshInertiaCommand(CLI::App& app) {
+  struct Args {
+    std::string file;
+    double density{1000.0}, mass{0.0}, scale{1.0};
+    bool zUp{false}, repair{false}, json{false};
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "mesh-inertia", "Volume, centre of mass and inertia of a closed mesh (any assimp format)");
+  cmd->add_option("FILE", args->file, "mesh file")->required();
+  auto* density = cmd->add_option("--density", args->density, "density [kg/m^3] (default 1000)");
+  cmd->add_option("--mass", args->mass, "total mass [kg] instead of a density")->excludes(density);
+  cmd->add_option("--scale", args->scale, "file units to metres, e.g. 0.001 for mm (default 1)");
+  cmd->add_flag("--z-up", args->zUp, "the file is z-up: convert to exozero's y-up frames");
+  cmd->add_flag("--repair", args->repair,
+                "weld vertices, drop degenerate triangles, fix orientation instead of refusing");
+  cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->callback([args, cmd] {
+    exo::meshes::MeshInertiaOptions o;
+    o.import.scale = args->scale;
+    if (args->zUp) o.import.R_MF = exo::meshes::zUpToYUp();
+    o.validation.repair = args->repair;
+    o.mass = cmd->count("--mass") ? exo::meshes::MassSpec::mass(args->mass)
+                                  : exo::meshes::MassSpec::density(args->density);
+    const auto report = exo::meshes::calcMeshInertia(args->file, o);
+    std::cout << (args->json ? formatJson(report) : formatText(report));
+  });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"exozero: zero-force control of upper-limb exoskeletons"};
   app.set_version_flag("--version", std::string("exozero ") + exo::kVersion);
-  CLI11_PARSE(app, argc, argv);
+  addMeshInertiaCommand(app);
+  try {
+    CLI11_PARSE(app, argc, argv);
+  } catch (const std::exception& e) {  // only main catches: one line, non-zero exit
+    std::cerr << "exozero: " << e.what() << '\n';
+    return 1;
+  }
   return 0;
 }

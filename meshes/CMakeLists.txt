@@ -6,6 +6,8 @@ add_library(exozero_meshes
   triangle_mesh.cpp
   mass_properties.cpp
   mesh_generator.cpp
-  mesh_validation.cpp)
+  mesh_validation.cpp
+  mesh_io.cpp
+  mesh_inertia.cpp)
 target_link_libraries(exozero_meshes PUBLIC exozero_core Eigen3::Eigen
                       PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #pragma once
 /// An indexed triangle mesh in a mesh frame M [m]; the plain data every meshes/ function takes.
+#include <Eigen/Geometry>  // cross products in every user
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -1,0 +1,374 @@
+// Import through assimp, validation and repair, broken files, real meshes from assimp-testmodels
+// against independent computations, and the mesh-inertia report.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "meshes/mesh_generator.h"
+#include "meshes/mesh_inertia.h"
+#include "meshes/mesh_io.h"
+#include "mesh_test_utils.h"
+
+namespace fs = std::filesystem;
+
+namespace exo::meshes {
+namespace {
+
+using test::relDiff;
+
+fs::path freshDir(const char* name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("exozero_meshes_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// The error message, or "no throw".
+template <class F>
+std::string errorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no throw";
+}
+
+void expectContains(const std::string& s, const std::string& part) {
+  EXPECT_NE(s.find(part), std::string::npos) << "message: " << s << "\nexpected to contain: " << part;
+}
+
+/// The directory of Debian's assimp-testmodels, or empty.
+fs::path testModels() {
+  for (const char* d : {"/usr/share/assimp/models", "/usr/share/assimp-testmodels"})
+    if (fs::is_directory(d)) return d;
+  return {};
+}
+#define REQUIRE_TEST_MODEL(var, rel)                                                     \
+  const fs::path var = testModels() / (rel);                                             \
+  if (testModels().empty() || !fs::exists(var))                                          \
+    GTEST_SKIP() << "assimp-testmodels not installed (apt install assimp-testmodels): " \
+                 << var;
+
+/// Box of 1 x 2 x 3 m centred at c, written as an unindexed STL (every triangle has its own
+/// three vertices, as in a real STL).
+TriangleMesh boxMesh(const Vector3& c = Vector3(0.5, -0.25, 2.0)) {
+  return transformed(makeBox({Vector3(1, 2, 3)}), Matrix3::Identity(), c);
+}
+
+std::string objText(const TriangleMesh& m) {
+  std::string s = "# test box\no box\n";
+  for (const auto& v : m.vertices) s += fmt::format("v {:.17g} {:.17g} {:.17g}\n", v.x(), v.y(), v.z());
+  for (const auto& t : m.triangles) s += fmt::format("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  return s;
+}
+
+std::string plyText(const TriangleMesh& m) {
+  std::string s = fmt::format(
+      "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\nproperty float "
+      "z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+      m.vertices.size(), m.triangles.size());
+  for (const auto& v : m.vertices) s += fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
+  for (const auto& t : m.triangles) s += fmt::format("3 {} {} {}\n", t[0], t[1], t[2]);
+  return s;
+}
+
+const MassSpec kWater = MassSpec::density(1000);
+
+TEST(MeshImport, StlObjPlyOfOneBoxGiveTheSameExactProperties) {
+  const fs::path d = freshDir("formats");
+  const TriangleMesh box = boxMesh();
+  writeBinaryStl(d / "box.stl", box, "exozero test box");
+  writeFileAtomically(d / "box.obj", objText(box));
+  writeFileAtomically(d / "box.ply", plyText(box));
+  for (const char* f : {"box.stl", "box.obj", "box.ply"}) {
+    SCOPED_TRACE(f);
+    const auto r = calcMeshInertia(d / f, {{}, {}, kWater});
+    EXPECT_TRUE(r.validation.watertight);
+    EXPECT_TRUE(r.validation.repairs.empty());
+    EXPECT_EQ(r.validation.numVertices, 8u);  // STL's 36 corners welded by position
+    EXPECT_NEAR(r.props.volume, 6.0, 1e-12);
+    EXPECT_LT((r.props.com - Vector3(0.5, -0.25, 2.0)).norm(), 1e-12);
+    EXPECT_LT(relDiff(r.props.inertiaCom, Vector3(6000.0 / 12 * 13, 6000.0 / 12 * 10, 6000.0 / 12 * 5).asDiagonal()),
+              1e-12);
+  }
+  fs::remove_all(d);
+}
+
+TEST(MeshImport, ScaleAndZUpConversionMapFileCoordinatesToMetresYUp) {
+  const fs::path d = freshDir("scale");
+  writeBinaryStl(d / "mm.stl", transformed(makeBox({Vector3(100, 200, 300)}), Matrix3::Identity(),
+                                           Vector3(0, 0, 500)), "box in mm, z up");
+  MeshInertiaOptions o;
+  o.import.scale = 0.001;
+  o.import.R_MF = zUpToYUp();
+  o.mass = MassSpec::mass(3.0);
+  const auto r = calcMeshInertia(d / "mm.stl", o);
+  EXPECT_NEAR(r.props.volume, 0.1 * 0.2 * 0.3, 1e-15);
+  EXPECT_LT((r.props.com - Vector3(0, 0.5, 0)).norm(), 1e-12);  // file z -> y
+  // File extents (x 0.1, y 0.2, z 0.3) become (x 0.1, y 0.3, z 0.2).
+  EXPECT_LT(relDiff(r.props.inertiaCom, Vector3(3.0 / 12 * (0.09 + 0.04), 3.0 / 12 * (0.01 + 0.04),
+                                                3.0 / 12 * (0.01 + 0.09)).asDiagonal()), 1e-9);
+  EXPECT_THROW(calcMeshInertia(d / "mm.stl", {{-1.0}, {}, kWater}), Error);
+  MeshImportParams mirror;
+  mirror.R_MF = Vector3(1, 1, -1).asDiagonal();
+  expectContains(errorOf([&] { loadMesh(d / "mm.stl", mirror); }), "proper rotation");
+  fs::remove_all(d);
+}
+
+TEST(MeshValidation, HoleIsRefusedAsOpen) {
+  const fs::path d = freshDir("hole");
+  TriangleMesh m = boxMesh();
+  m.triangles.pop_back();
+  writeBinaryStl(d / "hole.stl", m, "box with a hole");
+  for (bool repair : {false, true}) {
+    MeshInertiaOptions o;
+    o.validation.repair = repair;
+    const std::string msg = errorOf([&] { calcMeshInertia(d / "hole.stl", o); });
+    expectContains(msg, (d / "hole.stl").string() + ": mesh is open (3 boundary edges");
+    EXPECT_EQ(msg.find('\n'), std::string::npos);
+  }
+  fs::remove_all(d);
+}
+
+TEST(MeshValidation, FlippedFaceIsRefusedOrRepairedToTheExactBox) {
+  const fs::path d = freshDir("flip");
+  TriangleMesh m = boxMesh();
+  std::swap(m.triangles[4][1], m.triangles[4][2]);
+  writeBinaryStl(d / "flip.stl", m, "one flipped face");
+  expectContains(errorOf([&] { calcMeshInertia(d / "flip.stl"); }),
+                 "flip.stl: mesh is inconsistently oriented (3 edges");
+  MeshInertiaOptions o;
+  o.validation.repair = true;
+  const auto r = calcMeshInertia(d / "flip.stl", o);
+  EXPECT_FALSE(r.validation.watertight);
+  EXPECT_EQ(r.validation.inconsistentEdges, 3u);
+  ASSERT_EQ(r.validation.repairs.size(), 1u);
+  EXPECT_EQ(r.validation.repairs[0], "flipped 1 triangles to a consistent orientation");
+  EXPECT_NEAR(r.props.volume, 6.0, 1e-12);
+  fs::remove_all(d);
+}
+
+TEST(MeshValidation, InsideOutMeshIsRefusedOrInverted) {
+  TriangleMesh m = boxMesh();
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  expectContains(errorOf([&] { prepareSolidMesh(m, {}, "inv.stl"); }),
+                 "inv.stl: mesh is inside out (enclosed volume -6 m^3 < 0");
+  ValidationReport rep;
+  const auto fixed = prepareSolidMesh(m, {.repair = true}, "inv.stl", &rep);
+  EXPECT_TRUE(rep.insideOut);
+  EXPECT_EQ(rep.repairs, std::vector<std::string>{"inverted all 12 triangles (mesh was inside out)"});
+  EXPECT_NEAR(calcMassProperties(fixed, kWater).volume, 6.0, 1e-12);
+}
+
+TEST(MeshValidation, NearlyCoincidentVerticesAreWeldedOnlyWhenRepairing) {
+  // Each triangle's copy of a corner is moved by up to 1e-9 m: exact welding leaves the seams
+  // open; welding within 1e-6 of the 3.7 m diagonal closes them.
+  TriangleMesh m;
+  const TriangleMesh box = boxMesh();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-1e-9, 1e-9);
+  for (const auto& t : box.triangles) {
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    for (auto i : t) m.vertices.push_back(box.vertices[i] + Vector3(jitter(rng), jitter(rng), jitter(rng)));
+    m.triangles.push_back({base, base + 1, base + 2});
+  }
+  expectContains(errorOf([&] { prepareSolidMesh(m, {}, "seams"); }), "seams: mesh is open (");
+  ValidationReport rep;
+  const auto fixed = prepareSolidMesh(m, {.repair = true}, "seams", &rep);
+  EXPECT_EQ(fixed.vertices.size(), 8u);
+  ASSERT_EQ(rep.repairs.size(), 1u);
+  expectContains(rep.repairs[0], "welded 28 vertices closer than");
+  EXPECT_NEAR(calcMassProperties(fixed, kWater).volume, 6.0, 1e-7);
+}
+
+TEST(MeshValidation, DegenerateTriangleIsRefusedOrDropped) {
+  TriangleMesh m = boxMesh();
+  m.triangles.push_back({0, 0, 3});
+  expectContains(errorOf([&] { prepareSolidMesh(m, {}, "deg"); }),
+                 "deg: 1 degenerate triangles (zero area or repeated vertex)");
+  ValidationReport rep;
+  const auto fixed = prepareSolidMesh(m, {.repair = true}, "deg", &rep);
+  EXPECT_EQ(fixed.triangles.size(), 12u);
+  EXPECT_EQ(rep.degenerateTriangles, 1u);
+  EXPECT_EQ(rep.repairs, std::vector<std::string>{"removed 1 degenerate triangles"});
+}
+
+TEST(MeshValidation, EdgeSharedByTwoBoxesIsNonManifold) {
+  TriangleMesh m = makeBox({Vector3(1, 1, 1)});
+  append(m, transformed(makeBox({Vector3(1, 1, 1)}), Matrix3::Identity(), Vector3(1, 1, 0)));
+  expectContains(errorOf([&] { prepareSolidMesh(m, {.repair = true}, "two.obj"); }),
+                 "two.obj: mesh is non-manifold (1 edges shared by more than two triangles)");
+}
+
+TEST(MeshValidation, HollowTubeAndDisjointPartsAreValidSolids) {
+  ValidationReport rep;
+  TriangleMesh m = makeTube({});
+  append(m, transformed(makeBox({}), Matrix3::Identity(), Vector3(1, 0, 0)));
+  prepareSolidMesh(m, {}, "parts", &rep);
+  EXPECT_TRUE(rep.watertight);
+  EXPECT_EQ(rep.numComponents, 2u);
+}
+
+TEST(MeshImport, EmptyTruncatedAndNonMeshFilesGiveOneLineErrors) {
+  const fs::path d = freshDir("broken");
+  writeFileAtomically(d / "empty.stl", "");
+  const std::string stl = encodeBinaryStl(boxMesh(), "box");
+  writeFileAtomically(d / "truncated.stl", stl.substr(0, 84 + 50 * 5 + 17));
+  writeFileAtomically(d / "header.stl", stl.substr(0, 40));
+  writeFileAtomically(d / "notes.txt", "These are meeting notes, not a mesh.\nSecond line.\n");
+  writeFileAtomically(d / "notes.obj", "this is not an obj file {}\n\x01\x02\x03");
+  const std::pair<const char*, const char*> cases[] = {
+      {"empty.stl", "empty.stl: empty file"},
+      {"truncated.stl", "truncated.stl: truncated binary STL: header declares 12 triangles (684 "
+                        "bytes), file has 351 bytes"},
+      {"header.stl", "header.stl: truncated binary STL: 40 bytes, shorter than the 84-byte header"},
+      {"notes.txt", "notes.txt: cannot read as a mesh: "},
+      {"notes.obj", "notes.obj: "},
+      {"missing.stl", "missing.stl: no such mesh file"},
+  };
+  for (const auto& [file, expected] : cases) {
+    SCOPED_TRACE(file);
+    const std::string msg = errorOf([&] { calcMeshInertia(d / file); });
+    expectContains(msg, expected);
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    EXPECT_NE(msg, "no throw");
+  }
+  fs::remove_all(d);
+}
+
+TEST(MeshImport, TriangleLimitIsCheckedBeforeReading) {
+  const fs::path d = freshDir("limit");
+  writeBinaryStl(d / "box.stl", boxMesh(), "box");
+  MeshImportParams p;
+  p.maxTriangles = 10;
+  expectContains(errorOf([&] { loadMesh(d / "box.stl", p); }),
+                 "box.stl: binary STL declares 12 triangles, more than the limit 10");
+  writeFileAtomically(d / "box.obj", objText(boxMesh()));
+  expectContains(errorOf([&] { loadMesh(d / "box.obj", p); }), "box.obj: 12 faces, more than the limit 10");
+  // A hostile header claiming 4 billion triangles in a 134-byte file: refused from the header.
+  std::string hostile = encodeBinaryStl(makeBox({}), "hostile");
+  hostile.resize(134);
+  const std::uint32_t n = 4'000'000'000u;
+  std::memcpy(hostile.data() + 80, &n, 4);
+  writeFileAtomically(d / "hostile.stl", hostile);
+  expectContains(errorOf([&] { loadMesh(d / "hostile.stl"); }),
+                 "declares 4000000000 triangles, more than the limit 2000000");
+  p.maxTriangles = 2'000'000;
+  p.maxFileBytes = 100;
+  expectContains(errorOf([&] { loadMesh(d / "box.stl", p); }), "box.stl: file is 684 bytes, more than the limit 100");
+  fs::remove_all(d);
+}
+
+TEST(MeshImport, PointAndLineOnlyFilesHaveNoTriangles) {
+  REQUIRE_TEST_MODEL(f, "OBJ/testline.obj");
+  expectContains(errorOf([&] { loadMesh(f); }), "testline.obj: contains no triangles (1 meshes, 18 point or line");
+}
+
+/// Monte Carlo volume by ray parity: a point is inside if a ray in +x crosses the surface an odd
+/// number of times (Moeller-Trumbore). Does not use the orientation at all.
+double monteCarloVolume(const TriangleMesh& m, int samples, std::mt19937_64& rng, double* sigma) {
+  Vector3 lo = m.vertices[0], hi = lo;
+  for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Vector3 dir = Vector3(1, 1e-3, 2e-3).normalized();  // generic: avoids hitting edges
+  int inside = 0;
+  for (int s = 0; s < samples; ++s) {
+    const Vector3 p = lo + Vector3(u(rng), u(rng), u(rng)).cwiseProduct(hi - lo);
+    int hits = 0;
+    for (const auto& t : m.triangles) {
+      const Vector3 a = m.vertices[t[0]], e1 = m.vertices[t[1]] - a, e2 = m.vertices[t[2]] - a;
+      const Vector3 h = dir.cross(e2);
+      const double det = e1.dot(h);
+      if (std::abs(det) < 1e-300) continue;
+      const Vector3 sv = p - a;
+      const double bu = sv.dot(h) / det;
+      if (bu < 0 || bu > 1) continue;
+      const Vector3 q = sv.cross(e1);
+      const double bv = dir.dot(q) / det;
+      if (bv < 0 || bu + bv > 1) continue;
+      hits += e2.dot(q) / det > 0;
+    }
+    inside += hits % 2;
+  }
+  const double box = (hi - lo).prod(), frac = static_cast<double>(inside) / samples;
+  *sigma = box * std::sqrt(frac * (1 - frac) / samples);
+  return box * frac;
+}
+
+TEST(RealMeshes, ColladaDuckMatchesIndependentIntegralsAndMonteCarlo) {
+  REQUIRE_TEST_MODEL(f, "Collada/duck.dae");
+  const auto r = calcMeshInertia(f);
+  EXPECT_TRUE(r.validation.watertight);
+  EXPECT_EQ(r.validation.numTriangles, 4212u);
+  const TriangleMesh m = weldVertices(loadMesh(f).mesh, 0.0);
+  // Tetrahedra from a corner of the bounding box, far from the library's vertex centroid.
+  const Vector3 o(-3.0, 5.0, 2.0);
+  const auto ref = test::integrateAbout(m, o);
+  EXPECT_NEAR(r.props.volume, ref.volume, 1e-9 * ref.volume);
+  EXPECT_LT((r.props.com - (o + ref.firstMoment / ref.volume)).norm(), 1e-9);
+  EXPECT_LT(relDiff(calcInertiaAboutPoint(r.props, o), 1000 * ref.inertiaAboutO), 1e-9);
+  // Monte Carlo: 4000 samples, within 4 standard errors (about 2% here).
+  std::mt19937_64 rng(2026);
+  double sigma = 0;
+  const double mc = monteCarloVolume(m, 4000, rng, &sigma);
+  EXPECT_NEAR(r.props.volume, mc, 4 * sigma) << "sigma " << sigma;
+  EXPECT_LT(sigma, 0.03 * r.props.volume);
+}
+
+TEST(RealMeshes, InsideOutBlenderTorusIsRefusedThenRepaired) {
+  REQUIRE_TEST_MODEL(f, "BLEND/TorusLightsCams_250_compressed.blend");
+  expectContains(errorOf([&] { calcMeshInertia(f); }), "TorusLightsCams_250_compressed.blend: mesh is inside out");
+  MeshInertiaOptions o;
+  o.validation.repair = true;
+  const auto r = calcMeshInertia(f, o);
+  EXPECT_EQ(r.validation.repairs, std::vector<std::string>{"inverted all 4608 triangles (mesh was inside out)"});
+  const auto ref = test::integrateAbout(weldVertices(loadMesh(f).mesh, 0.0), Vector3(10, -10, 10));
+  EXPECT_NEAR(r.props.volume, -ref.volume, 1e-9 * r.props.volume);  // the file's faces point in
+  // A torus: the two largest principal moments equal (axis of symmetry gives the largest).
+  EXPECT_NEAR(r.principal.moments(0), r.principal.moments(1), 1e-6 * r.principal.moments(1));
+  EXPECT_GT(r.principal.moments(2), 1.2 * r.principal.moments(1));
+}
+
+TEST(RealMeshes, SphereWithHoleAndSpiderAreRefusedWithTheirDefects) {
+  REQUIRE_TEST_MODEL(hole, "STL/sphereWithHole.stl");
+  REQUIRE_TEST_MODEL(spider, "STL/Spider_binary.stl");
+  expectContains(errorOf([&] { calcMeshInertia(hole); }), "sphereWithHole.stl: mesh is open (9 boundary edges");
+  expectContains(errorOf([&] { calcMeshInertia(spider); }), "Spider_binary.stl: 56 degenerate triangles");
+  MeshInertiaOptions o;
+  o.validation.repair = true;
+  expectContains(errorOf([&] { calcMeshInertia(spider, o); }), "Spider_binary.stl: mesh is open (");
+}
+
+TEST(MeshInertiaReport, JsonHasExactlyTheDocumentedKeys) {
+  const fs::path d = freshDir("json");
+  writeBinaryStl(d / "box.stl", boxMesh(), "box");
+  MeshInertiaOptions o;
+  o.mass = MassSpec::mass(12.0);
+  const auto j = nlohmann::json::parse(formatJson(calcMeshInertia(d / "box.stl", o)));
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"com", "inertia_com", "mass", "principal_axes",
+                                            "principal_moments", "repairs", "volume", "watertight"}));
+  EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 6.0);
+  EXPECT_DOUBLE_EQ(j["mass"].get<double>(), 12.0);
+  EXPECT_EQ(j["com"].size(), 3u);
+  EXPECT_NEAR(j["inertia_com"][0][0].get<double>(), 12.0 / 12 * 13, 1e-12);
+  EXPECT_NEAR(j["principal_moments"][0].get<double>(), 5.0, 1e-12);  // about z (1 x 2 extents)
+  EXPECT_NEAR(std::abs(j["principal_axes"][0][2].get<double>()), 1.0, 1e-12);  // axis 0 is z
+  EXPECT_TRUE(j["watertight"].get<bool>());
+  EXPECT_TRUE(j["repairs"].empty());
+  const std::string text = formatText(calcMeshInertia(d / "box.stl", o));
+  expectContains(text, "volume: 6 m^3");
+  expectContains(text, "mass: 12 kg (density 2 kg/m^3)");
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace exo::meshes
