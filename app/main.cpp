@@ -3,6 +3,7 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "meshes/assets.h"
 #include "meshes/mesh_inertia.h"
 
 namespace {
@@ -37,12 +38,29 @@ void addMeshInertiaCommand(CLI::App& app) {
   });
 }
 
+/// `exozero mesh-gen [--out DIR] [dimension options]`: writes the default meshes/assets/*.stl.
+void addMeshGenCommand(CLI::App& app) {
+  auto out = std::make_shared<std::string>("meshes/assets");
+  auto p = std::make_shared<exo::meshes::DefaultAssetParams>();
+  CLI::App* cmd = app.add_subcommand("mesh-gen", "Write the exo link and human segment meshes (STL)");
+  cmd->add_option("--out", *out, "output directory (default meshes/assets)");
+  cmd->add_option("--exo-upper-arm", p->exoUpperArmLength, "exo upper-arm link length [m] (0.28)");
+  cmd->add_option("--exo-forearm", p->exoForearmLength, "exo forearm link length [m] (0.25)");
+  cmd->add_option("--upper-arm", p->upperArmLength, "human upper-arm length [m] (0.28)");
+  cmd->add_option("--forearm", p->forearmLength, "human forearm length [m] (0.26)");
+  cmd->add_option("--hand", p->handLength, "human hand length [m] (0.19)");
+  cmd->callback([out, p] {
+    std::cout << exo::meshes::writeAssets(*out, exo::meshes::makeDefaultAssets(*p));
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"exozero: zero-force control of upper-limb exoskeletons"};
   app.set_version_flag("--version", std::string("exozero ") + exo::kVersion);
   addMeshInertiaCommand(app);
+  addMeshGenCommand(app);
   try {
     CLI11_PARSE(app, argc, argv);
   } catch (const std::exception& e) {  // only main catches: one line, non-zero exit

@@ -1,6 +1,6 @@
 find_package(nlohmann_json REQUIRED)
 exozero_add_test(NAME test_meshes
-                 SOURCES test_mass_properties.cpp test_mesh_import.cpp
+                 SOURCES test_mass_properties.cpp test_mesh_import.cpp test_assets.cpp
                  LIBS exozero_meshes nlohmann_json::nlohmann_json)
 
 # The mesh-inertia command line: JSON on stdout, and a one-line error with exit status 1.
@@ -15,3 +15,8 @@ add_test(NAME MeshInertiaCli.MissingFileIsOneLineAndExitStatus1
 [ $rc -eq 1 ] && [ $(printf '%s\\n' \"$out\" | wc -l) -eq 1 ] && echo \"rc=$rc $out\"")
 set_tests_properties(MeshInertiaCli.MissingFileIsOneLineAndExitStatus1 PROPERTIES
   PASS_REGULAR_EXPRESSION "^rc=1 exozero: /nonexistent/link.stl: no such mesh file\n$")
+add_test(NAME MeshGenCli.WritesAssetsThatMeshInertiaAccepts
+         COMMAND sh -c "d=$(mktemp -d) && $<TARGET_FILE:exozero> mesh-gen --out $d/a --upper-arm 0.30 >/dev/null && \
+$<TARGET_FILE:exozero> mesh-inertia $d/a/human_upper_arm.stl --density 1060 --json; rc=$?; rm -rf $d; exit $rc")
+set_tests_properties(MeshGenCli.WritesAssetsThatMeshInertiaAccepts PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"com\":\\[[^,]+,-0\\.15[0-9]*,.*\"watertight\":true")
