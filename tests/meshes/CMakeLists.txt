@@ -1,7 +1,9 @@
+find_package(assimp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 exozero_add_test(NAME test_meshes
                  SOURCES test_mass_properties.cpp test_mesh_import.cpp test_assets.cpp
-                 LIBS exozero_meshes nlohmann_json::nlohmann_json)
+                         test_gltf_export.cpp
+                 LIBS exozero_meshes assimp::assimp nlohmann_json::nlohmann_json)
 
 # The mesh-inertia command line: JSON on stdout, and a one-line error with exit status 1.
 add_test(NAME MeshInertiaCli.PrintsJsonForABox
