@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -60,6 +61,62 @@ void precheckBinaryStl(const fs::path& path, std::uintmax_t size, std::size_t ma
                    "bytes", path.string(), n, 84 + 50ull * n, size);
 }
 
+/// Counts declared in PLY and OFF headers make assimp allocate before it reads the body, so a
+/// few-byte file can ask for gigabytes: check them against the limits and the file size first.
+/// Every declared element needs at least one byte of the body.
+void precheckDeclaredCounts(const fs::path& path, std::uintmax_t size, std::size_t maxTriangles) {
+  std::ifstream in(path, std::ios::binary);
+  EXO_THROW_UNLESS(in.good(), "{}: cannot open", path.string());
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const std::string name = path.string();
+  const std::size_t maxVertices = 3 * maxTriangles;
+  const auto check = [&](const char* what, unsigned long long count, std::size_t limit) {
+    EXO_THROW_UNLESS(count <= limit, "{}: header declares {} {}, more than the limit {}", name,
+                     count, what, limit);
+    EXO_THROW_UNLESS(count <= size, "{}: header declares {} {} but the file has only {} bytes",
+                     name, count, what, size);
+  };
+  std::istringstream lines(head);
+  std::string first;
+  lines >> first;
+  if (first == "ply") {
+    std::string line;
+    while (std::getline(lines, line) && line.rfind("end_header", 0) != 0) {
+      std::istringstream ls(line);
+      std::string keyword, element;
+      long long count = -1;
+      if (!(ls >> keyword >> element >> count) || keyword != "element") continue;
+      EXO_THROW_UNLESS(count >= 0, "{}: PLY element '{}' has a negative count", name, element);
+      if (element == "vertex") check("vertices", count, maxVertices);
+      else if (element == "face") check("faces", count, maxTriangles);
+      else check(("'" + element + "' elements").c_str(), count, size);
+    }
+  } else if (first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0) {
+    // "[ST][C][N][4][n]OFF", then (after # comments) "vertices faces edges".
+    long long counts[2] = {-1, -1};
+    std::string token;
+    int got = 0;
+    while (got < 2 && lines >> token) {
+      if (token[0] == '#') {
+        std::getline(lines, token);
+        continue;
+      }
+      try {
+        counts[got++] = std::stoll(token);
+      } catch (const std::exception&) {
+        return;  // not an OFF header we understand: leave it to assimp
+      }
+    }
+    if (got == 2) {
+      EXO_THROW_UNLESS(counts[0] >= 0 && counts[1] >= 0, "{}: OFF header has a negative count", name);
+      check("vertices", counts[0], maxVertices);
+      check("faces", counts[1], maxTriangles);
+    }
+  }
+}
+
 }  // namespace
 
 Matrix3 zUpToYUp() {
@@ -90,6 +147,7 @@ ImportedMesh loadMesh(const fs::path& path, const MeshImportParams& params) {
   EXO_THROW_UNLESS(size <= params.maxFileBytes, "{}: file is {} bytes, more than the limit {}",
                    name, size, params.maxFileBytes);
   if (lowerExtension(path) == ".stl") precheckBinaryStl(path, size, params.maxTriangles);
+  precheckDeclaredCounts(path, size, params.maxTriangles);
 
   Assimp::Importer importer;
   // Triangulate polygons; keep positions only (no welding here: validation welds by position).

@@ -16,11 +16,13 @@ struct MeshImportParams {
   /// Rotation from the file's axes F to the mesh frame M, applied after the scale:
   /// p_M = R_MF * scale * p_F. Must be a proper rotation. See zUpToYUp().
   Matrix3 R_MF{Matrix3::Identity()};
-  /// Refuse files with more triangles, checked before the triangles are copied (and, for binary
-  /// STL, from the header before assimp reads the file).
-  std::size_t maxTriangles{2'000'000};
-  /// Refuse larger files before reading them [bytes].
-  std::uintmax_t maxFileBytes{256u << 20};
+  /// Refuse files with more triangles. Checked before assimp reads the file against the counts
+  /// that binary STL, PLY and OFF headers declare (a hostile header cannot make assimp allocate
+  /// gigabytes), and again before the triangles are copied. Other formats are bounded by
+  /// maxFileBytes and assimp's own checks.
+  std::size_t maxTriangles{1'000'000};
+  /// Refuse larger files before reading them [bytes]; bounds what text formats can ask for.
+  std::uintmax_t maxFileBytes{64u << 20};
 };
 
 /// R_MF for a file with z up (most CAD/STL) into exozero's y-up frames: (x, y, z) -> (x, z, -y).

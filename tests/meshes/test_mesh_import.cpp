@@ -259,11 +259,49 @@ TEST(MeshImport, TriangleLimitIsCheckedBeforeReading) {
   std::memcpy(hostile.data() + 80, &n, 4);
   writeFileAtomically(d / "hostile.stl", hostile);
   expectContains(errorOf([&] { loadMesh(d / "hostile.stl"); }),
-                 "declares 4000000000 triangles, more than the limit 2000000");
-  p.maxTriangles = 2'000'000;
+                 "declares 4000000000 triangles, more than the limit 1000000");
+  p.maxTriangles = 1'000'000;
   p.maxFileBytes = 100;
   expectContains(errorOf([&] { loadMesh(d / "box.stl", p); }), "box.stl: file is 684 bytes, more than the limit 100");
   fs::remove_all(d);
+}
+
+TEST(MeshImport, HostilePlyAndOffHeadersAreRefusedBeforeAssimpAllocates) {
+  // Without the header check assimp reserves memory for the declared counts: more than 10 GB
+  // for these few-byte files.
+  const fs::path d = freshDir("hostile");
+  writeFileAtomically(d / "big.ply",
+                      "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float "
+                      "x\nproperty float y\nproperty float z\nelement face 10\nproperty list uchar int "
+                      "vertex_indices\nend_header\n");
+  writeFileAtomically(d / "faces.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+                      "y\nproperty float z\nelement face 900\nproperty list uchar int vertex_indices\n"
+                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  writeFileAtomically(d / "big.off", "OFF\n# hostile\n1000000000 1000000000 0\n0 0 0\n");
+  expectContains(errorOf([&] { loadMesh(d / "big.ply"); }),
+                 "big.ply: header declares 1000000000 vertices, more than the limit 3000000");
+  expectContains(errorOf([&] { loadMesh(d / "faces.ply"); }),
+                 "faces.ply: header declares 900 faces but the file has only");
+  expectContains(errorOf([&] { loadMesh(d / "big.off"); }),
+                 "big.off: header declares 1000000000 vertices, more than the limit 3000000");
+  fs::remove_all(d);
+}
+
+TEST(RealMeshes, AssimpInvalidModelsGiveOneLineErrorsAndNoCrash) {
+  REQUIRE_TEST_MODEL(dir, "invalid");
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    const std::string msg = errorOf([&] { calcMeshInertia(e.path()); });
+    EXPECT_NE(msg, "no throw");
+    EXPECT_EQ(msg.rfind(e.path().string() + ": ", 0), 0u) << msg;  // starts with the file name
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+  expectContains(errorOf([&] { calcMeshInertia(dir / "OutOfMemory.off"); }),
+                 "OutOfMemory.off: header declares 353535235358 vertices");
 }
 
 TEST(MeshImport, PointAndLineOnlyFilesHaveNoTriangles) {
