@@ -1,0 +1,2 @@
+add_executable(bench_meshes bench_mass_properties.cpp)
+target_link_libraries(bench_meshes PRIVATE exozero_meshes benchmark::benchmark)
