@@ -164,8 +164,11 @@ ImportedMesh loadMesh(const fs::path& path, const MeshImportParams& params) {
     faces += scene->mMeshes[i]->mNumFaces;
     verts += scene->mMeshes[i]->mNumVertices;
   }
+  const std::size_t maxVertices = 3 * params.maxTriangles;
   EXO_THROW_UNLESS(faces <= params.maxTriangles, "{}: {} faces, more than the limit {}", name,
                    faces, params.maxTriangles);
+  EXO_THROW_UNLESS(verts <= maxVertices, "{}: {} vertices, more than the limit {}", name, verts,
+                   maxVertices);
 
   ImportedMesh out;
   out.numSourceMeshes = scene->mNumMeshes;
@@ -180,8 +183,11 @@ ImportedMesh loadMesh(const fs::path& path, const MeshImportParams& params) {
     const bool mirrored = T.topLeftCorner<3, 3>().determinant() < 0;
     for (unsigned k = 0; k < node->mNumMeshes; ++k) {
       const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
-      EXO_THROW_UNLESS(out.mesh.triangles.size() + m->mNumFaces <= params.maxTriangles,
-                       "{}: more than {} triangles after instancing", name, params.maxTriangles);
+      // A mesh instanced by many nodes is copied once per instance: bound the copies too.
+      EXO_THROW_UNLESS(out.mesh.triangles.size() + m->mNumFaces <= params.maxTriangles &&
+                           out.mesh.vertices.size() + m->mNumVertices <= maxVertices,
+                       "{}: more than {} triangles or {} vertices after instancing", name,
+                       params.maxTriangles, maxVertices);
       const auto base = static_cast<std::uint32_t>(out.mesh.vertices.size());
       out.mesh.vertices.reserve(out.mesh.vertices.size() + m->mNumVertices);
       for (unsigned v = 0; v < m->mNumVertices; ++v) {
@@ -208,7 +214,6 @@ ImportedMesh loadMesh(const fs::path& path, const MeshImportParams& params) {
     for (unsigned c = 0; c < node->mNumChildren; ++c) visit(node->mChildren[c], X);
   };
   visit(scene->mRootNode, aiMatrix4x4());
-  (void)verts;
   EXO_THROW_UNLESS(!out.mesh.triangles.empty(), "{}: contains no triangles ({} meshes, {} point or "
                    "line primitives ignored)", name, out.numSourceMeshes, out.ignoredPrimitives);
   for (const Vector3& p : out.mesh.vertices)

@@ -86,10 +86,12 @@ TriangleMesh weldVertices(const TriangleMesh& mesh, double tolerance) {
     // Grid of cell size `tolerance`: a vertex within tolerance of a kept one lies in one of the
     // 27 cells around it.
     std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash> grid;
+    // Clamped so that an extreme coordinate/tolerance ratio cannot overflow the cast.
+    const auto cell = [&](double x) {
+      return static_cast<std::int64_t>(std::clamp(std::floor(x / tolerance), -4e18, 4e18));
+    };
     const auto cellOf = [&](const Vector3& p) {
-      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(p.x() / tolerance)),
-                                         static_cast<std::int64_t>(std::floor(p.y() / tolerance)),
-                                         static_cast<std::int64_t>(std::floor(p.z() / tolerance))};
+      return std::array<std::int64_t, 3>{cell(p.x()), cell(p.y()), cell(p.z())};
     };
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
       const Vector3& p = mesh.vertices[i];

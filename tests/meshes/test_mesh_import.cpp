@@ -374,6 +374,19 @@ TEST(RealMeshes, InsideOutBlenderTorusIsRefusedThenRepaired) {
   EXPECT_GT(r.principal.moments(2), 1.2 * r.principal.moments(1));
 }
 
+TEST(RealMeshes, MirroringNodeTransformsKeepTheFacesOutward) {
+  // The same five cubes, once with plain node transforms and once with mirroring transforms and
+  // pivots (and in other units: the volumes differ by exactly 1e-6). A mirroring transform
+  // reverses the winding, which the loader undoes; without that the file reads inside out.
+  REQUIRE_TEST_MODEL(plain, "FBX/cubes_nonames.fbx");
+  REQUIRE_TEST_MODEL(mirrored, "FBX/cubes_with_mirroring_and_pivot.fbx");
+  const auto a = calcMeshInertia(plain), b = calcMeshInertia(mirrored);
+  EXPECT_TRUE(b.validation.watertight);
+  EXPECT_TRUE(b.validation.repairs.empty());
+  EXPECT_EQ(b.validation.numComponents, 5u);
+  EXPECT_NEAR(b.props.volume, 1e-6 * a.props.volume, 1e-6 * b.props.volume);  // float32 files
+}
+
 TEST(RealMeshes, SphereWithHoleAndSpiderAreRefusedWithTheirDefects) {
   REQUIRE_TEST_MODEL(hole, "STL/sphereWithHole.stl");
   REQUIRE_TEST_MODEL(spider, "STL/Spider_binary.stl");
