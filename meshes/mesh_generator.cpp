@@ -82,6 +82,23 @@ void validate(const EllipsoidParams& p) {
   EXO_THROW_UNLESS(p.rings >= 2, "ellipsoid.rings must be >= 2, got {}", p.rings);
 }
 
+void validate(const ArrowParams& p) {
+  EXO_THROW_UNLESS(p.length > 0, "arrow.length must be > 0 m, got {}", p.length);
+  EXO_THROW_UNLESS(p.shaftRadius > 0, "arrow.shaftRadius must be > 0 m, got {}", p.shaftRadius);
+  EXO_THROW_UNLESS(p.headRadius > 0, "arrow.headRadius must be > 0 m, got {}", p.headRadius);
+  EXO_THROW_UNLESS(p.headLength > 0 && p.headLength < p.length,
+                   "arrow.headLength must be in (0, length = {}) m, got {}", p.length, p.headLength);
+  EXO_THROW_UNLESS(p.segments >= 3, "arrow.segments must be >= 3, got {}", p.segments);
+}
+
+TriangleMesh makeArrow(const ArrowParams& p) {
+  validate(p);
+  const double y = p.length - p.headLength;
+  return revolve({{0.0, 0.0}, {p.shaftRadius, 0.0}, {p.shaftRadius, y}, {p.headRadius, y},
+                  {0.0, p.length}},
+                 p.segments);
+}
+
 TriangleMesh makeBox(const BoxParams& p) {
   validate(p);
   TriangleMesh m;

@@ -40,7 +40,17 @@ struct EllipsoidParams {
   int rings{16};                          ///< latitude steps, >= 2
 };
 
+/// An arrow from the origin along +y (prism shaft, pyramid head), e.g. a scaled cuff force.
+struct ArrowParams {
+  double length{0.1};        ///< tail to tip [m]
+  double shaftRadius{0.004};
+  double headRadius{0.01};
+  double headLength{0.025};  ///< <= length
+  int segments{16};
+};
+
 TriangleMesh makeBox(const BoxParams& p);
+TriangleMesh makeArrow(const ArrowParams& p);
 TriangleMesh makeCylinder(const CylinderParams& p);
 TriangleMesh makeTube(const TubeParams& p);
 TriangleMesh makeCapsule(const CapsuleParams& p);
@@ -52,5 +62,6 @@ void validate(const CylinderParams& p);
 void validate(const TubeParams& p);
 void validate(const CapsuleParams& p);
 void validate(const EllipsoidParams& p);
+void validate(const ArrowParams& p);
 
 }  // namespace exo::meshes

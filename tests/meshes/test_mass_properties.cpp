@@ -90,6 +90,21 @@ TEST(MassProperties, HollowTubeIsTheDifferenceOfTwoPrismsTo1e9) {
   EXPECT_LT(relDiff(props.inertiaCom, R * (outer.inertia - inner.inertia) * R.transpose()), 1e-9);
 }
 
+TEST(MassProperties, ArrowIsAPrismPlusAPyramidTo1e9) {
+  // Regular N-gon prism shaft of length Ls plus a pyramid of height h on an N-gon base: volume
+  // A(rh) h / 3, centroid h/4 above the base.
+  const ArrowParams a{0.1, 0.004, 0.01, 0.025, 16};
+  const double th = 2 * kPi / a.segments;
+  const auto area = [&](double r) { return 0.5 * a.segments * r * r * std::sin(th); };
+  const double Ls = a.length - a.headLength;
+  const double Vs = area(a.shaftRadius) * Ls, Vh = area(a.headRadius) * a.headLength / 3;
+  const double comY = (Vs * Ls / 2 + Vh * (Ls + a.headLength / 4)) / (Vs + Vh);
+  const auto props = calcMassProperties(transformed(makeArrow(a), someRotation(), Vector3(2, 0, 1)),
+                                        MassSpec::density(1));
+  EXPECT_NEAR(props.volume, Vs + Vh, 1e-9 * (Vs + Vh));
+  EXPECT_LT((props.com - (someRotation() * Vector3(0, comY, 0) + Vector3(2, 0, 1))).norm(), 1e-9 * a.length);
+}
+
 TEST(MassProperties, FineSphereConvergesToTwoFifthsMR2) {
   // The polyhedron is inscribed, so the error is second order in the angular step: it must be
   // below 1e-3 at 256 x 128 and shrink about 4x when the step halves.
