@@ -41,11 +41,13 @@ void precheckBinaryStl(const fs::path& path, std::uintmax_t size, std::size_t ma
   std::array<char, 84> head{};
   in.read(head.data(), head.size());
   const auto got = static_cast<std::size_t>(in.gcount());
-  const std::string start(head.data(), std::min<std::size_t>(got, 80));
+  std::string start(head.data(), std::min<std::size_t>(got, 80));
+  start.erase(0, std::min(start.find_first_not_of(" \t\r\n"), start.size()));
   // An ASCII STL starts with "solid" and contains "facet"; binary files may start with "solid".
-  if (start.rfind("solid", 0) == 0 && start.find("facet") != std::string::npos) return;
-  if (start.rfind("solid", 0) == 0 && size < 84) return;  // short ASCII file
-  if (start.rfind("solid", 0) == 0) {
+  const bool solid = start.rfind("solid", 0) == 0;
+  if (solid && start.find("facet") != std::string::npos) return;
+  if (solid && size < 84) return;  // short ASCII file
+  if (solid) {
     std::uint32_t n = 0;
     std::memcpy(&n, head.data() + 80, 4);
     if (84 + 50ull * n != size) return;  // not a consistent binary file: let assimp parse ASCII
