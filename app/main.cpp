@@ -1,58 +1,125 @@
-// The `exozero` command-line program. CLI11 lives only in this file; the work is in commands_*.
+// The `exozero` command-line program. CLI11 lives only in this file: each subcommand parses its
+// options here and calls the work in commands_*.cpp or a library; only main catches.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <memory>
 
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/version.h"
+#include "meshes/assets.h"
+#include "meshes/mesh_inertia.h"
+
+namespace {
+
+using namespace exo::app;
+
+/// `exozero info [--json]`
+void addInfoCommand(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("info", "Versions of the linked libraries and a model summary");
+  cmd->add_flag("--json", *json, "Print one JSON object");
+  cmd->callback([json] { runInfo(*json); });
+}
+
+/// `exozero kinematics --exo PRESET --q q0,...,q4 [--json]`
+void addKinematicsCommand(CLI::App& app) {
+  auto opt = std::make_shared<KinematicsOptions>();
+  auto q = std::make_shared<std::string>("0,0,0,0,0");
+  auto* cmd = app.add_subcommand(
+      "kinematics", "Joint frame origins, end effector and its 3x5 Jacobian at a configuration");
+  cmd->add_option("--exo", opt->preset, "Kinematic preset: anatomical | seed-dh")
+      ->check(CLI::IsMember({"anatomical", "seed-dh"}));
+  cmd->add_option("--q", *q, "Joint angles q0,q1,q2,q3,q4 [rad]");
+  cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->callback([opt, q] {
+    opt->q = parseVector5(*q, "--q");
+    runKinematics(*opt);
+  });
+}
+
+/// `exozero exo-sim ...`: the exo alone from an initial state.
+void addExoSimCommand(CLI::App& app) {
+  auto opt = std::make_shared<ExoSimOptions>();
+  auto q = std::make_shared<std::string>("0,0,0,0,0");
+  auto qd = std::make_shared<std::string>("0,0,0,0,0");
+  auto* cmd = app.add_subcommand("exo-sim", "Simulate the exo alone from an initial state");
+  cmd->add_option("--exo", opt->preset, "Kinematic preset: anatomical | seed-dh")
+      ->check(CLI::IsMember({"anatomical", "seed-dh"}));
+  cmd->add_option("--exo-file", opt->exoFile, "Exo parameter YAML file (instead of --exo)");
+  cmd->add_option("--q", *q, "Initial joint angles [rad]");
+  cmd->add_option("--qdot", *qd, "Initial joint velocities [rad/s]");
+  cmd->add_option("--duration", opt->duration, "Simulated time [s]");
+  cmd->add_option("--controller", opt->controller, "none | gravity (u = G^(q), nominal model)");
+  cmd->add_flag("--json", opt->json, "Print one JSON object");
+  cmd->callback([opt, q, qd] {
+    opt->q = parseVector5(*q, "--q");
+    opt->qdot = parseVector5(*qd, "--qdot");
+    runExoSim(*opt);
+  });
+}
+
+/// `exozero mesh-inertia FILE [--density RHO | --mass M] [--scale S] [--z-up] [--repair] [--json]`
+void addMeshInertiaCommand(CLI::App& app) {
+  struct Args {
+    std::string file;
+    double density{1000.0}, mass{0.0}, scale{1.0};
+    bool zUp{false}, repair{false}, json{false};
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "mesh-inertia", "Volume, centre of mass and inertia of a closed mesh (any assimp format)");
+  cmd->add_option("FILE", args->file, "mesh file")->required();
+  auto* density = cmd->add_option("--density", args->density, "density [kg/m^3] (default 1000)");
+  cmd->add_option("--mass", args->mass, "total mass [kg] instead of a density")->excludes(density);
+  cmd->add_option("--scale", args->scale, "file units to metres, e.g. 0.001 for mm (default 1)");
+  cmd->add_flag("--z-up", args->zUp, "the file is z-up: convert to exozero's y-up frames");
+  cmd->add_flag("--repair", args->repair,
+                "weld vertices, drop degenerate triangles, fix orientation instead of refusing");
+  cmd->add_flag("--json", args->json, "print one JSON object");
+  cmd->callback([args, cmd] {
+    exo::meshes::MeshInertiaOptions o;
+    o.import.scale = args->scale;
+    if (args->zUp) o.import.R_MF = exo::meshes::zUpToYUp();
+    o.validation.repair = args->repair;
+    o.mass = cmd->count("--mass") ? exo::meshes::MassSpec::mass(args->mass)
+                                  : exo::meshes::MassSpec::density(args->density);
+    const auto report = exo::meshes::calcMeshInertia(args->file, o);
+    std::cout << (args->json ? formatJson(report) : formatText(report));
+  });
+}
+
+/// `exozero mesh-gen [--out DIR] [dimension options]`: writes the default meshes/assets/*.stl.
+void addMeshGenCommand(CLI::App& app) {
+  auto out = std::make_shared<std::string>("meshes/assets");
+  auto p = std::make_shared<exo::meshes::DefaultAssetParams>();
+  CLI::App* cmd = app.add_subcommand("mesh-gen", "Write the exo link and human segment meshes (STL)");
+  cmd->add_option("--out", *out, "output directory (default meshes/assets)");
+  cmd->add_option("--exo-upper-arm", p->exoUpperArmLength, "exo upper-arm link length [m] (0.28)");
+  cmd->add_option("--exo-forearm", p->exoForearmLength, "exo forearm link length [m] (0.25)");
+  cmd->add_option("--upper-arm", p->upperArmLength, "human upper-arm length [m] (0.28)");
+  cmd->add_option("--forearm", p->forearmLength, "human forearm length [m] (0.26)");
+  cmd->add_option("--hand", p->handLength, "human hand length [m] (0.19)");
+  cmd->callback([out, p] {
+    std::cout << exo::meshes::writeAssets(*out, exo::meshes::makeDefaultAssets(*p));
+  });
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace exo::app;
   CLI::App app{"exozero: zero-force (transparent) control of upper-limb exoskeletons"};
   app.set_version_flag("--version", std::string("exozero ") + exo::kVersion);
   app.require_subcommand(1);
-
-  bool infoJson = false;
-  auto* info = app.add_subcommand("info", "Versions of the linked libraries and a model summary");
-  info->add_flag("--json", infoJson, "Print one JSON object");
-
-  KinematicsOptions kin;
-  std::string kinQ = "0,0,0,0,0";
-  auto* kinematics = app.add_subcommand(
-      "kinematics", "Joint frame origins, end effector and its 3x5 Jacobian at a configuration");
-  kinematics->add_option("--exo", kin.preset, "Kinematic preset: anatomical | seed-dh")
-      ->check(CLI::IsMember({"anatomical", "seed-dh"}));
-  kinematics->add_option("--q", kinQ, "Joint angles q0,q1,q2,q3,q4 [rad]");
-  kinematics->add_flag("--json", kin.json, "Print one JSON object");
-
-  ExoSimOptions sim;
-  std::string simQ = "0,0,0,0,0", simQd = "0,0,0,0,0";
-  auto* exoSim = app.add_subcommand("exo-sim", "Simulate the exo alone from an initial state");
-  exoSim->add_option("--exo", sim.preset, "Kinematic preset: anatomical | seed-dh")
-      ->check(CLI::IsMember({"anatomical", "seed-dh"}));
-  exoSim->add_option("--exo-file", sim.exoFile, "Exo parameter YAML file (instead of --exo)");
-  exoSim->add_option("--q", simQ, "Initial joint angles [rad]");
-  exoSim->add_option("--qdot", simQd, "Initial joint velocities [rad/s]");
-  exoSim->add_option("--duration", sim.duration, "Simulated time [s]");
-  exoSim->add_option("--controller", sim.controller, "none | gravity (u = G^(q), nominal model)");
-  exoSim->add_flag("--json", sim.json, "Print one JSON object");
-
+  addInfoCommand(app);
+  addKinematicsCommand(app);
+  addExoSimCommand(app);
+  addMeshInertiaCommand(app);
+  addMeshGenCommand(app);
   try {
-    app.parse(argc, argv);
-    if (*info) return runInfo(infoJson);
-    if (*kinematics) {
-      kin.q = parseVector5(kinQ, "--q");
-      return runKinematics(kin);
-    }
-    if (*exoSim) {
-      sim.q = parseVector5(simQ, "--q");
-      sim.qdot = parseVector5(simQd, "--qdot");
-      return runExoSim(sim);
-    }
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const std::exception& e) {
-    std::cerr << "exozero: error: " << e.what() << "\n";
+    CLI11_PARSE(app, argc, argv);
+  } catch (const std::exception& e) {  // only main catches: one line, non-zero exit
+    std::cerr << "exozero: error: " << e.what() << '\n';
     return 1;
   }
   return 0;
