@@ -125,7 +125,7 @@ class UnitCoupler : public SimTK::Constraint::Custom::Implementation {
 }  // namespace
 
 ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
-                       const ExoParams& params)
+                       const ExoParams& params, const Transform& X_GB)
     : m_matter(matter), m_params(params), m_actuation(forces, matter) {
   validate(m_params);
   MobilizedBody parent = matter.Ground();
@@ -142,6 +142,7 @@ ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForc
       X_PF = anatomicalJointFrame(m_params, k, true);
       X_BM = anatomicalJointFrame(m_params, k, false);
     }
+    if (k == 0) X_PF = X_GB * X_PF;
     MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
     m_links[static_cast<std::size_t>(k)] = pin.getMobilizedBodyIndex();
     parent = pin;

@@ -20,8 +20,10 @@ class ExoBuilder {
  public:
   /// Adds bodies, joints, friction, stops, gravity-free actuator inputs. Gravity itself is a
   /// system-wide force added by whoever owns the system (ExoSystem, coupling::World).
+  /// `X_GB`: pose of the exo base (its shoulder centre and axes) in ground; identity = the exo's
+  /// shoulder centre on the ground origin. A shifted base models exo-human joint misalignment.
   ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
-             const ExoParams& params);
+             const ExoParams& params, const SimTK::Transform& X_GB = SimTK::Transform());
 
   const ExoParams& params() const { return m_params; }
   const SimTK::MobilizedBody& link(int i) const;

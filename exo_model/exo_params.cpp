@@ -52,7 +52,7 @@ void setAnatomicalGeometry(ExoParams& p) {
   p.links[4] = cylinderLink(0.5, Vector3(0.0, -0.80 * Lf, 0.0), 0.08, 0.050, 1);  // ring + handle
   p.frames = {
       {"upper_arm", 2, Vector3(0.0, -p.upperArmCuffDistance, 0.0)},
-      {"forearm", 4, Vector3(0.0, -p.forearmCuffDistance, 0.0)},
+      {"forearm", 3, Vector3(0.0, -p.forearmCuffDistance, 0.0)},
       {"handle", 4, Vector3(0.0, -(Lf + p.handleOffset), 0.0)},
       {"end_effector", 4, Vector3(0.0, -(Lf + p.handleOffset), 0.0)},
   };

@@ -84,7 +84,7 @@ struct ExoParams {
   bool actuatorDynamics{true};    ///< torque bandwidth and delay (ExoActuatorModel)
   bool jointStops{true};
 
-  /// Cuff mounts, handle and end effector. Anatomical: "upper_arm" (link 2), "forearm" (link 4),
+  /// Cuff mounts, handle and end effector. Anatomical: "upper_arm" (link 2), "forearm" (link 3),
   /// "handle" (link 4, at the palm), "end_effector" (= handle point). Seed-dh: "end_effector" at
   /// the origin of DH frame 5.
   std::vector<ExoFrameSpec> frames;

@@ -1,0 +1,6 @@
+# coupling: straps, sensor models, the co-simulation World (exo + human + cuffs in one Simbody
+# system) and its fixed-rate loop.
+add_library(exozero_coupling strap.cpp sensors.cpp world.cpp)
+target_include_directories(exozero_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(exozero_coupling PUBLIC exozero_exo_model exozero_human_model)
+target_precompile_headers(exozero_coupling REUSE_FROM exozero_exo_model)

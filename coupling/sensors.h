@@ -1,0 +1,49 @@
+#pragma once
+/// Sensor models: what the controller's Observation is made of (DESIGN.md section 5).
+///  - encoders: q quantised to the resolution; q' the backward difference of the quantised q,
+///    first-order low-pass filtered (cut-off velocityCutoffHz);
+///  - load cells, per cuff: w = LPF(delay(w_true + bias + noise)) in the cuff frame.
+/// tau_int = sum_c J_c(q_meas)^T [R_GC w_c] from the controller's nominal kinematics.
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "core/observation.h"
+#include "core/rng.h"
+#include "exo_model/nominal_model.h"
+
+namespace exo::coupling {
+
+struct SensorParams {
+  EncoderParams encoder;
+  LoadCellParams loadCell;
+};
+
+class SensorModel {
+ public:
+  SensorModel(const SensorParams& p, std::vector<std::string> cuffNames, std::vector<int> cuffLinks,
+              double controlPeriod, std::uint64_t seed);
+  /// Starts a run: the velocity filter at the true q', the load-cell filters at their input.
+  void reset(const Vector5& q, const Vector5& qdot, const std::vector<Vector6>& w_true);
+  /// One control instant: builds the observation from the true q and cuff wrenches (cuff frames).
+  Observation measure(double t, const Vector5& q, const std::vector<Vector6>& w_true,
+                      const NominalModel& kinematics);
+
+ private:
+  SensorParams m_p;
+  std::vector<std::string> m_names;
+  std::vector<int> m_links;
+  double m_dt, m_velAlpha, m_cellAlpha;
+  int m_delaySteps{0};
+  Rng m_rng;
+  Vector5 m_prevQ{Vector5::Zero()}, m_qdot{Vector5::Zero()};
+  std::vector<Vector6> m_filtered;
+  std::vector<std::deque<Vector6>> m_delay;
+};
+
+/// tau_int = sum_c J_c^T [R_GC w_c] for cuff wrenches given in their cuff frames.
+Vector5 calcInteractionTorque(const NominalModel& kinematics, const Vector5& q,
+                              const std::vector<std::string>& cuffs,
+                              const std::vector<Vector6>& w_C);
+
+}  // namespace exo::coupling

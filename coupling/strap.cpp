@@ -1,0 +1,140 @@
+#include "coupling/strap.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace exo::coupling {
+
+using SimTK::Vec3;
+
+void validate(const StrapParams& p) {
+  for (int i = 0; i < 3; ++i) {
+    EXO_THROW_UNLESS(std::isfinite(p.stiffness[i]) && p.stiffness[i] > 0,
+                     "strap {}: stiffness must be > 0 N/m, got {}", p.name, p.stiffness[i]);
+    EXO_THROW_UNLESS(std::isfinite(p.damping[i]) && p.damping[i] >= 0,
+                     "strap {}: damping must be >= 0 N s/m, got {}", p.name, p.damping[i]);
+  }
+  EXO_THROW_UNLESS(p.rotationalStiffness >= 0 && p.rotationalDamping >= 0,
+                   "strap {}: rotational stiffness and damping must be >= 0", p.name);
+  EXO_THROW_UNLESS(p.exponentialScale > 0, "strap {}: exponential_scale must be > 0 m", p.name);
+  EXO_THROW_UNLESS(p.freePlay >= 0 && p.freePlay < 0.1, "strap {}: free_play must be in [0, 0.1) m",
+                   p.name);
+}
+
+namespace {
+Vector3 toE(const Vec3& v) { return Vector3(v[0], v[1], v[2]); }
+Vec3 toS(const Vector3& v) { return Vec3(v[0], v[1], v[2]); }
+}  // namespace
+
+class StrapForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  StrapForceImpl(const StrapParams& p, const SimTK::MobilizedBody& e, const SimTK::Transform& X_EC,
+                 const SimTK::MobilizedBody& h, const SimTK::Transform& X_HC)
+      : m_p(p), m_exo(e), m_human(h), m_X_EC(X_EC), m_X_HC(X_HC) {}
+
+  const StrapParams& params() const { return m_p; }
+  void setHumanFrame(const SimTK::Transform& X) { m_X_HC = X; }
+  const SimTK::MobilizedBody& exoBody() const { return m_exo; }
+  const SimTK::MobilizedBody& humanBody() const { return m_human; }
+  const SimTK::Transform& exoFrame() const { return m_X_EC; }
+
+  /// Spring force per cuff axis f_i = -dv_i/dx_i and the potential.
+  void spring(const Vector3& x, Vector3& f, double& V) const {
+    V = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double a = std::abs(x[i]), d = std::max(a - m_p.freePlay, 0.0);
+      const double sg = (x[i] > 0) - (x[i] < 0);
+      const double k = m_p.stiffness[i];
+      if (m_p.model == StrapModel::kLinear) {
+        f[i] = -k * d * sg;
+        V += 0.5 * k * d * d;
+      } else {
+        const double x0 = m_p.exponentialScale, e = std::exp(d / x0);
+        f[i] = -k * x0 * (e - 1.0) * sg;
+        V += k * x0 * x0 * (e - 1.0 - d / x0);
+      }
+    }
+  }
+
+  CuffWrench wrench(const SimTK::State& s, bool withDamping = true) const {
+    const SimTK::Transform X_GC = m_exo.getBodyTransform(s) * m_X_EC;
+    const SimTK::Transform X_GH = m_human.getBodyTransform(s) * m_X_HC;
+    const SimTK::Rotation& R_GC = X_GC.R();
+    const Vec3 p = X_GC.p() - X_GH.p();
+    Vector3 f_C;
+    double V;
+    spring(toE(~R_GC * p), f_C, V);
+    Vec3 F = R_GC * toS(f_C);
+    // Rotation vector of R_GC R_GH^T (ground).
+    const SimTK::Vec4 aa = (R_GC * ~X_GH.R()).convertRotationToAngleAxis();
+    const Vec3 theta = aa[0] * Vec3(aa[1], aa[2], aa[3]);
+    Vec3 T = -m_p.rotationalStiffness * theta;
+    if (withDamping) {
+      const Vec3 vE = m_exo.findStationVelocityInGround(s, m_X_EC.p());
+      const Vec3 vH = m_human.findStationVelocityInGround(s, m_X_HC.p());
+      const Vec3 v_C = ~R_GC * (vE - vH);
+      Vec3 fd_C;
+      for (int i = 0; i < 3; ++i) fd_C[i] = -m_p.damping[i] * v_C[i];
+      F += R_GC * fd_C;
+      const Vec3 w = m_exo.getBodyAngularVelocity(s) - m_human.getBodyAngularVelocity(s);
+      T -= m_p.rotationalDamping * w;
+    }
+    T -= p % F;  // the exo-side torque that the cuff-frame deflection implies (see header)
+    CuffWrench out;
+    out.force_G = toE(F);
+    out.torque_G = toE(T);
+    out.deflection_G = toE(p);
+    const Vec3 Fc = ~R_GC * F, Tc = ~R_GC * T;
+    out.w_C << Tc[0], Tc[1], Tc[2], Fc[0], Fc[1], Fc[2];
+    return out;
+  }
+
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
+    const CuffWrench w = wrench(s);
+    const SimTK::Transform X_GC = m_exo.getBodyTransform(s) * m_X_EC;
+    const SimTK::Transform X_GH = m_human.getBodyTransform(s) * m_X_HC;
+    const Vec3 F = toS(w.force_G), T = toS(w.torque_G);
+    // Exo: force F at its cuff point plus T. Human: -F at its point; its moment is -(T + p x F).
+    const Vec3 rE = X_GC.p() - m_exo.getBodyOriginLocation(s);
+    const Vec3 rH = X_GH.p() - m_human.getBodyOriginLocation(s);
+    const Vec3 p = X_GC.p() - X_GH.p();
+    bodyForces[m_exo.getMobilizedBodyIndex()] += SimTK::SpatialVec(T + rE % F, F);
+    bodyForces[m_human.getMobilizedBodyIndex()] += SimTK::SpatialVec(-(T + p % F) - rH % F, -F);
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
+    const SimTK::Transform X_GC = m_exo.getBodyTransform(s) * m_X_EC;
+    const SimTK::Transform X_GH = m_human.getBodyTransform(s) * m_X_HC;
+    Vector3 f;
+    double V;
+    spring(toE(~X_GC.R() * (X_GC.p() - X_GH.p())), f, V);
+    const SimTK::Vec4 aa = (X_GC.R() * ~X_GH.R()).convertRotationToAngleAxis();
+    return V + 0.5 * m_p.rotationalStiffness * aa[0] * aa[0];
+  }
+
+ private:
+  StrapParams m_p;
+  SimTK::MobilizedBody m_exo, m_human;
+  SimTK::Transform m_X_EC, m_X_HC;
+};
+
+Strap::Strap(SimTK::GeneralForceSubsystem& forces, const SimTK::SimbodyMatterSubsystem&,
+             const StrapParams& params, const SimTK::MobilizedBody& exoBody,
+             const SimTK::Transform& X_EC, const SimTK::MobilizedBody& humanBody,
+             const SimTK::Transform& X_HC) {
+  validate(params);
+  auto* impl = new StrapForceImpl(params, exoBody, X_EC, humanBody, X_HC);
+  SimTK::Force::Custom(forces, impl);
+  m_impl = impl;
+}
+
+const StrapParams& Strap::params() const { return m_impl->params(); }
+CuffWrench Strap::calcWrench(const SimTK::State& s) const { return m_impl->wrench(s); }
+void Strap::setHumanFrame(const SimTK::Transform& X_HC) { m_impl->setHumanFrame(X_HC); }
+const SimTK::MobilizedBody& Strap::exoBody() const { return m_impl->exoBody(); }
+const SimTK::MobilizedBody& Strap::humanBody() const { return m_impl->humanBody(); }
+const SimTK::Transform& Strap::exoFrame() const { return m_impl->exoFrame(); }
+
+}  // namespace exo::coupling

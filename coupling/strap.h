@@ -1,0 +1,68 @@
+#pragma once
+/// Straps (cuffs): a 6-axis compliant element between a frame on an exo link and a point/frame on
+/// a human segment (DESIGN.md section 5). It never produces NaN at zero deflection.
+///
+/// With p = p_E - p_H the deflection (exo cuff origin minus human attachment point, ground) and
+/// x = R_GC^T p its cuff-frame components, the spring potential is V(x) = sum_i v_i(x_i) with
+///   linear:       v_i = 1/2 k_i d_i^2,                       d_i = max(|x_i| - play, 0)
+///   exponential:  v_i = k_i x0^2 (e^(d_i/x0) - 1 - d_i/x0)   (tangent stiffness k_i at rest)
+/// so F_E = -R_GC grad V (force on the exo at its cuff point, -F_E on the human at its point) and,
+/// because x is measured in the exo's cuff frame, the exo also gets the torque -p x F_E: this
+/// makes anisotropic cuffs exactly conservative and the pair moment-free. Rotation: torque
+/// -k_r theta on the exo (+ on the human), theta the rotation vector of R_GC R_GH^T, exactly
+/// conservative (V = 1/2 k_r |theta|^2). Damping: -c_i on the cuff-frame relative velocity, -c_r
+/// on the relative angular velocity.
+#include <memory>
+#include <string>
+
+#include "core/simbody.h"
+#include "core/types.h"
+
+namespace exo::coupling {
+
+enum class StrapModel { kLinear, kExponential };
+
+struct StrapParams {
+  std::string name{"forearm"};        ///< cuff name
+  std::string exoFrame{"forearm"};    ///< exo frame (ExoParams::frames) the cuff is mounted on
+  std::string humanSegment{"forearm"};///< upper_arm | forearm | hand
+  StrapModel model{StrapModel::kLinear};
+  Vector3 stiffness{Vector3::Constant(3000.0)};  ///< k_i, cuff axes [N/m] (measured 2-4.5 kN/m)
+  Vector3 damping{Vector3::Constant(30.0)};       ///< c_i [N s/m]
+  double rotationalStiffness{5.0};    ///< k_r [N m/rad]
+  double rotationalDamping{0.05};     ///< c_r [N m s/rad]
+  double exponentialScale{0.01};      ///< x0 [m] of the exponential model
+  double freePlay{0.0};               ///< dead zone per axis [m]
+};
+
+void validate(const StrapParams& p);
+
+/// The wrench the human applies to the exo through one cuff, about the exo cuff origin.
+struct CuffWrench {
+  Vector3 torque_G{Vector3::Zero()}, force_G{Vector3::Zero()};  ///< in ground
+  Vector6 w_C{Vector6::Zero()};                                  ///< [torque; force] in cuff frame
+  Vector3 deflection_G{Vector3::Zero()};                         ///< p_E - p_H [m]
+};
+
+class StrapForceImpl;
+
+/// Adds one strap to the system; queries take a State realised to Velocity.
+class Strap {
+ public:
+  Strap(SimTK::GeneralForceSubsystem& forces, const SimTK::SimbodyMatterSubsystem& matter,
+        const StrapParams& params, const SimTK::MobilizedBody& exoBody, const SimTK::Transform& X_EC,
+        const SimTK::MobilizedBody& humanBody, const SimTK::Transform& X_HC);
+  const StrapParams& params() const;
+  CuffWrench calcWrench(const SimTK::State& s) const;
+  /// Sets the human-side frame (in the human segment) after topology: the world straps the cuff
+  /// on where the exo cuff is at the strap-on posture. Call before any simulation.
+  void setHumanFrame(const SimTK::Transform& X_HC);
+  const SimTK::MobilizedBody& exoBody() const;
+  const SimTK::MobilizedBody& humanBody() const;
+  const SimTK::Transform& exoFrame() const;
+
+ private:
+  StrapForceImpl* m_impl;
+};
+
+}  // namespace exo::coupling

@@ -1,0 +1,294 @@
+#include "coupling/world.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace exo::coupling {
+
+using SimTK::Transform;
+using SimTK::Vec3;
+
+IntegratorKind parseIntegratorKind(const std::string& n) {
+  if (n == "rk-merson") return IntegratorKind::kRungeKuttaMerson;
+  if (n == "rk3") return IntegratorKind::kRungeKutta3;
+  if (n == "rk-feldberg") return IntegratorKind::kRungeKuttaFeldberg;
+  if (n == "verlet") return IntegratorKind::kVerlet;
+  if (n == "semi-explicit-euler2") return IntegratorKind::kSemiExplicitEuler2;
+  EXO_THROW("unknown integrator '{}': expected rk-merson, rk3, rk-feldberg, verlet or "
+            "semi-explicit-euler2", n);
+}
+
+const char* toString(IntegratorKind k) {
+  switch (k) {
+    case IntegratorKind::kRungeKuttaMerson: return "rk-merson";
+    case IntegratorKind::kRungeKutta3: return "rk3";
+    case IntegratorKind::kRungeKuttaFeldberg: return "rk-feldberg";
+    case IntegratorKind::kVerlet: return "verlet";
+    default: return "semi-explicit-euler2";
+  }
+}
+
+const char* toString(StepStatus s) {
+  switch (s) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kNonFinite: return "non-finite state";
+    case StepStatus::kDiverged: return "diverged";
+    default: return "integrator failed";
+  }
+}
+
+std::vector<StrapParams> defaultStraps() {
+  StrapParams upper;
+  upper.name = "upper_arm";
+  upper.exoFrame = "upper_arm";
+  upper.humanSegment = "upper_arm";
+  StrapParams fore;
+  fore.name = "forearm";
+  fore.exoFrame = "forearm";
+  fore.humanSegment = "forearm";
+  StrapParams handle;
+  handle.name = "handle";
+  handle.exoFrame = "handle";
+  handle.humanSegment = "hand";
+  handle.rotationalStiffness = 2.0;  // a grasped handle: softer in rotation than a strapped cuff
+  return {upper, fore, handle};
+}
+
+namespace {
+
+std::unique_ptr<SimTK::Integrator> makeIntegrator(const SimTK::MultibodySystem& sys,
+                                                  const IntegratorParams& p) {
+  std::unique_ptr<SimTK::Integrator> i;
+  switch (p.kind) {
+    case IntegratorKind::kRungeKuttaMerson: i = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys); break;
+    case IntegratorKind::kRungeKutta3: i = std::make_unique<SimTK::RungeKutta3Integrator>(sys); break;
+    case IntegratorKind::kRungeKuttaFeldberg: i = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(sys); break;
+    case IntegratorKind::kVerlet: i = std::make_unique<SimTK::VerletIntegrator>(sys); break;
+    default: i = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys); break;
+  }
+  i->setAccuracy(p.accuracy);
+  i->setAllowInterpolation(false);  // every step ends exactly on a control instant (ZOH)
+  return i;
+}
+
+}  // namespace
+
+World::World(const WorldParams& p)
+    : m_p(p), m_matter(m_system), m_forces(m_system), m_loads(m_forces, m_matter) {
+  EXO_THROW_UNLESS(p.controlPeriod > 0 && p.controlPeriod <= 0.1,
+                   "control_period must be in (0, 0.1] s, got {}", p.controlPeriod);
+  EXO_THROW_UNLESS(p.integrator.accuracy > 0 && p.integrator.accuracy < 1,
+                   "integrator accuracy must be in (0, 1), got {}", p.integrator.accuracy);
+  EXO_THROW_UNLESS(p.withExo || p.withHuman, "a world needs the exo, the human or both");
+  if (p.withExo) {
+    m_exo.emplace(m_matter, m_forces, p.exo, Transform(toVec3(p.exoShoulderOffset)));
+    m_kinematics = std::make_unique<NominalModel>(p.exo);
+    m_actuators.emplace(p.exo, p.controlPeriod);
+  }
+  if (p.withHuman) m_human = human::addHumanToSystem(m_matter, m_forces, p.human);
+  if (p.withExo && p.withHuman) {
+    for (const StrapParams& sp : p.straps) {
+      const int f = p.exo.findFrame(sp.exoFrame);
+      EXO_THROW_UNLESS(f >= 0, "strap {}: the exo has no frame '{}'", sp.name, sp.exoFrame);
+      const ExoFrameSpec& spec = p.exo.frames[static_cast<std::size_t>(f)];
+      SimTK::MobilizedBodyIndex hb;
+      if (sp.humanSegment == "upper_arm") hb = m_human->upper_arm;
+      else if (sp.humanSegment == "forearm") hb = m_human->forearm;
+      else if (sp.humanSegment == "hand") hb = m_human->hand;
+      else EXO_THROW("strap {}: human_segment must be upper_arm, forearm or hand, got '{}'", sp.name, sp.humanSegment);
+      m_straps.emplace_back(m_forces, m_matter, sp, m_exo->link(spec.link), Transform(toVec3(spec.p_L)),
+                            m_matter.getMobilizedBody(hb), Transform());
+      m_cuffNames.push_back(sp.exoFrame);
+      m_cuffLinks.push_back(spec.link);
+    }
+  }
+  SimTK::Force::Gravity(m_forces, m_matter, toVec3(p.exo.gravity));
+  m_system.realizeTopology();
+  m_initial = m_system.getDefaultState();
+
+  // Strap the cuffs on at the strap-on posture: each human-side frame is where its exo cuff frame
+  // is then (aligned models: the same point of both).
+  if (!m_straps.empty()) {
+    SimTK::State s = m_initial;
+    m_exo->setQ(s, p.strapPosture);
+    m_human->setJointAngles(s, p.strapPosture);
+    m_system.realize(s, SimTK::Stage::Position);
+    for (Strap& strap : m_straps) {
+      const Transform X_GC = strap.exoBody().getBodyTransform(s) * strap.exoFrame();
+      strap.setHumanFrame(~strap.humanBody().getBodyTransform(s) * X_GC);
+    }
+  }
+  m_sensors = std::make_unique<SensorModel>(p.sensors, m_cuffNames, m_cuffLinks, p.controlPeriod, p.seed);
+  m_integ = makeIntegrator(m_system, p.integrator);
+}
+
+World::~World() = default;
+
+int World::addLoadSite(const ExternalLoadSite& site) {
+  SimTK::MobilizedBodyIndex b;
+  const std::string& n = site.body;
+  if (n.rfind("human_", 0) == 0) {
+    EXO_THROW_UNLESS(hasHuman(), "external force on '{}' but the world has no human", n);
+    if (n == "human_hand") b = m_human->hand;
+    else if (n == "human_forearm") b = m_human->forearm;
+    else if (n == "human_upper_arm") b = m_human->upper_arm;
+  } else if (n.rfind("exo_", 0) == 0) {
+    EXO_THROW_UNLESS(hasExo(), "external force on '{}' but the world has no exo", n);
+    if (n == "exo_handle" || n == "exo_end_effector") {
+      const int f = m_p.exo.findFrame(n == "exo_handle" && m_p.exo.findFrame("handle") >= 0 ? "handle" : "end_effector");
+      const ExoFrameSpec& spec = m_p.exo.frames[static_cast<std::size_t>(f)];
+      m_sites.emplace_back(m_exo->link(spec.link).getMobilizedBodyIndex(), toVec3(spec.p_L + site.point));
+      m_siteForces.push_back(Vector3::Zero());
+      return static_cast<int>(m_sites.size()) - 1;
+    }
+    for (int i = 0; i < kNumJoints; ++i)
+      if (n == fmt::format("exo_link{}", i)) b = m_exo->link(i).getMobilizedBodyIndex();
+  }
+  EXO_THROW_UNLESS(b.isValid(), "unknown body '{}' for an external force: expected human_hand, "
+                   "human_forearm, human_upper_arm, exo_handle, exo_end_effector or exo_link0..4", n);
+  m_sites.emplace_back(b, toVec3(site.point));
+  m_siteForces.push_back(Vector3::Zero());
+  return static_cast<int>(m_sites.size()) - 1;
+}
+
+void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5> humanQ0,
+                  std::optional<Vector5> humanQdot0, const human::MuscleVector& activations) {
+  SimTK::State s = m_initial;
+  if (m_exo) {
+    m_exo->setQ(s, q0);
+    m_exo->setQDot(s, qdot0);
+    m_actuators->reset();
+  }
+  if (m_human) {
+    m_human->setJointAngles(s, humanQ0.value_or(q0));
+    m_human->setJointSpeeds(s, humanQdot0.value_or(qdot0));
+    m_human->setMuscleActivations(s, activations);
+  }
+  m_command.setZero();
+  m_applied.setZero();
+  m_humanControls = {};
+  for (auto& f : m_siteForces) f.setZero();
+  applyInputs(s);
+  m_integ->initialize(s);
+  m_message.clear();
+  if (m_exo) {
+    std::vector<Vector6> w;
+    for (const auto& c : cuffWrenches()) w.push_back(c.w_C);
+    m_sensors->reset(m_exo->getQ(state()), m_exo->getQDot(state()), w);
+  }
+}
+
+void World::applyInputs(SimTK::State& s) {
+  if (m_exo) m_exo->setActuatorTorques(s, m_applied);
+  if (m_human) m_human->setControls(s, m_humanControls);
+  m_loads.clearAllBodyForces(s);
+  if (!m_sites.empty()) m_system.realize(s, SimTK::Stage::Position);
+  for (std::size_t i = 0; i < m_sites.size(); ++i)
+    if (m_siteForces[i].squaredNorm() > 0)
+      m_loads.addForceToBodyPoint(s, m_matter.getMobilizedBody(m_sites[i].first), m_sites[i].second,
+                                  toVec3(m_siteForces[i]));
+}
+
+Observation World::observe() {
+  EXO_DEMAND(m_exo.has_value(), "observe() needs an exo");
+  std::vector<Vector6> w;
+  for (const auto& c : cuffWrenches()) w.push_back(c.w_C);
+  return m_sensors->measure(time(), m_exo->getQ(state()), w, *m_kinematics);
+}
+
+void World::setExoCommand(const Vector5& u) { m_command = u; }
+void World::setHumanControls(const human::HumanControls& c) { m_humanControls = c; }
+void World::setExternalForce(int site, const Vector3& f) {
+  EXO_DEMAND(site >= 0 && site < static_cast<int>(m_siteForces.size()), "load site {}", site);
+  m_siteForces[static_cast<std::size_t>(site)] = f;
+}
+
+StepStatus World::step() {
+  if (m_exo) m_applied = m_actuators->update(m_command);
+  applyInputs(m_integ->updAdvancedState());
+  const double tNext = m_integ->getTime() + m_p.controlPeriod;
+  try {
+    while (m_integ->getTime() < tNext - 1e-9 * m_p.controlPeriod) {
+      const auto status = m_integ->stepTo(tNext);
+      if (status == SimTK::Integrator::EndOfSimulation || m_integ->isSimulationOver()) {
+        m_message = fmt::format("integrator stopped at t = {:.6f} s: {}", m_integ->getTime(),
+                                SimTK::Integrator::getTerminationReasonString(m_integ->getTerminationReason()));
+        return StepStatus::kIntegratorFailed;
+      }
+    }
+  } catch (const std::exception& e) {
+    m_message = fmt::format("integrator failed at t = {:.6f} s: {}", m_integ->getTime(), e.what());
+    std::replace(m_message.begin(), m_message.end(), '\n', ' ');
+    return StepStatus::kIntegratorFailed;
+  }
+  const SimTK::State& s = state();
+  const SimTK::Vector& y = s.getY();
+  for (int i = 0; i < y.size(); ++i)
+    if (!std::isfinite(y[i])) {
+      m_message = fmt::format("non-finite state at t = {:.6f} s", s.getTime());
+      return StepStatus::kNonFinite;
+    }
+  const SimTK::Vector& u = s.getU();
+  for (int i = 0; i < u.size(); ++i)
+    if (std::abs(u[i]) > m_p.divergenceSpeed) {
+      m_message = fmt::format("diverged at t = {:.6f} s: a joint speed exceeds {} rad/s", s.getTime(),
+                              m_p.divergenceSpeed);
+      return StepStatus::kDiverged;
+    }
+  for (const Strap& st : m_straps) {
+    const double d = st.calcWrench(s).deflection_G.norm();
+    if (d > m_p.divergenceDeflection) {
+      m_message = fmt::format("diverged at t = {:.6f} s: strap {} deflection {:.3f} m > {} m",
+                              s.getTime(), st.params().name, d, m_p.divergenceDeflection);
+      return StepStatus::kDiverged;
+    }
+  }
+  return StepStatus::kOk;
+}
+
+double World::time() const { return m_integ->getTime(); }
+const SimTK::State& World::state() const { return m_integ->getState(); }
+Vector5 World::exoQ() const { return m_exo->getQ(state()); }
+Vector5 World::exoQDot() const { return m_exo->getQDot(state()); }
+Vector5 World::humanQ() const { return m_human->getJointAngles(state()); }
+Vector5 World::humanQDot() const { return m_human->getJointSpeeds(state()); }
+
+std::vector<CuffWrench> World::cuffWrenches() const {
+  const SimTK::State& s = state();
+  m_system.realize(s, SimTK::Stage::Velocity);
+  std::vector<CuffWrench> out;
+  for (const Strap& st : m_straps) out.push_back(st.calcWrench(s));
+  return out;
+}
+
+Vector5 World::trueInteractionTorque() const {
+  const SimTK::State& s = state();
+  m_system.realize(s, SimTK::Stage::Velocity);
+  Vector5 tau = Vector5::Zero();
+  for (const Strap& st : m_straps) {
+    const CuffWrench w = st.calcWrench(s);
+    const int f = m_p.exo.findFrame(st.params().exoFrame);
+    const ExoFrameSpec& spec = m_p.exo.frames[static_cast<std::size_t>(f)];
+    Vector6 wG;
+    wG << w.torque_G, w.force_G;
+    tau += m_exo->calcFrameJacobian(s, spec.link, spec.p_L).transpose() * wG;
+  }
+  return tau;
+}
+
+double World::calcEnergy() const {
+  m_system.realize(state(), SimTK::Stage::Dynamics);
+  return m_system.calcEnergy(state());
+}
+
+double World::calcKineticEnergy() const {
+  m_system.realize(state(), SimTK::Stage::Velocity);
+  return m_system.calcKineticEnergy(state());
+}
+
+std::uint64_t World::integratorSteps() const {
+  return static_cast<std::uint64_t>(m_integ->getNumStepsTaken());
+}
+
+}  // namespace exo::coupling

@@ -1,0 +1,132 @@
+#pragma once
+/// The co-simulation world (DESIGN.md section 5): exo + human arm + straps in one
+/// SimTK::MultibodySystem, stepped at a fixed control period with zero-order hold on the exo
+/// torques, the human's controls and the external forces. The controller side only ever gets the
+/// sensor Observation; the truth accessors are for recording and metrics.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/simbody.h"
+#include "coupling/sensors.h"
+#include "coupling/strap.h"
+#include "exo_model/actuator_model.h"
+#include "exo_model/exo_builder.h"
+#include "exo_model/nominal_model.h"
+#include "human_model/human_builder.h"
+
+namespace exo::coupling {
+
+enum class IntegratorKind { kRungeKuttaMerson, kRungeKutta3, kRungeKuttaFeldberg, kVerlet,
+                            kSemiExplicitEuler2 };
+IntegratorKind parseIntegratorKind(const std::string& name);  ///< rk-merson, rk3, rk-feldberg, verlet, semi-explicit-euler2
+const char* toString(IntegratorKind kind);
+
+struct IntegratorParams {
+  IntegratorKind kind{IntegratorKind::kRungeKuttaMerson};
+  double accuracy{1e-5};  ///< Simbody's relative accuracy
+};
+
+enum class StepStatus { kOk, kNonFinite, kDiverged, kIntegratorFailed };
+const char* toString(StepStatus s);
+
+/// The three default cuffs: upper arm, forearm, hand handle.
+std::vector<StrapParams> defaultStraps();
+
+struct WorldParams {
+  ExoParams exo;                      ///< the plant exo
+  human::HumanParams human;
+  bool withExo{true};
+  bool withHuman{true};
+  std::vector<StrapParams> straps{defaultStraps()};
+  Vector3 exoShoulderOffset{Vector3::Zero()};  ///< exo shoulder centre in ground [m] (misalignment)
+  Vector5 strapPosture{Vector5::Zero()};       ///< posture at which the cuffs are at rest [rad]
+  SensorParams sensors;
+  IntegratorParams integrator;
+  double controlPeriod{0.001};        ///< [s]
+  std::uint64_t seed{1};              ///< sensor noise stream
+  double divergenceSpeed{50.0};       ///< |q'| above this [rad/s] ends the run as diverged
+  double divergenceDeflection{0.15};  ///< strap deflection above this [m] ends the run as diverged
+};
+
+/// Where an external force acts: "human_hand", "human_forearm", "human_upper_arm", "exo_handle",
+/// or "exo_link0".."exo_link4"; the point is in that body's frame [m].
+struct ExternalLoadSite {
+  std::string body{"human_hand"};
+  Vector3 point{Vector3::Zero()};
+};
+
+class World {
+ public:
+  explicit World(const WorldParams& p);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const WorldParams& params() const { return m_p; }
+  bool hasExo() const { return m_exo.has_value(); }
+  bool hasHuman() const { return m_human.has_value(); }
+  const ExoBuilder& exo() const { return *m_exo; }
+  const human::HumanHandles& human() const { return *m_human; }
+  const std::vector<Strap>& straps() const { return m_straps; }
+  int addLoadSite(const ExternalLoadSite& site);  ///< returns its index; force starts at zero
+
+  /// New episode: exo at (q0, qdot0); the human at (humanQ0, humanQdot0), by default aligned with
+  /// the exo (same q and q'); activations, actuator and sensor states reset.
+  void reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5> humanQ0 = std::nullopt,
+             std::optional<Vector5> humanQdot0 = std::nullopt,
+             const human::MuscleVector& activations = human::MuscleVector::Zero());
+
+  /// The controller's view now (encoders, load cells, tau_int from nominal kinematics).
+  Observation observe();
+  /// Inputs for the next control period (zero-order hold).
+  void setExoCommand(const Vector5& u);
+  void setHumanControls(const human::HumanControls& c);
+  void setExternalForce(int site, const Vector3& force_G);
+  /// Advances one control period.
+  StepStatus step();
+  std::string statusMessage() const { return m_message; }
+
+  double time() const;
+  const SimTK::State& state() const;
+  Vector5 exoQ() const;
+  Vector5 exoQDot() const;
+  Vector5 humanQ() const;
+  Vector5 humanQDot() const;
+  Vector5 appliedExoTorque() const { return m_applied; }
+  /// True cuff wrenches (Stage::Velocity), one per strap.
+  std::vector<CuffWrench> cuffWrenches() const;
+  /// True tau_int = sum J_c^T w_c from the plant's kinematics [N·m].
+  Vector5 trueInteractionTorque() const;
+  /// Total energy (kinetic + every potential) [J].
+  double calcEnergy() const;
+  double calcKineticEnergy() const;
+  std::uint64_t integratorSteps() const;
+
+ private:
+  void applyInputs(SimTK::State& s);
+
+  WorldParams m_p;
+  SimTK::MultibodySystem m_system;
+  SimTK::SimbodyMatterSubsystem m_matter;
+  SimTK::GeneralForceSubsystem m_forces;
+  std::optional<ExoBuilder> m_exo;
+  std::optional<human::HumanHandles> m_human;
+  std::vector<Strap> m_straps;
+  std::vector<std::string> m_cuffNames;
+  std::vector<int> m_cuffLinks;
+  SimTK::Force::DiscreteForces m_loads;
+  std::vector<std::pair<SimTK::MobilizedBodyIndex, SimTK::Vec3>> m_sites;
+  std::vector<Vector3> m_siteForces;
+  std::unique_ptr<NominalModel> m_kinematics;  // exact exo kinematics for the sensor layer
+  std::optional<ExoActuatorModel> m_actuators;
+  std::unique_ptr<SensorModel> m_sensors;
+  std::unique_ptr<SimTK::Integrator> m_integ;
+  SimTK::State m_initial;
+  Vector5 m_command{Vector5::Zero()}, m_applied{Vector5::Zero()};
+  human::HumanControls m_humanControls;
+  std::string m_message;
+};
+
+}  // namespace exo::coupling
