@@ -132,6 +132,11 @@ Strap::Strap(SimTK::GeneralForceSubsystem& forces, const SimTK::SimbodyMatterSub
 
 const StrapParams& Strap::params() const { return m_impl->params(); }
 CuffWrench Strap::calcWrench(const SimTK::State& s) const { return m_impl->wrench(s); }
+void Strap::addBodyForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& F) const {
+  SimTK::Vector_<Vec3> particles;
+  SimTK::Vector mobility;
+  m_impl->calcForce(s, F, particles, mobility);
+}
 void Strap::setHumanFrame(const SimTK::Transform& X_HC) { m_impl->setHumanFrame(X_HC); }
 const SimTK::MobilizedBody& Strap::exoBody() const { return m_impl->exoBody(); }
 const SimTK::MobilizedBody& Strap::humanBody() const { return m_impl->humanBody(); }

@@ -54,6 +54,9 @@ class Strap {
         const SimTK::MobilizedBody& humanBody, const SimTK::Transform& X_HC);
   const StrapParams& params() const;
   CuffWrench calcWrench(const SimTK::State& s) const;
+  /// Adds this strap's spatial forces (at body origins, ground frame) to `bodyForces`, exactly
+  /// as Simbody applies them.
+  void addBodyForces(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
   /// Sets the human-side frame (in the human segment) after topology: the world straps the cuff
   /// on where the exo cuff is at the strap-on posture. Call before any simulation.
   void setHumanFrame(const SimTK::Transform& X_HC);

@@ -1,0 +1,161 @@
+// The world as a whole: energy, integrator agreement, and the human in the loop.
+#include <gtest/gtest.h>
+
+#include "control/registry.h"
+#include "human_model/motor_control.h"
+#include "world_test_util.h"
+
+namespace exo::coupling {
+namespace {
+
+using test::alignedWorld;
+
+/// Gravity and undamped cuff springs on; every dissipative or non-conservative element off.
+WorldParams conservativeWorld() {
+  WorldParams p = alignedWorld(test::neutralPosture());
+  p.exo.friction = false;
+  p.exo.jointStops = false;
+  p.exo.actuatorDynamics = false;
+  for (auto& j : p.human.joints) j.stiffness = j.damping = j.limit_stiffness = j.limit_damping = 0.0;
+  for (auto& m : p.human.muscles) m.max_isometric_force = 1e-9;  // muscles (passive too) off
+  for (auto& s : p.straps) s.damping.setZero(), s.rotationalDamping = 0.0;
+  p.integrator.accuracy = 1e-9;
+  return p;
+}
+
+TEST(World, TotalEnergyIsConservedWithDampingAndControlOff) {
+  World w(conservativeWorld());
+  Vector5 qh = test::neutralPosture(), vh;
+  qh[3] += 0.05;  // the human starts displaced: the cuffs are loaded
+  vh << 0.3, -0.2, 0.4, -0.5, 0.6;
+  w.reset(test::neutralPosture(), Vector5::Zero(), qh, vh);
+  const double e0 = w.calcEnergy();
+  double peakKe = 0, drift = 0;
+  for (int k = 0; k < 2000; ++k) {
+    ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
+    peakKe = std::max(peakKe, w.calcKineticEnergy());
+    drift = std::max(drift, std::abs(w.calcEnergy() - e0));
+  }
+  std::printf("energy drift %.3e J, peak kinetic energy %.4f J\n", drift, peakKe);
+  EXPECT_GT(peakKe, 0.01);
+  EXPECT_LT(drift, 1e-5 * peakKe);
+}
+
+/// 2 s of the default world, human holding the neutral posture under the paper's scenario-1
+/// disturbance on the hand, exo under itsmc; returns exo and human q at the end.
+std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, double T = 2.0) {
+  WorldParams p = alignedWorld(test::neutralPosture());
+  p.integrator.kind = kind;
+  p.integrator.accuracy = accuracy;
+  World w(p);
+  const int hand = w.addLoadSite({"human_hand", Vector3(0, -0.08, 0)});
+  auto ctrl = control::buildController({"itsmc", {}, {}}, p.exo, p.controlPeriod, 0.01);
+  human::MotorController human(p.human, human::IntendedMotion(test::neutralPosture()).hold(T));
+  w.reset(test::neutralPosture(), Vector5::Zero());
+  const int steps = static_cast<int>(std::lround(T / p.controlPeriod));
+  for (int k = 0; k < steps; ++k) {
+    const double t = w.time();
+    const Observation obs = w.observe();
+    w.setExoCommand(ctrl->controller().update(obs));
+    w.setHumanControls(human.update({t, w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
+                                     w.human().getTorqueActivations(w.state())}));
+    w.setExternalForce(hand, Vector3(std::sin(t) * (t >= 2), 0.1 * std::cos(t) * (t >= 1), 0.2 * std::sin(t)));
+    const StepStatus st = w.step();
+    if (st != StepStatus::kOk) {
+      ADD_FAILURE() << toString(kind) << ": " << w.statusMessage();
+      break;
+    }
+  }
+  return {w.exoQ(), w.humanQ()};
+}
+
+TEST(World, EveryIntegratorAgreesWithATightReference) {
+  const auto ref = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-9);
+  struct Case {
+    IntegratorKind kind;
+    double accuracy, tolerance;  // tolerance on max |q - q_ref| [rad] after 2 s
+  };
+  for (const Case c : {Case{IntegratorKind::kRungeKuttaMerson, 1e-5, 1e-3},
+                       Case{IntegratorKind::kRungeKutta3, 1e-5, 1e-3},
+                       Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 1e-3},
+                       Case{IntegratorKind::kVerlet, 1e-5, 1e-3},
+                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2}}) {
+    const auto r = runCoSim(c.kind, c.accuracy);
+    const double err = std::max((r.first - ref.first).cwiseAbs().maxCoeff(),
+                                (r.second - ref.second).cwiseAbs().maxCoeff());
+    std::printf("%-22s accuracy %.0e: max |q - q_ref| = %.2e rad\n", toString(c.kind), c.accuracy, err);
+    EXPECT_LT(err, c.tolerance) << toString(c.kind);
+  }
+}
+
+struct ReachResult {
+  double rmsError{0};     ///< human elbow tracking RMS [rad]
+  double rmsCuff{0};      ///< RMS of the summed cuff force magnitudes [N]
+  double minActivation{1}, maxActivation{0};
+};
+
+/// The human reaches 60 deg with the elbow in 1 s (min-jerk), then holds 0.5 s.
+ReachResult reach(const std::string& exoController, bool withExo) {
+  Vector5 start = test::neutralPosture();
+  start[3] = 0.6;
+  Vector5 target = start;
+  target[3] += M_PI / 3;
+  WorldParams p = alignedWorld(start);
+  p.withExo = withExo;
+  World w(p);
+  std::unique_ptr<control::ControllerStack> ctrl;
+  if (withExo) ctrl = control::buildController({exoController, {}, {}}, p.exo, p.controlPeriod, 0.01);
+  human::IntendedMotion motion(start);
+  motion.reach(target, 1.0).hold(0.5);
+  human::MotorController human(p.human, motion);
+  w.reset(start, Vector5::Zero());
+  ReachResult r;
+  double se = 0, sf = 0;
+  const int steps = 1500;
+  for (int k = 0; k < steps; ++k) {
+    const double t = w.time();
+    if (withExo) w.setExoCommand(ctrl->controller().update(w.observe()));
+    w.setHumanControls(human.update({t, w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
+                                     w.human().getTorqueActivations(w.state())}));
+    EXPECT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
+    const double e = w.humanQ()[3] - motion.evaluate(w.time()).q[3];
+    se += e * e;
+    if (withExo) {
+      double f = 0;
+      for (const auto& c : w.cuffWrenches()) f += c.force_G.norm();
+      sf += f * f;
+    }
+    const auto a = w.human().getMuscleActivations(w.state());
+    r.minActivation = std::min(r.minActivation, a.minCoeff());
+    r.maxActivation = std::max(r.maxActivation, a.maxCoeff());
+  }
+  r.rmsError = std::sqrt(se / steps);
+  r.rmsCuff = std::sqrt(sf / steps);
+  return r;
+}
+
+TEST(World, HumanAloneTracksAMinJerkElbowReachWithin2Degrees) {
+  const ReachResult r = reach("none", false);
+  std::printf("human alone: RMS elbow error %.3f deg, activations in [%.3f, %.3f]\n",
+              r.rmsError * 180 / M_PI, r.minActivation, r.maxActivation);
+  EXPECT_LT(r.rmsError, 2.0 * M_PI / 180);
+  EXPECT_GE(r.minActivation, 0.0);
+  EXPECT_LE(r.maxActivation, 1.0);
+}
+
+TEST(World, UnpoweredExoLoadsTheCuffsMoreThanAGravityCompensatingOne) {
+  const ReachResult none = reach("none", true), gravity = reach("gravity", true),
+                    alone = reach("none", false);
+  std::printf("RMS cuff force: unpowered %.2f N, gravity %.2f N; RMS elbow error: alone %.3f, "
+              "gravity %.3f, unpowered %.3f deg\n", none.rmsCuff, gravity.rmsCuff,
+              alone.rmsError * 180 / M_PI, gravity.rmsError * 180 / M_PI, none.rmsError * 180 / M_PI);
+  EXPECT_GT(none.rmsCuff, 2.0 * gravity.rmsCuff);
+  EXPECT_LT(alone.rmsError, none.rmsError);
+  // Measured, not assumed: with gravity compensation the human tracks about as well as alone
+  // (1.54 vs 1.91 deg here; the exo's joint friction damps the human's delayed feedback loop),
+  // so we only require it to stay within 1 deg of the human alone.
+  EXPECT_LT(std::abs(gravity.rmsError - alone.rmsError), 1.0 * M_PI / 180);
+}
+
+}  // namespace
+}  // namespace exo::coupling
