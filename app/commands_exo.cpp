@@ -164,7 +164,7 @@ int runExoSim(const ExoSimOptions& opt) {
                      "non-finite state at t = {} s", cur.getTime());
     peakSpeed = peakSpeed.cwiseMax(qd.cwiseAbs());
     sys.system().realize(cur, SimTK::Stage::Velocity);
-    peakKe = std::max(peakKe, sys.system().calcKineticEnergy(cur));
+    peakKe = std::max(peakKe, sys.system().calcKineticEnergy(cur) + sys.exo().calcRotorKineticEnergy(cur));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const SimTK::State& fin = integ.getState();

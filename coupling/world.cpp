@@ -104,6 +104,7 @@ World::World(const WorldParams& p)
     }
   }
   SimTK::Force::Gravity(m_forces, m_matter, toVec3(p.exo.gravity));
+  if (m_exo) m_exo->addArmature(m_forces);  // last force element: it needs all the others
   m_system.realizeTopology();
   m_initial = m_system.getDefaultState();
 
@@ -279,12 +280,12 @@ Vector5 World::trueInteractionTorque() const {
 
 double World::calcEnergy() const {
   m_system.realize(state(), SimTK::Stage::Dynamics);
-  return m_system.calcEnergy(state());
+  return m_system.calcEnergy(state()) + (m_exo ? m_exo->calcRotorKineticEnergy(state()) : 0.0);
 }
 
 double World::calcKineticEnergy() const {
   m_system.realize(state(), SimTK::Stage::Velocity);
-  return m_system.calcKineticEnergy(state());
+  return m_system.calcKineticEnergy(state()) + (m_exo ? m_exo->calcRotorKineticEnergy(state()) : 0.0);
 }
 
 std::uint64_t World::integratorSteps() const {

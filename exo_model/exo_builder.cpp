@@ -1,5 +1,7 @@
 #include "exo_model/exo_builder.h"
 
+#include <Eigen/Cholesky>
+
 #include "core/error.h"
 
 namespace exo {
@@ -79,47 +81,45 @@ class JointFriction : public SimTK::Force::Custom::Implementation {
   std::array<ActuatorParams, kNumJoints> m_act;
 };
 
-/// Holonomic constraint q_rotor - q_link = 0 between two one-dof mobilizers, written out by hand
-/// (a CoordinateCoupler evaluates a general Function with allocating derivative calls).
-class UnitCoupler : public SimTK::Constraint::Custom::Implementation {
+/// Reflected rotor inertia D = diag(J_r N^2) added exactly to the exo's diagonal of M, with no
+/// extra bodies or constraints. Created after every other force element of the system, so the
+/// force arrays it receives already hold all other applied forces f. The exo's rows of the
+/// dynamics are then M_e q'' = b with b = f_e - c_e (Simbody's residual at q'' = 0; M is block
+/// diagonal between the exo and the human, who share no bodies). With the armature the true
+/// accelerations solve (M_e + D) x = b, so this element applies -D x and Simbody's forward
+/// dynamics returns exactly x.
+class ArmatureForce : public SimTK::Force::Custom::Implementation {
  public:
-  UnitCoupler(SimTK::SimbodyMatterSubsystem& matter, const MobilizedBody& rotor,
-              const MobilizedBody& link)
-      : Implementation(matter, 1, 0, 0) {
-    m_rotor = addConstrainedMobilizer(rotor);
-    m_link = addConstrainedMobilizer(link);
+  ArmatureForce(const SimTK::SimbodyMatterSubsystem& matter,
+                std::array<SimTK::MobilizedBodyIndex, kNumJoints> links, Vector5 armature)
+      : m_matter(matter), m_links(links), m_D(std::move(armature)) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<Vec3>&, SimTK::Vector& mobilityForces) const override {
+    std::array<int, kNumJoints> idx{};
+    for (int i = 0; i < kNumJoints; ++i)
+      idx[static_cast<std::size_t>(i)] = m_matter.getMobilizedBody(m_links[static_cast<std::size_t>(i)]).getFirstUIndex(s);
+    SimTK::Vector zero(m_matter.getNumMobilities(), 0.0), residual;
+    m_matter.calcResidualForceIgnoringConstraints(s, mobilityForces, bodyForces, zero, residual);
+    Vector5 b;
+    Matrix5 Me;
+    SimTK::Vector e(m_matter.getNumMobilities(), 0.0), Mcol;
+    for (int c = 0; c < kNumJoints; ++c) {
+      b[c] = -residual[idx[static_cast<std::size_t>(c)]];
+      e[idx[static_cast<std::size_t>(c)]] = 1.0;
+      m_matter.multiplyByM(s, e, Mcol);
+      e[idx[static_cast<std::size_t>(c)]] = 0.0;
+      for (int r = 0; r < kNumJoints; ++r) Me(r, c) = Mcol[idx[static_cast<std::size_t>(r)]];
+    }
+    Me.diagonal() += m_D;
+    const Vector5 x = Me.ldlt().solve(b);
+    for (int i = 0; i < kNumJoints; ++i) mobilityForces[idx[static_cast<std::size_t>(i)]] -= m_D[i] * x[i];
   }
-  Implementation* clone() const override { return new UnitCoupler(*this); }
-
-  void calcPositionErrors(const SimTK::State& s, const SimTK::Array_<Transform, SimTK::ConstrainedBodyIndex>&,
-                          const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
-                          SimTK::Array_<SimTK::Real>& perr) const override {
-    perr[0] = getOneQ(s, q, m_rotor, SimTK::MobilizerQIndex(0)) -
-              getOneQ(s, q, m_link, SimTK::MobilizerQIndex(0));
-  }
-  void calcPositionDotErrors(const SimTK::State& s,
-                             const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
-                             const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdot,
-                             SimTK::Array_<SimTK::Real>& pverr) const override {
-    pverr[0] = getOneQDot(s, qdot, m_rotor, SimTK::MobilizerQIndex(0)) -
-               getOneQDot(s, qdot, m_link, SimTK::MobilizerQIndex(0));
-  }
-  void calcPositionDotDotErrors(const SimTK::State& s,
-                                const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
-                                const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdd,
-                                SimTK::Array_<SimTK::Real>& paerr) const override {
-    paerr[0] = getOneQDotDot(s, qdd, m_rotor, SimTK::MobilizerQIndex(0)) -
-               getOneQDotDot(s, qdd, m_link, SimTK::MobilizerQIndex(0));
-  }
-  void addInPositionConstraintForces(const SimTK::State& s, const SimTK::Array_<SimTK::Real>& lambda,
-                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
-                                     SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const override {
-    addInOneQForce(s, m_rotor, SimTK::MobilizerQIndex(0), lambda[0], qForces);
-    addInOneQForce(s, m_link, SimTK::MobilizerQIndex(0), -lambda[0], qForces);
-  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
  private:
-  SimTK::ConstrainedMobilizerIndex m_rotor, m_link;
+  const SimTK::SimbodyMatterSubsystem& m_matter;
+  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
+  Vector5 m_D;
 };
 
 }  // namespace
@@ -150,15 +150,6 @@ ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForc
 
   for (int k = 0; k < kNumJoints; ++k) {
     const auto& link = matter.getMobilizedBody(m_links[static_cast<std::size_t>(k)]);
-    const ActuatorParams& a = m_params.actuators[static_cast<std::size_t>(k)];
-    if (m_params.reflectedInertia && a.reflectedInertia() > 0) {
-      const double J = a.reflectedInertia();
-      // Rotor on ground, centred on its axis (no gravity work), 1:1 with the joint angle.
-      SimTK::Body::Rigid rotorBody(SimTK::MassProperties(1e-3, Vec3(0), SimTK::Inertia(J, J, J)));
-      MobilizedBody::Pin rotor(matter.Ground(), Transform(), rotorBody, Transform());
-      m_rotors[static_cast<std::size_t>(k)] = rotor.getMobilizedBodyIndex();
-      SimTK::Constraint::Custom(new UnitCoupler(matter, rotor, link));
-    }
     if (m_params.jointStops) {
       const JointRange& r = m_params.limits[static_cast<std::size_t>(k)];
       SimTK::Force::MobilityLinearStop(forces, link, SimTK::MobilizerQIndex(0),
@@ -197,19 +188,32 @@ Vector5 ExoBuilder::getQDotDot(const SimTK::State& s) const {
 void ExoBuilder::setQ(SimTK::State& s, const Vector5& q) const {
   for (int i = 0; i < kNumJoints; ++i) {
     link(i).setOneQ(s, SimTK::MobilizerQIndex(0), q[i]);
-    if (m_rotors[static_cast<std::size_t>(i)].isValid())
-      m_matter.getMobilizedBody(m_rotors[static_cast<std::size_t>(i)])
-          .setOneQ(s, SimTK::MobilizerQIndex(0), q[i]);
   }
 }
 
 void ExoBuilder::setQDot(SimTK::State& s, const Vector5& qdot) const {
   for (int i = 0; i < kNumJoints; ++i) {
     link(i).setOneU(s, SimTK::MobilizerUIndex(0), qdot[i]);
-    if (m_rotors[static_cast<std::size_t>(i)].isValid())
-      m_matter.getMobilizedBody(m_rotors[static_cast<std::size_t>(i)])
-          .setOneU(s, SimTK::MobilizerUIndex(0), qdot[i]);
   }
+}
+
+void ExoBuilder::addArmature(SimTK::GeneralForceSubsystem& forces) const {
+  EXO_DEMAND(!m_armatureAdded, "addArmature called twice");
+  m_armatureAdded = true;
+  if (!m_params.reflectedInertia) return;
+  Vector5 D;
+  for (int i = 0; i < kNumJoints; ++i) D[i] = m_params.actuators[static_cast<std::size_t>(i)].reflectedInertia();
+  if (D.maxCoeff() <= 0) return;
+  SimTK::Force::Custom(forces, new ArmatureForce(m_matter, m_links, D));
+}
+
+double ExoBuilder::calcRotorKineticEnergy(const SimTK::State& s) const {
+  if (!m_params.reflectedInertia) return 0.0;
+  const Vector5 qd = getQDot(s);
+  double e = 0;
+  for (int i = 0; i < kNumJoints; ++i)
+    e += 0.5 * m_params.actuators[static_cast<std::size_t>(i)].reflectedInertia() * qd[i] * qd[i];
+  return e;
 }
 
 void ExoBuilder::setActuatorTorques(SimTK::State& s, const Vector5& u) const {
@@ -269,6 +273,7 @@ ExoSystem::ExoSystem(const ExoParams& params) : m_matter(m_system), m_forces(m_s
   m_exo.emplace(m_matter, m_forces, params);
   const Vector3& g = params.gravity;
   SimTK::Force::Gravity(m_forces, m_matter, Vec3(g[0], g[1], g[2]));
+  m_exo->addArmature(m_forces);  // last force element: it needs all the others
   m_system.realizeTopology();
   m_default = m_system.getDefaultState();
   m_system.realize(m_default, SimTK::Stage::Position);

@@ -12,10 +12,11 @@
 namespace exo {
 
 /// The exo inside a Simbody system. Built once; holds only handles, every query takes the State.
-/// The five link mobilizers are Pins in joint order. With reflected inertia on, each joint also
-/// has a rotor body mounted on Ground, coupled 1:1 to the joint angle by a CoordinateCoupler
-/// constraint and carrying the reflected inertia J_r N^2: this adds exactly diag(J_r N^2) to the
-/// mass matrix (the "armature" of MuJoCo and Drake), and nothing else.
+/// The five link mobilizers are Pins in joint order. The reflected rotor inertias D = diag(J_r N^2)
+/// (the "armature" of MuJoCo and Drake) are added exactly to the exo's diagonal of the mass
+/// matrix by a force element that the system owner creates LAST with addArmature() (it solves
+/// the exo's rows with M + D using all other applied forces); Simbody's energy then misses the
+/// rotors' kinetic energy, which calcRotorKineticEnergy() supplies.
 class ExoBuilder {
  public:
   /// Adds bodies, joints, friction, stops, gravity-free actuator inputs. Gravity itself is a
@@ -53,6 +54,11 @@ class ExoBuilder {
   /// Spatial Jacobian [omega; v] of a frame fixed on a link, about that point (6x5).
   Matrix65 calcFrameJacobian(const SimTK::State& s, int link, const Vector3& p_L) const;
 
+  /// Adds the armature element; call once, after every other force element of the system.
+  void addArmature(SimTK::GeneralForceSubsystem& forces) const;
+  /// 1/2 q'^T D q' [J], the rotors' kinetic energy (not in Simbody's calcKineticEnergy).
+  double calcRotorKineticEnergy(const SimTK::State& s) const;
+
   /// u indices (into the system's mobility vector) of the five joints.
   std::array<int, kNumJoints> uIndices(const SimTK::State& s) const;
 
@@ -60,7 +66,7 @@ class ExoBuilder {
   SimTK::SimbodyMatterSubsystem& m_matter;
   ExoParams m_params;
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
-  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_rotors;  // invalid when reflected inertia off
+  mutable bool m_armatureAdded{false};
   SimTK::Force::DiscreteForces m_actuation;
 };
 

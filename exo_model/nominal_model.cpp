@@ -37,9 +37,18 @@ struct NominalModel::Impl {
   SimTK::Vector_<SimTK::SpatialVec> noBodyForces;
   SimTK::Vector zeroMobility;
 
+  // Controllers ask for several terms at the same (q, q') each control period: only touch the
+  // State (which invalidates Simbody's cache) when the configuration changes.
+  mutable Vector5 lastQ{Vector5::Constant(std::nan(""))}, lastQdot{Vector5::Constant(std::nan(""))};
   void setState(const Vector5& q, const Vector5& qdot, SimTK::Stage stage) const {
-    sys->exo().setQ(state, q);
-    sys->exo().setQDot(state, qdot);
+    if (!(q == lastQ)) {
+      sys->exo().setQ(state, q);
+      lastQ = q;
+    }
+    if (!(qdot == lastQdot)) {
+      sys->exo().setQDot(state, qdot);
+      lastQdot = qdot;
+    }
     sys->system().realize(state, stage);
   }
 

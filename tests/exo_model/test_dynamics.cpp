@@ -25,6 +25,7 @@ struct LoadedExo {
     exo.emplace(matter, forces, p);
     loads.emplace(forces, matter);
     if (gravity) SimTK::Force::Gravity(forces, matter, toVec3(p.gravity));
+    exo->addArmature(forces);
     system.realizeTopology();
     state = system.getDefaultState();
     system.realize(state, SimTK::Stage::Position);
@@ -111,7 +112,7 @@ TEST(ExoDynamics, PointForceAtEndEffectorProducesJTransposeF_Anatomical) {
 }
 
 void checkEnergy(KinematicPreset preset, const Vector5& q0, const Vector5& qd0) {
-  ExoParams p = idealParams(preset);  // friction, stops off; rotors on (workless constraints)
+  ExoParams p = idealParams(preset);  // friction, stops off; reflected inertia on
   ExoSystem sys(p);
   SimTK::State s = sys.defaultState();
   sys.exo().setQ(s, q0);
@@ -120,14 +121,18 @@ void checkEnergy(KinematicPreset preset, const Vector5& q0, const Vector5& qd0) 
   integ.setAccuracy(1e-10);
   integ.setConstraintTolerance(1e-12);
   integ.initialize(s);
-  const double e0 = sys.system().calcEnergy(integ.getState());
+  auto energy = [&](const SimTK::State& st) {
+    return sys.system().calcEnergy(st) + sys.exo().calcRotorKineticEnergy(st);
+  };
+  const double e0 = energy(integ.getState());
   double peakKe = 0, maxDrift = 0;
   for (int k = 1; k <= 500; ++k) {
     integ.stepTo(0.01 * k);
     const SimTK::State& st = integ.getState();
     sys.system().realize(st, SimTK::Stage::Velocity);
-    peakKe = std::max(peakKe, sys.system().calcKineticEnergy(st));
-    maxDrift = std::max(maxDrift, std::abs(sys.system().calcEnergy(st) - e0));
+    sys.system().realize(st, SimTK::Stage::Dynamics);
+    peakKe = std::max(peakKe, sys.system().calcKineticEnergy(st) + sys.exo().calcRotorKineticEnergy(st));
+    maxDrift = std::max(maxDrift, std::abs(energy(st) - e0));
   }
   EXPECT_GT(peakKe, 0.1);  // the exo really moved
   EXPECT_LT(maxDrift, 1e-6 * peakKe) << "drift " << maxDrift << " J, peak KE " << peakKe << " J";
