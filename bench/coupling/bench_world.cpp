@@ -69,8 +69,17 @@ Result run(const Config& c, double T, std::pair<Vector5, Vector5>* finalQ) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool json = argc > 1 && std::strcmp(argv[1], "--json") == 0;
+  bool json = false, profile = false;
+  for (int i = 1; i < argc; ++i) {
+    json = json || std::strcmp(argv[i], "--json") == 0;
+    profile = profile || std::strcmp(argv[i], "--profile") == 0;  // the default world only, 10 s
+  }
   const double T = 2.0;
+  if (profile) {
+    const Result r = run({"full world", true, true, IntegratorKind::kRungeKuttaMerson, 1e-5, 3000}, 10.0, nullptr);
+    std::printf("full world: %.2fx real time, %llu steps\n", r.rtf, static_cast<unsigned long long>(r.steps));
+    return 0;
+  }
   std::vector<Config> configs = {
       {"exo alone", false, false, IntegratorKind::kRungeKuttaMerson, 1e-5, 3000},
       {"exo alone, no rotors", false, false, IntegratorKind::kRungeKuttaMerson, 1e-5, 3000, false},
