@@ -15,8 +15,10 @@ IntegratorKind parseIntegratorKind(const std::string& n) {
   if (n == "rk-feldberg") return IntegratorKind::kRungeKuttaFeldberg;
   if (n == "verlet") return IntegratorKind::kVerlet;
   if (n == "semi-explicit-euler2") return IntegratorKind::kSemiExplicitEuler2;
-  EXO_THROW("unknown integrator '{}': expected rk-merson, rk3, rk-feldberg, verlet or "
-            "semi-explicit-euler2", n);
+  if (n == "cvode-bdf") return IntegratorKind::kCvodeBdf;
+  if (n == "cvode-adams") return IntegratorKind::kCvodeAdams;
+  EXO_THROW("unknown integrator '{}': expected rk-merson, rk3, rk-feldberg, verlet, "
+            "semi-explicit-euler2, cvode-bdf or cvode-adams", n);
 }
 
 const char* toString(IntegratorKind k) {
@@ -25,7 +27,9 @@ const char* toString(IntegratorKind k) {
     case IntegratorKind::kRungeKutta3: return "rk3";
     case IntegratorKind::kRungeKuttaFeldberg: return "rk-feldberg";
     case IntegratorKind::kVerlet: return "verlet";
-    default: return "semi-explicit-euler2";
+    case IntegratorKind::kSemiExplicitEuler2: return "semi-explicit-euler2";
+    case IntegratorKind::kCvodeBdf: return "cvode-bdf";
+    default: return "cvode-adams";
   }
 }
 
@@ -56,21 +60,6 @@ std::vector<StrapParams> defaultStraps() {
 }
 
 namespace {
-
-std::unique_ptr<SimTK::Integrator> makeIntegrator(const SimTK::MultibodySystem& sys,
-                                                  const IntegratorParams& p) {
-  std::unique_ptr<SimTK::Integrator> i;
-  switch (p.kind) {
-    case IntegratorKind::kRungeKuttaMerson: i = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys); break;
-    case IntegratorKind::kRungeKutta3: i = std::make_unique<SimTK::RungeKutta3Integrator>(sys); break;
-    case IntegratorKind::kRungeKuttaFeldberg: i = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(sys); break;
-    case IntegratorKind::kVerlet: i = std::make_unique<SimTK::VerletIntegrator>(sys); break;
-    default: i = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys); break;
-  }
-  i->setAccuracy(p.accuracy);
-  i->setAllowInterpolation(false);  // every step ends exactly on a control instant (ZOH)
-  return i;
-}
 
 }  // namespace
 
@@ -121,7 +110,7 @@ World::World(const WorldParams& p)
     }
   }
   m_sensors = std::make_unique<SensorModel>(p.sensors, m_cuffNames, m_cuffLinks, p.controlPeriod, p.seed);
-  m_integ = makeIntegrator(m_system, p.integrator);
+  m_integ = makeStepper(m_system, p.integrator.kind, p.integrator.accuracy);
 }
 
 World::~World() = default;
@@ -207,19 +196,12 @@ void World::setExternalForce(int site, const Vector3& f) {
 
 StepStatus World::step() {
   if (m_exo) m_applied = m_actuators->update(m_command);
-  applyInputs(m_integ->updAdvancedState());
-  const double tNext = m_integ->getTime() + m_p.controlPeriod;
+  applyInputs(m_integ->updState());
+  const double t0 = m_integ->getState().getTime();
   try {
-    while (m_integ->getTime() < tNext - 1e-9 * m_p.controlPeriod) {
-      const auto status = m_integ->stepTo(tNext);
-      if (status == SimTK::Integrator::EndOfSimulation || m_integ->isSimulationOver()) {
-        m_message = fmt::format("integrator stopped at t = {:.6f} s: {}", m_integ->getTime(),
-                                SimTK::Integrator::getTerminationReasonString(m_integ->getTerminationReason()));
-        return StepStatus::kIntegratorFailed;
-      }
-    }
+    m_integ->advanceTo(t0 + m_p.controlPeriod);
   } catch (const std::exception& e) {
-    m_message = fmt::format("integrator failed at t = {:.6f} s: {}", m_integ->getTime(), e.what());
+    m_message = fmt::format("integrator failed after t = {:.6f} s: {}", t0, e.what());
     std::replace(m_message.begin(), m_message.end(), '\n', ' ');
     return StepStatus::kIntegratorFailed;
   }
@@ -248,7 +230,7 @@ StepStatus World::step() {
   return StepStatus::kOk;
 }
 
-double World::time() const { return m_integ->getTime(); }
+double World::time() const { return m_integ->getState().getTime(); }
 const SimTK::State& World::state() const { return m_integ->getState(); }
 Vector5 World::exoQ() const { return m_exo->getQ(state()); }
 Vector5 World::exoQDot() const { return m_exo->getQDot(state()); }
@@ -289,7 +271,7 @@ double World::calcKineticEnergy() const {
 }
 
 std::uint64_t World::integratorSteps() const {
-  return static_cast<std::uint64_t>(m_integ->getNumStepsTaken());
+  return m_integ->steps();
 }
 
 }  // namespace exo::coupling

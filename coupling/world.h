@@ -10,6 +10,7 @@
 
 #include "core/simbody.h"
 #include "coupling/sensors.h"
+#include "coupling/stepper.h"
 #include "coupling/strap.h"
 #include "exo_model/actuator_model.h"
 #include "exo_model/exo_builder.h"
@@ -18,9 +19,8 @@
 
 namespace exo::coupling {
 
-enum class IntegratorKind { kRungeKuttaMerson, kRungeKutta3, kRungeKuttaFeldberg, kVerlet,
-                            kSemiExplicitEuler2 };
-IntegratorKind parseIntegratorKind(const std::string& name);  ///< rk-merson, rk3, rk-feldberg, verlet, semi-explicit-euler2
+/// rk-merson, rk3, rk-feldberg, verlet, semi-explicit-euler2, cvode-bdf, cvode-adams
+IntegratorKind parseIntegratorKind(const std::string& name);
 const char* toString(IntegratorKind kind);
 
 struct IntegratorParams {
@@ -122,7 +122,7 @@ class World {
   std::unique_ptr<NominalModel> m_kinematics;  // exact exo kinematics for the sensor layer
   std::optional<ExoActuatorModel> m_actuators;
   std::unique_ptr<SensorModel> m_sensors;
-  std::unique_ptr<SimTK::Integrator> m_integ;
+  std::unique_ptr<Stepper> m_integ;
   SimTK::State m_initial;
   Vector5 m_command{Vector5::Zero()}, m_applied{Vector5::Zero()};
   human::HumanControls m_humanControls;

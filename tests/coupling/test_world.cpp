@@ -69,7 +69,7 @@ std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, doubl
   return {w.exoQ(), w.humanQ()};
 }
 
-TEST(World, EveryIntegratorAgreesWithATightReference) {
+TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
   const auto ref = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-9);
   struct Case {
     IntegratorKind kind;
@@ -79,7 +79,10 @@ TEST(World, EveryIntegratorAgreesWithATightReference) {
                        Case{IntegratorKind::kRungeKutta3, 1e-5, 1e-3},
                        Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 1e-3},
                        Case{IntegratorKind::kVerlet, 1e-5, 1e-3},
-                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2}}) {
+                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2},
+                       // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
+                       Case{IntegratorKind::kCvodeBdf, 1e-6, 1e-3},
+                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3}}) {
     const auto r = runCoSim(c.kind, c.accuracy);
     const double err = std::max((r.first - ref.first).cwiseAbs().maxCoeff(),
                                 (r.second - ref.second).cwiseAbs().maxCoeff());

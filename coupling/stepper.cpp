@@ -1,0 +1,173 @@
+#include "coupling/stepper.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "core/error.h"
+
+namespace exo::coupling {
+
+namespace {
+
+class SimbodyStepper final : public Stepper {
+ public:
+  SimbodyStepper(const SimTK::MultibodySystem& sys, IntegratorKind kind, double accuracy) {
+    switch (kind) {
+      case IntegratorKind::kRungeKuttaMerson: m_i = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys); break;
+      case IntegratorKind::kRungeKutta3: m_i = std::make_unique<SimTK::RungeKutta3Integrator>(sys); break;
+      case IntegratorKind::kRungeKuttaFeldberg: m_i = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(sys); break;
+      case IntegratorKind::kVerlet: m_i = std::make_unique<SimTK::VerletIntegrator>(sys); break;
+      default: m_i = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys); break;
+    }
+    m_i->setAccuracy(accuracy);
+    m_i->setAllowInterpolation(false);  // every step ends exactly on a control instant
+  }
+  void initialize(const SimTK::State& s) override { m_i->initialize(s); }
+  SimTK::State& updState() override { return m_i->updAdvancedState(); }
+  const SimTK::State& getState() const override { return m_i->getState(); }
+  void advanceTo(double t) override {
+    // After initialize() the first stepTo() returns at the start without advancing: loop.
+    while (m_i->getTime() < t - 1e-12) {
+      const auto status = m_i->stepTo(t);
+      if (status == SimTK::Integrator::EndOfSimulation || m_i->isSimulationOver())
+        EXO_THROW("integrator stopped at t = {:.6f} s: {}", m_i->getTime(),
+                  SimTK::Integrator::getTerminationReasonString(m_i->getTerminationReason()));
+    }
+  }
+  std::uint64_t steps() const override { return static_cast<std::uint64_t>(m_i->getNumStepsTaken()); }
+
+ private:
+  std::unique_ptr<SimTK::Integrator> m_i;
+};
+
+/// CVODE on y = [q; u; z] of the Simbody state; the right-hand side is Simbody's realize to
+/// Acceleration. The inputs change every control period (a discontinuity), so each advance
+/// restarts CVODE (CVodeReInit) from the current state.
+class CvodeStepper final : public Stepper {
+ public:
+  CvodeStepper(const SimTK::MultibodySystem& sys, bool bdf, double accuracy)
+      : m_sys(sys), m_bdf(bdf), m_rtol(accuracy), m_atol(accuracy) {
+    EXO_DEMAND(SUNContext_Create(nullptr, &m_ctx) == 0, "SUNContext_Create");
+  }
+  ~CvodeStepper() override {
+    if (m_mem) CVodeFree(&m_mem);
+    if (m_ls) SUNLinSolFree(m_ls);
+    if (m_A) SUNMatDestroy(m_A);
+    if (m_nls) SUNNonlinSolFree(m_nls);
+    if (m_y) N_VDestroy(m_y);
+    SUNContext_Free(&m_ctx);
+  }
+
+  void initialize(const SimTK::State& s) override {
+    m_state = s;
+    m_sys.realize(m_state, SimTK::Stage::Acceleration);
+    const int n = m_state.getNY();
+    if (!m_mem) {
+      m_y = N_VNew_Serial(n, m_ctx);
+      m_mem = CVodeCreate(m_bdf ? CV_BDF : CV_ADAMS, m_ctx);
+      copyIn();
+      check(CVodeInit(m_mem, &CvodeStepper::rhs, m_state.getTime(), m_y), "CVodeInit");
+      check(CVodeSetUserData(m_mem, this), "CVodeSetUserData");
+      check(CVodeSStolerances(m_mem, m_rtol, m_atol), "CVodeSStolerances");
+      check(CVodeSetMaxNumSteps(m_mem, 100000), "CVodeSetMaxNumSteps");
+      if (m_bdf) {
+        m_A = SUNDenseMatrix(n, n, m_ctx);
+        m_ls = SUNLinSol_Dense(m_y, m_A, m_ctx);
+        check(CVodeSetLinearSolver(m_mem, m_ls, m_A), "CVodeSetLinearSolver");
+      } else {
+        m_nls = SUNNonlinSol_FixedPoint(m_y, 0, m_ctx);
+        check(CVodeSetNonlinearSolver(m_mem, m_nls), "CVodeSetNonlinearSolver");
+      }
+    }
+    m_dirty = true;
+  }
+  SimTK::State& updState() override {
+    m_dirty = true;
+    return m_state;
+  }
+  const SimTK::State& getState() const override { return m_state; }
+
+  void advanceTo(double t) override {
+    if (m_dirty) {  // inputs or state changed: restart the multistep history
+      copyIn();
+      check(CVodeReInit(m_mem, m_state.getTime(), m_y), "CVodeReInit");
+      m_dirty = false;
+    }
+    check(CVodeSetStopTime(m_mem, t), "CVodeSetStopTime");
+    double tret = m_state.getTime();
+    while (tret < t - 1e-12) {
+      const int flag = CVode(m_mem, t, m_y, &tret, CV_NORMAL);
+      if (flag < 0) EXO_THROW("CVODE failed at t = {:.6f} s (flag {})", tret, flag);
+    }
+    long nst = 0;
+    CVodeGetNumSteps(m_mem, &nst);
+    m_steps += static_cast<std::uint64_t>(nst) - m_lastSteps;
+    m_lastSteps = static_cast<std::uint64_t>(nst);
+    copyOut(t);
+    m_dirty = true;  // the next advance follows an input change
+  }
+  std::uint64_t steps() const override { return m_steps; }
+
+ private:
+  static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<CvodeStepper*>(user);
+    try {
+      SimTK::State& s = self->m_work;
+      s = self->m_state;  // the inputs (discrete variables) of this period
+      s.setTime(t);
+      const double* py = N_VGetArrayPointer(y);
+      SimTK::Vector& Y = s.updY();
+      for (int i = 0; i < Y.size(); ++i) Y[i] = py[i];
+      self->m_sys.realize(s, SimTK::Stage::Acceleration);
+      const SimTK::Vector& Yd = s.getYDot();
+      double* pd = N_VGetArrayPointer(ydot);
+      for (int i = 0; i < Yd.size(); ++i) pd[i] = Yd[i];
+      return 0;
+    } catch (const std::exception&) {
+      return -1;  // unrecoverable
+    }
+  }
+  void copyIn() {
+    double* p = N_VGetArrayPointer(m_y);
+    const SimTK::Vector& Y = m_state.getY();
+    for (int i = 0; i < Y.size(); ++i) p[i] = Y[i];
+  }
+  void copyOut(double t) {
+    m_state.setTime(t);
+    const double* p = N_VGetArrayPointer(m_y);
+    SimTK::Vector& Y = m_state.updY();
+    for (int i = 0; i < Y.size(); ++i) Y[i] = p[i];
+    m_sys.realize(m_state, SimTK::Stage::Acceleration);
+  }
+  static void check(int flag, const char* what) {
+    EXO_THROW_UNLESS(flag >= 0, "CVODE: {} failed (flag {})", what, flag);
+  }
+
+  const SimTK::MultibodySystem& m_sys;
+  bool m_bdf;
+  double m_rtol, m_atol;
+  SUNContext m_ctx{nullptr};
+  void* m_mem{nullptr};
+  N_Vector m_y{nullptr};
+  SUNMatrix m_A{nullptr};
+  SUNLinearSolver m_ls{nullptr};
+  SUNNonlinearSolver m_nls{nullptr};
+  SimTK::State m_state, m_work;
+  bool m_dirty{true};
+  std::uint64_t m_steps{0}, m_lastSteps{0};
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> makeStepper(const SimTK::MultibodySystem& sys, IntegratorKind kind,
+                                     double accuracy) {
+  if (kind == IntegratorKind::kCvodeBdf || kind == IntegratorKind::kCvodeAdams)
+    return std::make_unique<CvodeStepper>(sys, kind == IntegratorKind::kCvodeBdf, accuracy);
+  return std::make_unique<SimbodyStepper>(sys, kind, accuracy);
+}
+
+}  // namespace exo::coupling

@@ -1,0 +1,31 @@
+#pragma once
+/// One interface over the world's integrators: Simbody's (RK-Merson, RK3, RK-Feldberg, Verlet,
+/// semi-explicit Euler 2) and SUNDIALS CVODE (BDF with a dense Newton solver, or Adams with
+/// fixed-point iteration). Every advance ends exactly on the requested time (zero-order hold on
+/// the inputs, which live in the State as discrete variables).
+#include <cstdint>
+#include <memory>
+
+#include "core/simbody.h"
+
+namespace exo::coupling {
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual void initialize(const SimTK::State& s) = 0;
+  /// The current state, to change inputs (discrete variables) before the next advance.
+  virtual SimTK::State& updState() = 0;
+  virtual const SimTK::State& getState() const = 0;
+  /// Integrates to time t; throws exo::Error when the integrator fails.
+  virtual void advanceTo(double t) = 0;
+  virtual std::uint64_t steps() const = 0;
+};
+
+enum class IntegratorKind { kRungeKuttaMerson, kRungeKutta3, kRungeKuttaFeldberg, kVerlet,
+                            kSemiExplicitEuler2, kCvodeBdf, kCvodeAdams };
+
+std::unique_ptr<Stepper> makeStepper(const SimTK::MultibodySystem& sys, IntegratorKind kind,
+                                     double accuracy);
+
+}  // namespace exo::coupling
