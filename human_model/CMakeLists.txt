@@ -8,7 +8,10 @@ add_library(exozero_human_model
   muscle_model.cpp
   human_builder.cpp
   static_optimization.cpp
-  motor_control.cpp)
+  motor_control.cpp
+  population.cpp
+  subject_io.cpp
+  human_report.cpp)
 target_link_libraries(exozero_human_model
   PUBLIC exozero_core SimTKsimbody SimTKmath SimTKcommon yaml-cpp
   PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,246 @@
+#include "human_model/subject_io.h"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstdlib>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "human_model/population.h"
+
+namespace exo::human {
+
+namespace {
+
+std::string num(double x) { return fmt::format("{}", x); }  // shortest round-trip form
+std::string vec(const Vector3& v) { return fmt::format("[{}, {}, {}]", v[0], v[1], v[2]); }
+std::string vec(const Vector5& v) {
+  return fmt::format("[{}, {}, {}, {}, {}]", v[0], v[1], v[2], v[3], v[4]);
+}
+std::string boolean(bool b) { return b ? "true" : "false"; }
+
+void writeSegment(std::string& o, const char* name, const SegmentParams& s) {
+  o += fmt::format("  {}: {{mass: {}, length: {}, com: {}, inertia: {}}}\n", name, num(s.mass),
+                   num(s.length), vec(s.com), vec(s.inertia));
+}
+
+void readSegment(const YamlView& v, SegmentParams& s) {
+  v.requireKnownKeys({"mass", "length", "com", "inertia"});
+  v.read("mass", s.mass, 1e-3, 50, "kg");
+  v.read("length", s.length, 0.02, 1.0, "m");
+  v.read("com", s.com);
+  v.read("inertia", s.inertia);
+  for (int k = 0; k < 3; ++k) {
+    if (auto c = v.find("inertia"); c && !(s.inertia[k] > 0 && s.inertia[k] < 10))
+      c->fail(fmt::format("expected principal moments in (0, 10) kg m^2, got {}", s.inertia[k]));
+    if (auto c = v.find("com"); c && !(std::abs(s.com[k]) < 1.0))
+      c->fail(fmt::format("expected a centre of mass within 1 m of the joint, got {}", s.com[k]));
+  }
+}
+
+std::vector<std::string> names(const char* const* begin, std::size_t n) {
+  return std::vector<std::string>(begin, begin + n);
+}
+
+}  // namespace
+
+std::string toYaml(const HumanParams& p) {
+  std::string o;
+  o += "# exozero subject (human_model/subject_io.h); SI units (kg, m, s, N, N m, rad)\n";
+  o += fmt::format("name: \"{}\"\n", p.name);
+  o += fmt::format("sex: {}\n", toString(p.sex));
+  o += fmt::format("body_mass: {}\nheight: {}\nstrength_factor: {}\n", num(p.body_mass),
+                   num(p.height), num(p.strength_factor));
+  o += "segments:\n";
+  writeSegment(o, "upper_arm", p.upper_arm);
+  writeSegment(o, "forearm", p.forearm);
+  writeSegment(o, "hand", p.hand);
+  o += "joints:\n";
+  for (int j = 0; j < kNumJoints; ++j) {
+    const JointParams& x = p.joints[static_cast<std::size_t>(j)];
+    o += fmt::format(
+        "  {}: {{lower: {}, upper: {}, stiffness: {}, rest: {}, damping: {}, limit_stiffness: {}, "
+        "limit_damping: {}}}\n",
+        kJointNames[static_cast<std::size_t>(j)], num(x.lower), num(x.upper), num(x.stiffness),
+        num(x.rest), num(x.damping), num(x.limit_stiffness), num(x.limit_damping));
+  }
+  o += "muscles:\n";
+  for (int i = 0; i < kNumMuscles; ++i) {
+    const MuscleParams& m = p.muscles[static_cast<std::size_t>(i)];
+    o += fmt::format(
+        "  {}: {{max_isometric_force: {}, optimal_fiber_length: {}, tendon_slack_length: {}, "
+        "pennation_at_optimal: {}, max_contraction_velocity: {}, activation_time_constant: {}, "
+        "deactivation_time_constant: {}}}\n",
+        kMuscleNames[static_cast<std::size_t>(i)], num(m.max_isometric_force),
+        num(m.optimal_fiber_length), num(m.tendon_slack_length), num(m.pennation_at_optimal),
+        num(m.max_contraction_velocity), num(m.activation_time_constant),
+        num(m.deactivation_time_constant));
+  }
+  const MuscleCurveParams& c = p.curves;
+  o += fmt::format(
+      "muscle_curves: {{kshape_active: {}, kshape_passive: {}, fmax_muscle_strain: {}, af: {}, "
+      "flen: {}}}\n",
+      num(c.kshape_active), num(c.kshape_passive), num(c.fmax_muscle_strain), num(c.af),
+      num(c.flen));
+  o += "torque_actuators:\n";
+  for (int k = 0; k < kNumTorqueActuators; ++k) {
+    const auto& t = p.torque_actuators[static_cast<std::size_t>(k)];
+    o += fmt::format("  {}: {{max_torque: {}, time_constant: {}}}\n",
+                     kJointNames[static_cast<std::size_t>(kTorqueActuatorDofs[static_cast<std::size_t>(k)])],
+                     num(t.max_torque), num(t.time_constant));
+  }
+  o += fmt::format("reserve_max_torque: {}\nsensory_delay: {}\n", num(p.reserve_max_torque),
+                   num(p.sensory_delay));
+  o += fmt::format("reflex: {{enabled: {}, gain: {}, velocity_threshold: {}, delay: {}}}\n",
+                   boolean(p.reflex.enabled), num(p.reflex.gain), num(p.reflex.velocity_threshold),
+                   num(p.reflex.delay));
+  o += fmt::format("tremor: {{enabled: {}, frequency: {}, bandwidth: {}, amplitude: {}, seed: \"{}\"}}\n",
+                   boolean(p.tremor.enabled), num(p.tremor.frequency), num(p.tremor.bandwidth),
+                   vec(p.tremor.amplitude), p.tremor_seed);
+  return o;
+}
+
+HumanParams subjectFromYaml(const YamlView& root) {
+  root.requireMap();
+  root.requireKnownKeys({"name", "sex", "body_mass", "height", "strength_factor", "segments",
+                         "joints", "muscles", "muscle_curves", "torque_actuators",
+                         "reserve_max_torque", "sensory_delay", "reflex", "tremor"});
+  const Sex sex = root.at("sex").asEnum({"male", "female"}) == "male" ? Sex::kMale : Sex::kFemale;
+  const double mass = root.at("body_mass").asDouble(20, 250, "kg");
+  const double height = root.at("height").asDouble(1.0, 2.5, "m");
+  double strength = 1.0;
+  root.read("strength_factor", strength, 0.05, 3.0);
+  HumanParams p = makeSubjectFromAnthropometry(sex, mass, height, strength);
+  p.name = "custom";
+  root.read("name", p.name);
+  if (auto s = root.find("segments")) {
+    s->requireKnownKeys({"upper_arm", "forearm", "hand"});
+    if (auto v = s->find("upper_arm")) readSegment(*v, p.upper_arm);
+    if (auto v = s->find("forearm")) readSegment(*v, p.forearm);
+    if (auto v = s->find("hand")) readSegment(*v, p.hand);
+  }
+  if (auto js = root.find("joints")) {
+    js->requireKnownKeys(names(kJointNames.data(), kJointNames.size()));
+    for (int j = 0; j < kNumJoints; ++j) {
+      auto v = js->find(kJointNames[static_cast<std::size_t>(j)]);
+      if (!v) continue;
+      JointParams& x = p.joints[static_cast<std::size_t>(j)];
+      v->requireKnownKeys({"lower", "upper", "stiffness", "rest", "damping", "limit_stiffness",
+                           "limit_damping"});
+      v->read("lower", x.lower, -3.2, 3.2, "rad");
+      v->read("upper", x.upper, -3.2, 3.2, "rad");
+      v->read("stiffness", x.stiffness, 0, 1e3, "N m/rad");
+      v->read("rest", x.rest, -3.2, 3.2, "rad");
+      v->read("damping", x.damping, 0, 1e2, "N m s/rad");
+      v->read("limit_stiffness", x.limit_stiffness, 0, 1e5, "N m/rad");
+      v->read("limit_damping", x.limit_damping, 0, 1e3, "N m s/rad");
+      if (x.lower >= x.upper) v->fail(fmt::format("lower ({}) must be < upper ({}) rad", x.lower, x.upper));
+    }
+  }
+  if (auto ms = root.find("muscles")) {
+    ms->requireKnownKeys(names(kMuscleNames.data(), kMuscleNames.size()));
+    for (int i = 0; i < kNumMuscles; ++i) {
+      auto v = ms->find(kMuscleNames[static_cast<std::size_t>(i)]);
+      if (!v) continue;
+      MuscleParams& m = p.muscles[static_cast<std::size_t>(i)];
+      v->requireKnownKeys({"max_isometric_force", "optimal_fiber_length", "tendon_slack_length",
+                           "pennation_at_optimal", "max_contraction_velocity",
+                           "activation_time_constant", "deactivation_time_constant"});
+      v->read("max_isometric_force", m.max_isometric_force, 1e-3, 1e4, "N");
+      v->read("optimal_fiber_length", m.optimal_fiber_length, 0.01, 0.5, "m");
+      v->read("tendon_slack_length", m.tendon_slack_length, 0, 0.6, "m");
+      v->read("pennation_at_optimal", m.pennation_at_optimal, 0, 0.99, "rad");
+      v->read("max_contraction_velocity", m.max_contraction_velocity, 0.1, 100, "l0/s");
+      v->read("activation_time_constant", m.activation_time_constant, 1e-4, 1, "s");
+      v->read("deactivation_time_constant", m.deactivation_time_constant, 1e-4, 1, "s");
+    }
+  }
+  if (auto c = root.find("muscle_curves")) {
+    c->requireKnownKeys({"kshape_active", "kshape_passive", "fmax_muscle_strain", "af", "flen"});
+    c->read("kshape_active", p.curves.kshape_active, 1e-3, 10);
+    c->read("kshape_passive", p.curves.kshape_passive, 1e-3, 20);
+    c->read("fmax_muscle_strain", p.curves.fmax_muscle_strain, 1e-3, 2);
+    c->read("af", p.curves.af, 1e-3, 10);
+    c->read("flen", p.curves.flen, 1.0001, 5);
+  }
+  if (auto ts = root.find("torque_actuators")) {
+    std::vector<std::string> allowed;
+    for (int dof : kTorqueActuatorDofs) allowed.push_back(kJointNames[static_cast<std::size_t>(dof)]);
+    ts->requireKnownKeys(allowed);
+    for (int k = 0; k < kNumTorqueActuators; ++k) {
+      auto v = ts->find(allowed[static_cast<std::size_t>(k)]);
+      if (!v) continue;
+      v->requireKnownKeys({"max_torque", "time_constant"});
+      auto& t = p.torque_actuators[static_cast<std::size_t>(k)];
+      v->read("max_torque", t.max_torque, 1e-3, 1e3, "N m");
+      v->read("time_constant", t.time_constant, 1e-4, 1, "s");
+    }
+  }
+  root.read("reserve_max_torque", p.reserve_max_torque, 1e-3, 1e3, "N m");
+  root.read("sensory_delay", p.sensory_delay, 0, 0.5, "s");
+  if (auto r = root.find("reflex")) {
+    r->requireKnownKeys({"enabled", "gain", "velocity_threshold", "delay"});
+    r->read("enabled", p.reflex.enabled);
+    r->read("gain", p.reflex.gain, 0, 100);
+    r->read("velocity_threshold", p.reflex.velocity_threshold, 0, 100, "l0/s");
+    r->read("delay", p.reflex.delay, 0, 0.5, "s");
+  }
+  if (auto t = root.find("tremor")) {
+    t->requireKnownKeys({"enabled", "frequency", "bandwidth", "amplitude", "seed"});
+    t->read("enabled", p.tremor.enabled);
+    t->read("frequency", p.tremor.frequency, 0.1, 100, "Hz");
+    t->read("bandwidth", p.tremor.bandwidth, 0.01, 100, "Hz");
+    t->read("amplitude", p.tremor.amplitude);
+    if (auto a = t->find("amplitude"); a && !(p.tremor.amplitude.array() >= 0).all())
+      a->fail("expected tremor amplitudes >= 0 N m");
+    if (auto s = t->find("seed")) {
+      const std::string txt = s->asString();
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long v = std::strtoull(txt.c_str(), &end, 10);
+      if (txt.empty() || *end != '\0' || errno == ERANGE || txt[0] == '-')
+        s->fail(fmt::format("expected an unsigned 64-bit integer, got '{}'", txt));
+      p.tremor_seed = v;
+    }
+  }
+  try {
+    validate(p);
+  } catch (const Error& e) {
+    root.fail(e.what());
+  }
+  return p;
+}
+
+HumanParams loadSubjectFile(const std::filesystem::path& path) {
+  return subjectFromYaml(YamlView::loadFile(path));
+}
+
+void saveSubjectFile(const std::filesystem::path& path, const HumanParams& p) {
+  validate(p);
+  writeFileAtomically(path, toYaml(p));
+}
+
+HumanParams resolveSubject(const std::string& spec) {
+  if (spec.rfind("sample:", 0) == 0) {
+    const auto colon = spec.find(':', 7);
+    auto parse = [&](const std::string& s) {
+      char* end = nullptr;
+      errno = 0;
+      const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+      EXO_THROW_UNLESS(!s.empty() && *end == '\0' && errno != ERANGE && s[0] != '-',
+                       "subject '{}': expected sample:SEED:INDEX with unsigned integers", spec);
+      return static_cast<std::uint64_t>(v);
+    };
+    EXO_THROW_UNLESS(colon != std::string::npos,
+                     "subject '{}': expected sample:SEED:INDEX with unsigned integers", spec);
+    return PopulationSampler(parse(spec.substr(7, colon - 7))).sample(parse(spec.substr(colon + 1)));
+  }
+  const std::filesystem::path path(spec);
+  if (path.extension() == ".yaml" || path.extension() == ".yml") return loadSubjectFile(path);
+  return makeSubject(spec);
+}
+
+bool operator==(const HumanParams& a, const HumanParams& b) { return toYaml(a) == toYaml(b); }
+
+}  // namespace exo::human
