@@ -83,14 +83,16 @@ class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector& mobilityForces) const override {
     const HumanArmModel& m = m_h.model();
     const SimTK::Vector& u = controls(s);
-    // Muscles.
-    const auto kin = m_h.calcMuscleKinematics(s);
+    // Muscles: each path computed once per evaluation.
     const BodyPoses X = m_h.getBodyPoses(s);
+    const auto V = m_h.getBodyVelocities(s);
     for (int i = 0; i < kNumMuscles; ++i) {
+      const PathGeometry path = m.geometry.calcPath(i, X);
+      const MuscleKinematics k = human::calcMuscleKinematics(
+          m.params.muscles[static_cast<std::size_t>(i)], m.params.curves, m.max_force[i],
+          path.length, calcPathLengtheningSpeed(path, X, V));
       const double a = std::clamp(z(s, i), 0.0, 1.0);
-      const double T = a * kin[static_cast<std::size_t>(i)].active_factor +
-                       kin[static_cast<std::size_t>(i)].passive_force;
-      m_h.addPathForces(s, m.geometry.calcPath(i, X), T, bodyForces);
+      m_h.addPathForces(s, path, a * k.active_factor + k.passive_force, bodyForces);
     }
     // Joint torques: torque actuators, reserves, passive joints (convention order).
     Vector5 tau = m_h.calcPassiveJointTorques(s);
@@ -258,12 +260,17 @@ MuscleVector HumanHandles::calcMuscleLengths(const State& s) const {
   return L;
 }
 
-MuscleVector HumanHandles::calcMuscleLengtheningSpeeds(const State& s) const {
-  const BodyPoses X = getBodyPoses(s);
+std::array<SpatialVec, kNumPathBodies> HumanHandles::getBodyVelocities(const State& s) const {
   std::array<SpatialVec, kNumPathBodies> V;
   V[kGround] = SpatialVec(Vec3(0), Vec3(0));
   V[kUpperArm] = m_matter->getMobilizedBody(upper_arm).getBodyVelocity(s);
   V[kForearm] = m_matter->getMobilizedBody(forearm).getBodyVelocity(s);
+  return V;
+}
+
+MuscleVector HumanHandles::calcMuscleLengtheningSpeeds(const State& s) const {
+  const BodyPoses X = getBodyPoses(s);
+  const auto V = getBodyVelocities(s);
   MuscleVector v;
   for (int i = 0; i < kNumMuscles; ++i)
     v[i] = calcPathLengtheningSpeed(m_model->geometry.calcPath(i, X), X, V);

@@ -74,6 +74,8 @@ class HumanHandles {
 
   /// Body poses of ground, upper arm, forearm (Stage::Position).
   BodyPoses getBodyPoses(const SimTK::State& s) const;
+  /// Spatial velocities of the same bodies in G (Stage::Velocity).
+  std::array<SimTK::SpatialVec, kNumPathBodies> getBodyVelocities(const SimTK::State& s) const;
   /// Musculotendon lengths [m] (Stage::Position) and lengthening speeds [m/s] (Velocity).
   MuscleVector calcMuscleLengths(const SimTK::State& s) const;
   MuscleVector calcMuscleLengtheningSpeeds(const SimTK::State& s) const;
@@ -115,6 +117,8 @@ HumanHandles addHumanToSystem(SimTK::SimbodyMatterSubsystem& matter,
 class HumanOnlySystem {
  public:
   explicit HumanOnlySystem(const HumanParams& params);
+  HumanOnlySystem(const HumanOnlySystem&) = delete;  // subsystems refer to m_system
+  HumanOnlySystem& operator=(const HumanOnlySystem&) = delete;
   SimTK::MultibodySystem& system() { return m_system; }
   const SimTK::SimbodyMatterSubsystem& matter() const { return m_matter; }
   const HumanHandles& handles() const { return m_handles; }

@@ -179,6 +179,15 @@ StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const
   return solveStaticOptimization(in);
 }
 
+StaticOptimizationResult MotorController::holdingSolution(const Vector5& q) {
+  const HumanHandles& h = m_internal->handles();
+  h.setJointAngles(m_state, q);
+  h.setJointSpeeds(m_state, Vector5::Zero());
+  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
+  const Vector5 tau = h.calcInverseDynamics(m_state, Vector5::Zero());
+  return solveForTorque(q, Vector5::Zero(), tau);
+}
+
 HumanControls MotorController::update(const ArmSensing& s) {
   EXO_THROW_UNLESS(m_history.empty() || s.time > m_history.back().t,
                    "MotorController::update: time must increase, got {} after {}", s.time,

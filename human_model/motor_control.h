@@ -85,6 +85,9 @@ class MotorController {
   /// Activations that the internal model's static optimisation gives for a torque at a
   /// posture (no delay, no reflex); used by update() and by tests.
   StaticOptimizationResult solveForTorque(const Vector5& q, const Vector5& qd, const Vector5& tau);
+  /// Activations that hold posture q at rest against gravity (internal model): the world sets
+  /// these as the initial activation states so an episode starts in equilibrium.
+  StaticOptimizationResult holdingSolution(const Vector5& q);
 
  private:
   struct Sample {

@@ -188,3 +188,21 @@ TEST(HumanBuilder, InverseDynamicsHoldsTheArmAgainstGravityAsStaticsPredicts) {
   sys2.system().realize(s2, SimTK::Stage::Acceleration);
   EXPECT_LT(s2.getUDot().normRMS(), 1e-9);
 }
+
+TEST(HumanBuilder, PassiveJointTorqueResistsBeyondTheRangeAndIsContinuousAtItsEdges) {
+  JointParams j;
+  j.lower = -0.5;
+  j.upper = 1.0;
+  j.stiffness = 2.0;
+  j.rest = 0.2;
+  j.damping = 0.3;
+  j.limit_stiffness = 100.0;
+  j.limit_damping = 2.0;
+  EXPECT_NEAR(calcPassiveJointTorque(j, 0.7, 0.4), -2.0 * 0.5 - 0.3 * 0.4, 1e-15);
+  // Continuous at both edges (the limit terms start at zero penetration).
+  for (double edge : {j.lower, j.upper})
+    EXPECT_NEAR(calcPassiveJointTorque(j, edge + 1e-12, 0.1), calcPassiveJointTorque(j, edge - 1e-12, 0.1), 1e-9);
+  // 0.05 rad past the upper limit: extra -100 * 0.05 - 2 * qdot (damping fully ramped in).
+  EXPECT_NEAR(calcPassiveJointTorque(j, 1.05, 0.1), -2.0 * 0.85 - 0.3 * 0.1 - 5.0 - 0.2, 1e-12);
+  EXPECT_NEAR(calcPassiveJointTorque(j, -0.55, -0.1), -2.0 * -0.75 + 0.03 + 5.0 + 0.2, 1e-12);
+}

@@ -223,13 +223,10 @@ TrackingResult track(const HumanParams& p, const IntendedMotion& motion, double 
   SimTK::State s = plant.makeState();
   h.setJointAngles(s, motion.evaluate(0).q);
   plant.system().realize(s, SimTK::Stage::Velocity);
-  // Start in equilibrium: activations from the controller's first solution.
-  ArmSensing first{0.0, h.getJointAngles(s), h.getJointSpeeds(s), MuscleVector::Zero(),
-                   TorqueActuatorVector::Zero()};
-  MotorController warm(p, motion);
-  warm.update(first);
-  h.setMuscleActivations(s, warm.lastSolution().muscle_activation);
-  h.setTorqueActivations(s, warm.lastSolution().torque_activation);
+  // Start in equilibrium: activations that hold the initial posture.
+  const StaticOptimizationResult eq = mc.holdingSolution(motion.evaluate(0).q);
+  h.setMuscleActivations(s, eq.muscle_activation);
+  h.setTorqueActivations(s, eq.torque_activation);
   SimTK::RungeKuttaMersonIntegrator integ(plant.system());
   integ.setAccuracy(1e-5);
   SimTK::TimeStepper ts(plant.system(), integ);

@@ -1,0 +1,2 @@
+add_executable(bench_human_model bench_human_model.cpp)
+target_link_libraries(bench_human_model PRIVATE exozero_human_model benchmark::benchmark)
