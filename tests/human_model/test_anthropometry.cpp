@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "human_model/human_builder.h"
 #include "core/error.h"
@@ -205,4 +206,54 @@ TEST(HumanBuilder, PassiveJointTorqueResistsBeyondTheRangeAndIsContinuousAtItsEd
   // 0.05 rad past the upper limit: extra -100 * 0.05 - 2 * qdot (damping fully ramped in).
   EXPECT_NEAR(calcPassiveJointTorque(j, 1.05, 0.1), -2.0 * 0.85 - 0.3 * 0.1 - 5.0 - 0.2, 1e-12);
   EXPECT_NEAR(calcPassiveJointTorque(j, -0.55, -0.1), -2.0 * -0.75 + 0.03 + 5.0 + 0.2, 1e-12);
+}
+
+// The world adds the exo and the human to one system: the human's handles must find their own
+// mobilities, Z variables and controls wherever they sit. Two humans and a leading pendulum.
+TEST(HumanBuilder, WorksInsideASharedSystemWithOtherBodiesAndForceElements) {
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::MobilizedBody::Pin other(matter.Ground(), SimTK::Transform(SimTK::Vec3(1, 0, 0)),
+                                  SimTK::Body::Rigid(SimTK::MassProperties(
+                                      2.0, SimTK::Vec3(0, -0.3, 0),
+                                      SimTK::Inertia(0.2).shiftFromMassCenter(SimTK::Vec3(0, -0.3, 0), 2.0))),
+                                  SimTK::Transform());
+  const HumanParams pa = makeSubject("male95"), pb = makeSubject("female05");
+  const HumanHandles a = addHumanToSystem(matter, forces, pa);
+  const HumanHandles b = addHumanToSystem(matter, forces, pb);
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  system.realizeModel(s);
+  const exo::Vector5 qa = (exo::Vector5() << 0.3, 0.2, -0.1, 1.0, 0.4).finished();
+  const exo::Vector5 qb = (exo::Vector5() << -0.2, 0.5, 0.3, 0.6, -0.3).finished();
+  other.setOneQ(s, 0, 0.7);
+  a.setJointAngles(s, qa);
+  b.setJointAngles(s, qb);
+  MuscleVector actA = MuscleVector::Constant(0.25), actB = MuscleVector::Constant(0.75);
+  a.setMuscleActivations(s, actA);
+  b.setMuscleActivations(s, actB);
+  HumanControls ca, cb;
+  ca.reserve[2] = 0.5;
+  cb.reserve[2] = -0.25;
+  a.setControls(s, ca);
+  b.setControls(s, cb);
+  EXPECT_EQ(a.getJointAngles(s), qa);
+  EXPECT_EQ(b.getJointAngles(s), qb);
+  EXPECT_EQ(a.getMuscleActivations(s), actA);
+  EXPECT_EQ(b.getMuscleActivations(s), actB);
+  EXPECT_EQ(a.getControls(s).reserve[2], 0.5);
+  EXPECT_EQ(b.getControls(s).reserve[2], -0.25);
+  system.realize(s, SimTK::Stage::Position);
+  // Same moment arms and inverse dynamics as the human alone at the same posture.
+  for (const auto& [h, p, q] : {std::tuple{&a, &pa, qa}, std::tuple{&b, &pb, qb}}) {
+    HumanOnlySystem alone(*p);
+    SimTK::State s1 = alone.makeState();
+    alone.handles().setJointAngles(s1, q);
+    alone.system().realize(s1, SimTK::Stage::Velocity);
+    system.realize(s, SimTK::Stage::Velocity);
+    EXPECT_LT((h->calcMomentArms(s) - alone.handles().calcMomentArms(s1)).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((h->calcInverseDynamics(s, exo::Vector5::Ones()) -
+               alone.handles().calcInverseDynamics(s1, exo::Vector5::Ones())).cwiseAbs().maxCoeff(), 1e-12);
+  }
 }
