@@ -18,10 +18,7 @@ namespace {
 const Vec3 kShoulderInBase(-0.017545, -0.007, 0.17);
 const Vec3 kElbowInHumerus(0.0061, -0.2904, -0.0123);
 
-struct Arm26Point {
-  int body;
-  double x, y, z;
-};
+using Arm26Point = Arm26PathPoint;
 
 // Path points of arm26.osim (PathPoint locations, in arm26 body frames).
 const std::array<std::vector<Arm26Point>, kNumMuscles>& arm26Points() {
@@ -80,6 +77,11 @@ Vec3 mapHumerus(const Vec3& p, double s) {
 }
 
 }  // namespace
+
+const std::vector<Arm26PathPoint>& arm26PathPoints(int muscle) {
+  EXO_THROW_UNLESS(muscle >= 0 && muscle < kNumMuscles, "muscle index {} out of range", muscle);
+  return arm26Points()[static_cast<std::size_t>(muscle)];
+}
 
 MuscleGeometry MuscleGeometry::arm26Reference() {
   return scaled(kArm26HumerusLength, kArm26ForearmLength);

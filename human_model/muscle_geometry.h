@@ -85,6 +85,15 @@ class MuscleGeometry {
   double m_upperArmLength{kArm26HumerusLength};
 };
 
+/// A path point as arm26.osim gives it: body (kGround = arm26's scapula "base", kUpperArm =
+/// r_humerus, kForearm = r_ulna_radius_hand) and location in that arm26 body frame [m].
+struct Arm26PathPoint {
+  int body;
+  double x, y, z;
+};
+/// arm26's path points of one muscle (origin first), before mapping into our frames.
+const std::vector<Arm26PathPoint>& arm26PathPoints(int muscle);
+
 /// Musculotendon shortening velocity dL/dt from the nodes and body spatial velocities (in G,
 /// about each body's origin, as Simbody's MobilizedBody::getBodyVelocity) [m/s].
 double calcPathLengtheningSpeed(const PathGeometry& path, const BodyPoses& X_GB,

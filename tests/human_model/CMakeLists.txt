@@ -2,3 +2,14 @@ find_package(nlohmann_json REQUIRED)
 exozero_add_test(NAME test_human_model
   SOURCES test_anthropometry.cpp test_muscles.cpp test_motor_control.cpp test_population.cpp
   LIBS exozero_human_model nlohmann_json::nlohmann_json)
+
+# The `exozero human` subcommand end to end: JSON with the documented keys; a bad subject exits
+# non-zero with one line naming it.
+add_test(NAME cli_human_json COMMAND exozero human --subject sample:3:1 --json)
+set_tests_properties(cli_human_json PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"elbow_moment_arm_90deg\"")
+add_test(NAME cli_human_bad_subject COMMAND exozero human --subject male51)
+set_tests_properties(cli_human_bad_subject PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_human_bad_subject_message COMMAND sh -c "$<TARGET_FILE:exozero> human --subject male51 2>&1; true")
+set_tests_properties(cli_human_bad_subject_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "^exozero: unknown subject preset 'male51'")

@@ -266,11 +266,23 @@ TEST(Arm26, MuscleParametersMatchTheReferenceModelFile) {
     EXPECT_NEAR(curves.fmax_muscle_strain, value("FmaxMuscleStrain"), 1e-12) << name;
     EXPECT_NEAR(curves.af, value("Af"), 1e-12) << name;
     EXPECT_NEAR(curves.flen, value("Flen"), 1e-12) << name;
-    // Same number of path points as arm26's GeometryPath.
+    // The same path points (body and location) as arm26's GeometryPath, in order.
+    const std::regex pointRe(
+        "<PathPoint name=\"[^\"]*\">[\\s\\S]*?<socket_parent_frame>/bodyset/([a-z_]+)</socket_parent_frame>"
+        "[\\s\\S]*?<location>\\s*([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\\s*</location>");
+    const auto& ours = arm26PathPoints(i);
     std::size_t n = 0;
-    for (auto pos = block.find("<PathPoint "); pos != std::string::npos;
-         pos = block.find("<PathPoint ", pos + 1))
-      ++n;
+    for (auto it = std::sregex_iterator(block.begin(), block.end(), pointRe); it != std::sregex_iterator();
+         ++it, ++n) {
+      ASSERT_LT(n, ours.size()) << name;
+      const std::string body = (*it)[1].str();
+      const int expectedBody = body == "base" ? kGround : body == "r_humerus" ? kUpperArm : kForearm;
+      EXPECT_EQ(ours[n].body, expectedBody) << name << " point " << n;
+      EXPECT_NEAR(ours[n].x, std::stod((*it)[2].str()), 1e-9) << name << " point " << n;
+      EXPECT_NEAR(ours[n].y, std::stod((*it)[3].str()), 1e-9) << name << " point " << n;
+      EXPECT_NEAR(ours[n].z, std::stod((*it)[4].str()), 1e-9) << name << " point " << n;
+    }
+    EXPECT_EQ(n, ours.size()) << name;
     EXPECT_EQ(ref.path(i).points.size(), n) << name;
   }
 }
