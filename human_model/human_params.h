@@ -82,6 +82,7 @@ struct TremorParams {
   double frequency{6.0};   ///< centre frequency [Hz]
   double bandwidth{2.0};   ///< -3 dB bandwidth [Hz]
   Vector5 amplitude{0.3, 0.3, 0.2, 0.3, 0.05};  ///< RMS torque per DOF [N m]
+  std::uint64_t seed{1};   ///< noise stream of this subject's tremor
 };
 
 struct HumanParams {
@@ -99,7 +100,6 @@ struct HumanParams {
   double sensory_delay{0.04};       ///< feedback delay of the motor controller [s]
   ReflexParams reflex;
   TremorParams tremor;
-  std::uint64_t tremor_seed{1};
 };
 
 /// Throws exo::Error naming the field and the expected range.

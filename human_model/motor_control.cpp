@@ -126,7 +126,7 @@ void MotorController::reset() {
   m_lastSolution = {};
   m_lastTorque.setZero();
   m_lastTremor.setZero();
-  m_rng = makeRng(m_subject.tremor_seed, 0x7E3E0);
+  m_rng = makeRng(m_subject.tremor.seed, 0x7E3E0);
   for (auto& b : m_bq) b.fill(0.0);
 }
 

@@ -84,7 +84,7 @@ HumanParams PopulationSampler::sample(std::uint64_t index) const {
   h.reflex.gain = sampleUniform(rng, P.spasticity_gain_min, P.spasticity_gain_max);
   h.tremor.enabled = sampleUniform(rng, 0, 1) < P.tremor_probability;
   h.tremor.frequency = sampleUniform(rng, P.tremor_frequency_min, P.tremor_frequency_max);
-  h.tremor_seed = rng();
+  h.tremor.seed = rng();
   validate(h);
   return h;
 }

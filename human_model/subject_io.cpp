@@ -97,7 +97,7 @@ std::string toYaml(const HumanParams& p) {
                    num(p.reflex.delay));
   o += fmt::format("tremor: {{enabled: {}, frequency: {}, bandwidth: {}, amplitude: {}, seed: \"{}\"}}\n",
                    boolean(p.tremor.enabled), num(p.tremor.frequency), num(p.tremor.bandwidth),
-                   vec(p.tremor.amplitude), p.tremor_seed);
+                   vec(p.tremor.amplitude), p.tremor.seed);
   return o;
 }
 
@@ -201,7 +201,7 @@ HumanParams subjectFromYaml(const YamlView& root) {
       const unsigned long long v = std::strtoull(txt.c_str(), &end, 10);
       if (txt.empty() || *end != '\0' || errno == ERANGE || txt[0] == '-')
         s->fail(fmt::format("expected an unsigned 64-bit integer, got '{}'", txt));
-      p.tremor_seed = v;
+      p.tremor.seed = v;
     }
   }
   try {

@@ -76,10 +76,10 @@ TEST(SubjectYaml, EverySubjectRoundTripsExactly) {
   }
   HumanParams s = PopulationSampler(9).sample(3);
   s.tremor.enabled = true;
-  s.tremor_seed = 18446744073709551615ull;  // the largest seed survives too
+  s.tremor.seed = 18446744073709551615ull;  // the largest seed survives too
   const HumanParams back = fromText(toYaml(s));
   EXPECT_TRUE(back == s);
-  EXPECT_EQ(back.tremor_seed, s.tremor_seed);
+  EXPECT_EQ(back.tremor.seed, s.tremor.seed);
   EXPECT_EQ(back.muscles[2].max_isometric_force, s.muscles[2].max_isometric_force);
   EXPECT_EQ(back.upper_arm.inertia, s.upper_arm.inertia);
   // Through a file.
