@@ -215,10 +215,12 @@ double maxIsometricElbowFlexionTorque(const HumanParams& p) {
 
 }  // namespace
 
-// Maximal voluntary isometric elbow-flexion torque of healthy adult men at 90 deg is typically
-// 60-80 N m (e.g. Askew et al. 1987, Clin Orthop Relat Res 222:261-266; Kulig et al. 1984,
-// Exerc Sport Sci Rev 12:417-466, strength curves peaking near 90 deg). We accept 50-90 N m:
-// arm26 lacks brachioradialis, and the population spread is about +-20%.
+// Maximal elbow-flexion torque of adult men near 90 deg. Anchor: Lategan & Kruger (2003), Afr J
+// Phys Health Educ Recreat Dance (special ed.):165-172, 199 young men, concentric isokinetic
+// peak flexion torque 0.78 +- 0.12 N m per kg body mass, i.e. 57 +- 9 N m at 73 kg; isometric
+// torque exceeds concentric isokinetic torque, and values of 60-80 N m are commonly reported
+// for isometric flexion at 90 deg (e.g. Askew et al. 1987, Clin Orthop Relat Res 222:261-266).
+// We accept 50-90 N m: arm26 lacks brachioradialis and the population spread is about +-20%.
 TEST(MuscleStrength, MaxIsometricElbowFlexionOfMale50IsInThePublishedRangeAndScales) {
   const HumanParams p = makeSubject("male50");
   const double tau = maxIsometricElbowFlexionTorque(p);
