@@ -73,7 +73,10 @@ struct ArmSensing {
 class MotorController {
  public:
   MotorController(const HumanParams& subject, IntendedMotion motion, MotorControlParams params = {});
-  /// Computes the inputs for the next control period. Call with increasing times.
+  /// Computes the inputs for the next control period. Call once per control period
+  /// (MotorControlParams::control_period: the activation inversion and the tremor filter
+  /// assume that rate) with increasing times; `sensed.*_activation` are the plant's current
+  /// activation states (HumanHandles::getMuscleActivations / getTorqueActivations).
   HumanControls update(const ArmSensing& sensed);
   void reset();
 
