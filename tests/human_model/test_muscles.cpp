@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <array>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -287,4 +288,38 @@ TEST(Arm26, MuscleParametersMatchTheReferenceModelFile) {
     EXPECT_EQ(n, ours.size()) << name;
     EXPECT_EQ(ref.path(i).points.size(), n) << name;
   }
+}
+
+// The wrapped path is a geodesic: its length and moment arm stay continuous where the straight
+// path first touches the elbow cylinder (brachialis and triceps both cross an onset inside the
+// elbow range). Steps of 1e-4 rad: the moment arm may change by at most 1e-4 m per step.
+TEST(MomentArms, WrappingOnsetKeepsLengthAndMomentArmContinuous) {
+  const HumanParams p = makeSubject("male50");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  std::array<int, kNumMuscles> onsets{};
+  MuscleVector prevL, prevR;
+  bool prevWrap[kNumMuscles] = {};
+  for (int k = 0; k <= 22600; ++k) {
+    const double el = 1e-4 * k;
+    h.setJointAngles(s, posture(0, 0, 0, el, 0));
+    sys.system().realize(s, SimTK::Stage::Position);
+    const MuscleVector L = h.calcMuscleLengths(s);
+    const MuscleVector r = h.calcMomentArms(s).col(3);
+    const BodyPoses X = h.getBodyPoses(s);
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const bool w = h.model().geometry.calcPath(i, X).wrapping;
+      if (k > 0) {
+        EXPECT_LT(std::abs(L[i] - prevL[i]), 1e-4 * 0.06) << kMuscleNames[static_cast<std::size_t>(i)] << " " << el;
+        EXPECT_LT(std::abs(r[i] - prevR[i]), 1e-4) << kMuscleNames[static_cast<std::size_t>(i)] << " " << el;
+        if (w != prevWrap[i]) ++onsets[static_cast<std::size_t>(i)];
+      }
+      prevWrap[i] = w;
+    }
+    prevL = L;
+    prevR = r;
+  }
+  EXPECT_GE(onsets[2], 1);  // brachialis
+  EXPECT_GE(onsets[3], 1);  // triceps long head
 }
