@@ -7,6 +7,8 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/version.h"
+#include "human_model/human_report.h"
+#include "human_model/subject_io.h"
 #include "meshes/assets.h"
 #include "meshes/mesh_inertia.h"
 
@@ -56,6 +58,19 @@ void addExoSimCommand(CLI::App& app) {
     opt->q = parseVector5(*q, "--q");
     opt->qdot = parseVector5(*qd, "--qdot");
     runExoSim(*opt);
+  });
+}
+
+/// `exozero human --subject SPEC [--json]`: the arm model of one subject.
+void addHumanCommand(CLI::App& app) {
+  auto subject = std::make_shared<std::string>("male50");
+  auto json = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("human", "Print a subject's arm segments and muscles");
+  cmd->add_option("--subject", *subject,
+                  "male50 | female50 | female05 | male95 | sample:SEED:INDEX | FILE.yaml");
+  cmd->add_flag("--json", *json, "One JSON object instead of text");
+  cmd->callback([subject, json] {
+    std::cout << exo::human::formatHumanReport(exo::human::resolveSubject(*subject), *json);
   });
 }
 
@@ -114,6 +129,7 @@ int main(int argc, char** argv) {
   addInfoCommand(app);
   addKinematicsCommand(app);
   addExoSimCommand(app);
+  addHumanCommand(app);
   addMeshInertiaCommand(app);
   addMeshGenCommand(app);
   try {

@@ -126,7 +126,7 @@ void MotorController::reset() {
   m_lastSolution = {};
   m_lastTorque.setZero();
   m_lastTremor.setZero();
-  m_rng = makeRng(m_subject.tremor_seed, 0x7E3E0);
+  m_rng = makeRng(m_subject.tremor.seed, 0x7E3E0);
   for (auto& b : m_bq) b.fill(0.0);
 }
 
@@ -177,6 +177,15 @@ StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const
   in.reserve_max_torque = m_subject.reserve_max_torque;
   in.torque = tau - h.calcPassiveJointTorques(m_state) - r.transpose() * passive;
   return solveStaticOptimization(in);
+}
+
+StaticOptimizationResult MotorController::holdingSolution(const Vector5& q) {
+  const HumanHandles& h = m_internal->handles();
+  h.setJointAngles(m_state, q);
+  h.setJointSpeeds(m_state, Vector5::Zero());
+  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
+  const Vector5 tau = h.calcInverseDynamics(m_state, Vector5::Zero());
+  return solveForTorque(q, Vector5::Zero(), tau);
 }
 
 HumanControls MotorController::update(const ArmSensing& s) {

@@ -73,7 +73,10 @@ struct ArmSensing {
 class MotorController {
  public:
   MotorController(const HumanParams& subject, IntendedMotion motion, MotorControlParams params = {});
-  /// Computes the inputs for the next control period. Call with increasing times.
+  /// Computes the inputs for the next control period. Call once per control period
+  /// (MotorControlParams::control_period: the activation inversion and the tremor filter
+  /// assume that rate) with increasing times; `sensed.*_activation` are the plant's current
+  /// activation states (HumanHandles::getMuscleActivations / getTorqueActivations).
   HumanControls update(const ArmSensing& sensed);
   void reset();
 
@@ -85,6 +88,9 @@ class MotorController {
   /// Activations that the internal model's static optimisation gives for a torque at a
   /// posture (no delay, no reflex); used by update() and by tests.
   StaticOptimizationResult solveForTorque(const Vector5& q, const Vector5& qd, const Vector5& tau);
+  /// Activations that hold posture q at rest against gravity (internal model): the world sets
+  /// these as the initial activation states so an episode starts in equilibrium.
+  StaticOptimizationResult holdingSolution(const Vector5& q);
 
  private:
   struct Sample {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <array>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -215,10 +216,12 @@ double maxIsometricElbowFlexionTorque(const HumanParams& p) {
 
 }  // namespace
 
-// Maximal voluntary isometric elbow-flexion torque of healthy adult men at 90 deg is typically
-// 60-80 N m (e.g. Askew et al. 1987, Clin Orthop Relat Res 222:261-266; Kulig et al. 1984,
-// Exerc Sport Sci Rev 12:417-466, strength curves peaking near 90 deg). We accept 50-90 N m:
-// arm26 lacks brachioradialis, and the population spread is about +-20%.
+// Maximal elbow-flexion torque of adult men near 90 deg. Anchor: Lategan & Kruger (2003), Afr J
+// Phys Health Educ Recreat Dance (special ed.):165-172, 199 young men, concentric isokinetic
+// peak flexion torque 0.78 +- 0.12 N m per kg body mass, i.e. 57 +- 9 N m at 73 kg; isometric
+// torque exceeds concentric isokinetic torque, and values of 60-80 N m are commonly reported
+// for isometric flexion at 90 deg (e.g. Askew et al. 1987, Clin Orthop Relat Res 222:261-266).
+// We accept 50-90 N m: arm26 lacks brachioradialis and the population spread is about +-20%.
 TEST(MuscleStrength, MaxIsometricElbowFlexionOfMale50IsInThePublishedRangeAndScales) {
   const HumanParams p = makeSubject("male50");
   const double tau = maxIsometricElbowFlexionTorque(p);
@@ -266,11 +269,57 @@ TEST(Arm26, MuscleParametersMatchTheReferenceModelFile) {
     EXPECT_NEAR(curves.fmax_muscle_strain, value("FmaxMuscleStrain"), 1e-12) << name;
     EXPECT_NEAR(curves.af, value("Af"), 1e-12) << name;
     EXPECT_NEAR(curves.flen, value("Flen"), 1e-12) << name;
-    // Same number of path points as arm26's GeometryPath.
+    // The same path points (body and location) as arm26's GeometryPath, in order.
+    const std::regex pointRe(
+        "<PathPoint name=\"[^\"]*\">[\\s\\S]*?<socket_parent_frame>/bodyset/([a-z_]+)</socket_parent_frame>"
+        "[\\s\\S]*?<location>\\s*([-+0-9.eE]+) ([-+0-9.eE]+) ([-+0-9.eE]+)\\s*</location>");
+    const auto& ours = arm26PathPoints(i);
     std::size_t n = 0;
-    for (auto pos = block.find("<PathPoint "); pos != std::string::npos;
-         pos = block.find("<PathPoint ", pos + 1))
-      ++n;
+    for (auto it = std::sregex_iterator(block.begin(), block.end(), pointRe); it != std::sregex_iterator();
+         ++it, ++n) {
+      ASSERT_LT(n, ours.size()) << name;
+      const std::string body = (*it)[1].str();
+      const int expectedBody = body == "base" ? kGround : body == "r_humerus" ? kUpperArm : kForearm;
+      EXPECT_EQ(ours[n].body, expectedBody) << name << " point " << n;
+      EXPECT_NEAR(ours[n].x, std::stod((*it)[2].str()), 1e-9) << name << " point " << n;
+      EXPECT_NEAR(ours[n].y, std::stod((*it)[3].str()), 1e-9) << name << " point " << n;
+      EXPECT_NEAR(ours[n].z, std::stod((*it)[4].str()), 1e-9) << name << " point " << n;
+    }
+    EXPECT_EQ(n, ours.size()) << name;
     EXPECT_EQ(ref.path(i).points.size(), n) << name;
   }
+}
+
+// The wrapped path is a geodesic: its length and moment arm stay continuous where the straight
+// path first touches the elbow cylinder (brachialis and triceps both cross an onset inside the
+// elbow range). Steps of 1e-4 rad: the moment arm may change by at most 1e-4 m per step.
+TEST(MomentArms, WrappingOnsetKeepsLengthAndMomentArmContinuous) {
+  const HumanParams p = makeSubject("male50");
+  HumanOnlySystem sys(p);
+  const auto& h = sys.handles();
+  SimTK::State s = sys.makeState();
+  std::array<int, kNumMuscles> onsets{};
+  MuscleVector prevL, prevR;
+  bool prevWrap[kNumMuscles] = {};
+  for (int k = 0; k <= 22600; ++k) {
+    const double el = 1e-4 * k;
+    h.setJointAngles(s, posture(0, 0, 0, el, 0));
+    sys.system().realize(s, SimTK::Stage::Position);
+    const MuscleVector L = h.calcMuscleLengths(s);
+    const MuscleVector r = h.calcMomentArms(s).col(3);
+    const BodyPoses X = h.getBodyPoses(s);
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const bool w = h.model().geometry.calcPath(i, X).wrapping;
+      if (k > 0) {
+        EXPECT_LT(std::abs(L[i] - prevL[i]), 1e-4 * 0.06) << kMuscleNames[static_cast<std::size_t>(i)] << " " << el;
+        EXPECT_LT(std::abs(r[i] - prevR[i]), 1e-4) << kMuscleNames[static_cast<std::size_t>(i)] << " " << el;
+        if (w != prevWrap[i]) ++onsets[static_cast<std::size_t>(i)];
+      }
+      prevWrap[i] = w;
+    }
+    prevL = L;
+    prevR = r;
+  }
+  EXPECT_GE(onsets[2], 1);  // brachialis
+  EXPECT_GE(onsets[3], 1);  // triceps long head
 }
