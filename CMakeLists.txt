@@ -36,6 +36,16 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Simbody REQUIRED CONFIG)
+find_package(SUNDIALS REQUIRED CONFIG)
+
+# Every target that links Simbody links it through this one. libSimTKmath exports its own old
+# copy of SUNDIALS symbols (N_VNew_Serial, Dense*, ...; DESIGN.md section 9): our CVODE is linked
+# statically and must come before Simbody on every link line, and its symbols must stay out of
+# the executables' dynamic symbol tables, so that CVODE and Simbody's own CPodes both work.
+add_library(exozero_simbody INTERFACE)
+target_link_libraries(exozero_simbody INTERFACE SUNDIALS::cvode_static SimTKsimbody SimTKmath
+                      SimTKcommon)
+target_link_options(exozero_simbody INTERFACE LINKER:--exclude-libs,ALL)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)

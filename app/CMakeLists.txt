@@ -1,4 +1,4 @@
-add_executable(exozero main.cpp commands_exo.cpp)
-target_link_libraries(exozero PRIVATE exozero_human_model exozero_exo_model exozero_meshes CLI11::CLI11
+add_executable(exozero main.cpp commands_exo.cpp commands_bench.cpp)
+target_link_libraries(exozero PRIVATE exozero_control exozero_coupling exozero_human_model exozero_exo_model exozero_meshes CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_precompile_headers(exozero REUSE_FROM exozero_exo_model)

@@ -28,6 +28,9 @@ struct ExoSimOptions {
 };
 int runExoSim(const ExoSimOptions& opt);
 
+/// `exozero bench world`: the world's speed per configuration (see commands_bench.cpp).
+int runBenchWorld(bool json);
+
 /// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
 Vector5 parseVector5(const std::string& text, const std::string& what);
 

@@ -61,6 +61,16 @@ void addExoSimCommand(CLI::App& app) {
   });
 }
 
+/// `exozero bench world [--json]`
+void addBenchCommand(CLI::App& app) {
+  auto json = std::make_shared<bool>(false);
+  auto* bench = app.add_subcommand("bench", "Built-in benchmarks");
+  bench->require_subcommand(1);
+  auto* world = bench->add_subcommand("world", "Simulated seconds per wall second of the world, per configuration");
+  world->add_flag("--json", *json, "One JSON object (default_realtime_factor and one entry per configuration)");
+  world->callback([json] { runBenchWorld(*json); });
+}
+
 /// `exozero human --subject SPEC [--json]`: the arm model of one subject.
 void addHumanCommand(CLI::App& app) {
   auto subject = std::make_shared<std::string>("male50");
@@ -130,6 +140,7 @@ int main(int argc, char** argv) {
   addKinematicsCommand(app);
   addExoSimCommand(app);
   addHumanCommand(app);
+  addBenchCommand(app);
   addMeshInertiaCommand(app);
   addMeshGenCommand(app);
   try {

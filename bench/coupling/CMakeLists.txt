@@ -1,3 +1,0 @@
-add_executable(bench_world bench_world.cpp)
-target_link_libraries(bench_world PRIVATE exozero_coupling exozero_control)
-target_precompile_headers(bench_world REUSE_FROM exozero_exo_model)
