@@ -143,7 +143,8 @@ int World::addLoadSite(const ExternalLoadSite& site) {
 }
 
 void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5> humanQ0,
-                  std::optional<Vector5> humanQdot0, const human::MuscleVector& activations) {
+                  std::optional<Vector5> humanQdot0, const human::MuscleVector& activations,
+                  const human::TorqueActuatorVector& torqueActivations) {
   SimTK::State s = m_initial;
   if (m_exo) {
     m_exo->setQ(s, q0);
@@ -154,6 +155,7 @@ void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5
     m_human->setJointAngles(s, humanQ0.value_or(q0));
     m_human->setJointSpeeds(s, humanQdot0.value_or(qdot0));
     m_human->setMuscleActivations(s, activations);
+    m_human->setTorqueActivations(s, torqueActivations);
   }
   m_command.setZero();
   m_applied.setZero();

@@ -73,10 +73,12 @@ class World {
   int addLoadSite(const ExternalLoadSite& site);  ///< returns its index; force starts at zero
 
   /// New episode: exo at (q0, qdot0); the human at (humanQ0, humanQdot0), by default aligned with
-  /// the exo (same q and q'); activations, actuator and sensor states reset.
+  /// the exo (same q and q'); actuator and sensor states reset. The human's activations start
+  /// at the given values: pass MotorController::holdingSolution(q0) for muscles in equilibrium.
   void reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5> humanQ0 = std::nullopt,
              std::optional<Vector5> humanQdot0 = std::nullopt,
-             const human::MuscleVector& activations = human::MuscleVector::Zero());
+             const human::MuscleVector& activations = human::MuscleVector::Zero(),
+             const human::TorqueActuatorVector& torqueActivations = human::TorqueActuatorVector::Zero());
 
   /// The controller's view now (encoders, load cells, tau_int from nominal kinematics).
   Observation observe();

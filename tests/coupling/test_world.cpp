@@ -162,3 +162,49 @@ TEST(World, UnpoweredExoLoadsTheCuffsMoreThanAGravityCompensatingOne) {
 
 }  // namespace
 }  // namespace exo::coupling
+
+namespace exo::coupling {
+namespace {
+
+TEST(World, SameInputsGiveBitIdenticalRuns) {
+  const auto a = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-5, 0.5);
+  const auto b = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-5, 0.5);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+}
+
+TEST(World, HumanAloneHoldsAPostureUnderGravity) {
+  const Vector5 q0 = test::neutralPosture();
+  WorldParams p = alignedWorld(q0);
+  p.withExo = false;
+  World w(p);
+  human::MotorController human(p.human, human::IntendedMotion(q0).hold(1.0));
+  const auto hold = human.holdingSolution(q0);  // muscles in equilibrium at the start
+  w.reset(q0, Vector5::Zero(), std::nullopt, std::nullopt, hold.muscle_activation, hold.torque_activation);
+  double worst = 0;
+  for (int k = 0; k < 1000; ++k) {
+    w.setHumanControls(human.update({w.time(), w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
+                                     w.human().getTorqueActivations(w.state())}));
+    ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
+    worst = std::max(worst, (w.humanQ() - q0).cwiseAbs().maxCoeff());
+  }
+  std::printf("human alone, 1 s hold from equilibrium: max joint deviation %.4f deg\n", worst * 180 / M_PI);
+  EXPECT_LT(worst, 0.1 * M_PI / 180);
+  // From zero activations the arm first sags under gravity, then the feedback brings it back.
+  w.reset(q0, Vector5::Zero());
+  human.reset();
+  double sag = 0;
+  for (int k = 0; k < 1500; ++k) {
+    w.setHumanControls(human.update({w.time(), w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
+                                     w.human().getTorqueActivations(w.state())}));
+    ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
+    sag = std::max(sag, (w.humanQ() - q0).cwiseAbs().maxCoeff());
+  }
+  const double final = (w.humanQ() - q0).cwiseAbs().maxCoeff();
+  std::printf("from zero activation: max sag %.3f deg, after 1.5 s %.3f deg\n", sag * 180 / M_PI, final * 180 / M_PI);
+  EXPECT_GT(sag, final);
+  EXPECT_LT(final, 1.0 * M_PI / 180);
+}
+
+}  // namespace
+}  // namespace exo::coupling
