@@ -95,6 +95,7 @@ class CvodeStepper final : public Stepper {
     if (m_dirty) {  // inputs or state changed: restart the multistep history
       copyIn();
       check(CVodeReInit(m_mem, m_state.getTime(), m_y), "CVodeReInit");
+      m_lastSteps = 0;  // CVodeReInit zeroes CVODE's own counters
       m_dirty = false;
     }
     check(CVodeSetStopTime(m_mem, t), "CVodeSetStopTime");
