@@ -43,7 +43,8 @@ find_package(SUNDIALS REQUIRED CONFIG)
 # statically and must come before Simbody on every link line, and its symbols must stay out of
 # the executables' dynamic symbol tables, so that CVODE and Simbody's own CPodes both work.
 add_library(exozero_simbody INTERFACE)
-target_link_libraries(exozero_simbody INTERFACE SUNDIALS::cvode_static SimTKsimbody SimTKmath
+target_link_libraries(exozero_simbody INTERFACE SUNDIALS::cvode_static SUNDIALS::arkode_static
+                      SimTKsimbody SimTKmath
                       SimTKcommon)
 target_link_options(exozero_simbody INTERFACE LINKER:--exclude-libs,ALL)
 find_package(Threads REQUIRED)

@@ -1,5 +1,6 @@
 #include "coupling/stepper.h"
 
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -162,10 +163,104 @@ class CvodeStepper final : public Stepper {
   std::uint64_t m_steps{0}, m_lastSteps{0};
 };
 
+/// ARKODE's explicit Runge-Kutta stepper (ERKStep, adaptive, order 4 by default) on the same
+/// right-hand side, restarted at every control period.
+class ArkodeErkStepper final : public Stepper {
+ public:
+  ArkodeErkStepper(const SimTK::MultibodySystem& sys, double accuracy) : m_sys(sys), m_tol(accuracy) {
+    EXO_DEMAND(SUNContext_Create(nullptr, &m_ctx) == 0, "SUNContext_Create");
+  }
+  ~ArkodeErkStepper() override {
+    if (m_mem) ERKStepFree(&m_mem);
+    if (m_y) N_VDestroy(m_y);
+    SUNContext_Free(&m_ctx);
+  }
+  void initialize(const SimTK::State& s) override {
+    m_state = s;
+    m_sys.realize(m_state, SimTK::Stage::Acceleration);
+    if (!m_mem) {
+      m_y = N_VNew_Serial(m_state.getNY(), m_ctx);
+      copyIn();
+      m_mem = ERKStepCreate(&ArkodeErkStepper::rhs, m_state.getTime(), m_y, m_ctx);
+      EXO_THROW_UNLESS(m_mem != nullptr, "ARKODE: ERKStepCreate failed");
+      check(ERKStepSetUserData(m_mem, this), "ERKStepSetUserData");
+      check(ERKStepSStolerances(m_mem, m_tol, m_tol), "ERKStepSStolerances");
+      check(ERKStepSetMaxNumSteps(m_mem, 100000), "ERKStepSetMaxNumSteps");
+    }
+    m_dirty = true;
+  }
+  SimTK::State& updState() override {
+    m_dirty = true;
+    return m_state;
+  }
+  const SimTK::State& getState() const override { return m_state; }
+  void advanceTo(double t) override {
+    if (m_dirty) {
+      copyIn();
+      check(ERKStepReInit(m_mem, &ArkodeErkStepper::rhs, m_state.getTime(), m_y), "ERKStepReInit");
+      m_dirty = false;
+    }
+    check(ERKStepSetStopTime(m_mem, t), "ERKStepSetStopTime");
+    double tret = m_state.getTime();
+    while (tret < t - 1e-12) {
+      const int flag = ERKStepEvolve(m_mem, t, m_y, &tret, ARK_NORMAL);
+      if (flag < 0) EXO_THROW("ARKODE failed at t = {:.6f} s (flag {})", tret, flag);
+    }
+    long nst = 0;
+    ERKStepGetNumSteps(m_mem, &nst);
+    m_steps += static_cast<std::uint64_t>(nst);  // ReInit zeroes the counter every period
+    m_state.setTime(t);
+    const double* p = N_VGetArrayPointer(m_y);
+    SimTK::Vector& Y = m_state.updY();
+    for (int i = 0; i < Y.size(); ++i) Y[i] = p[i];
+    m_sys.realize(m_state, SimTK::Stage::Acceleration);
+    m_dirty = true;
+  }
+  std::uint64_t steps() const override { return m_steps; }
+
+ private:
+  static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<ArkodeErkStepper*>(user);
+    try {
+      SimTK::State& s = self->m_work;
+      s = self->m_state;
+      s.setTime(t);
+      const double* py = N_VGetArrayPointer(y);
+      SimTK::Vector& Y = s.updY();
+      for (int i = 0; i < Y.size(); ++i) Y[i] = py[i];
+      self->m_sys.realize(s, SimTK::Stage::Acceleration);
+      const SimTK::Vector& Yd = s.getYDot();
+      double* pd = N_VGetArrayPointer(ydot);
+      for (int i = 0; i < Yd.size(); ++i) pd[i] = Yd[i];
+      return 0;
+    } catch (const std::exception&) {
+      return -1;
+    }
+  }
+  void copyIn() {
+    double* p = N_VGetArrayPointer(m_y);
+    const SimTK::Vector& Y = m_state.getY();
+    for (int i = 0; i < Y.size(); ++i) p[i] = Y[i];
+  }
+  static void check(int flag, const char* what) {
+    EXO_THROW_UNLESS(flag >= 0, "ARKODE: {} failed (flag {})", what, flag);
+  }
+
+  const SimTK::MultibodySystem& m_sys;
+  double m_tol;
+  SUNContext m_ctx{nullptr};
+  void* m_mem{nullptr};
+  N_Vector m_y{nullptr};
+  SimTK::State m_state, m_work;
+  bool m_dirty{true};
+  std::uint64_t m_steps{0};
+};
+
 }  // namespace
 
 std::unique_ptr<Stepper> makeStepper(const SimTK::MultibodySystem& sys, IntegratorKind kind,
                                      double accuracy) {
+  if (kind == IntegratorKind::kArkodeErk) return std::make_unique<ArkodeErkStepper>(sys, accuracy);
   if (kind == IntegratorKind::kCvodeBdf || kind == IntegratorKind::kCvodeAdams)
     return std::make_unique<CvodeStepper>(sys, kind == IntegratorKind::kCvodeBdf, accuracy);
   return std::make_unique<SimbodyStepper>(sys, kind, accuracy);

@@ -1,7 +1,7 @@
 #pragma once
 /// One interface over the world's integrators: Simbody's (RK-Merson, RK3, RK-Feldberg, Verlet,
-/// semi-explicit Euler 2) and SUNDIALS CVODE (BDF with a dense Newton solver, or Adams with
-/// fixed-point iteration). Every advance ends exactly on the requested time (zero-order hold on
+/// semi-explicit Euler 2) and SUNDIALS: CVODE (BDF with a dense Newton solver, or Adams with
+/// fixed-point iteration) and ARKODE's explicit ERKStep. Every advance ends exactly on the requested time (zero-order hold on
 /// the inputs, which live in the State as discrete variables).
 #include <cstdint>
 #include <memory>
@@ -23,7 +23,7 @@ class Stepper {
 };
 
 enum class IntegratorKind { kRungeKuttaMerson, kRungeKutta3, kRungeKuttaFeldberg, kVerlet,
-                            kSemiExplicitEuler2, kCvodeBdf, kCvodeAdams };
+                            kSemiExplicitEuler2, kCvodeBdf, kCvodeAdams, kArkodeErk };
 
 std::unique_ptr<Stepper> makeStepper(const SimTK::MultibodySystem& sys, IntegratorKind kind,
                                      double accuracy);

@@ -17,8 +17,9 @@ IntegratorKind parseIntegratorKind(const std::string& n) {
   if (n == "semi-explicit-euler2") return IntegratorKind::kSemiExplicitEuler2;
   if (n == "cvode-bdf") return IntegratorKind::kCvodeBdf;
   if (n == "cvode-adams") return IntegratorKind::kCvodeAdams;
+  if (n == "arkode-erk") return IntegratorKind::kArkodeErk;
   EXO_THROW("unknown integrator '{}': expected rk-merson, rk3, rk-feldberg, verlet, "
-            "semi-explicit-euler2, cvode-bdf or cvode-adams", n);
+            "semi-explicit-euler2, cvode-bdf, cvode-adams or arkode-erk", n);
 }
 
 const char* toString(IntegratorKind k) {
@@ -29,7 +30,8 @@ const char* toString(IntegratorKind k) {
     case IntegratorKind::kVerlet: return "verlet";
     case IntegratorKind::kSemiExplicitEuler2: return "semi-explicit-euler2";
     case IntegratorKind::kCvodeBdf: return "cvode-bdf";
-    default: return "cvode-adams";
+    case IntegratorKind::kCvodeAdams: return "cvode-adams";
+    default: return "arkode-erk";
   }
 }
 

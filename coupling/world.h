@@ -19,7 +19,7 @@
 
 namespace exo::coupling {
 
-/// rk-merson, rk3, rk-feldberg, verlet, semi-explicit-euler2, cvode-bdf, cvode-adams
+/// rk-merson, rk3, rk-feldberg, verlet, semi-explicit-euler2, cvode-bdf, cvode-adams, arkode-erk
 IntegratorKind parseIntegratorKind(const std::string& name);
 const char* toString(IntegratorKind kind);
 

@@ -82,7 +82,8 @@ TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
                        Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2},
                        // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
                        Case{IntegratorKind::kCvodeBdf, 1e-6, 1e-3},
-                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3}}) {
+                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3},
+                       Case{IntegratorKind::kArkodeErk, 1e-6, 1e-3}}) {
     const auto r = runCoSim(c.kind, c.accuracy);
     const double err = std::max((r.first - ref.first).cwiseAbs().maxCoeff(),
                                 (r.second - ref.second).cwiseAbs().maxCoeff());
