@@ -3,12 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "meshes/assets.h"
 #include "meshes/mesh_inertia.h"
+#include "scenarios/compare.h"
 
 namespace {
 
@@ -105,6 +108,94 @@ void addMeshGenCommand(CLI::App& app) {
   });
 }
 
+/// Splits "a,b,c" (empty items dropped).
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string item;
+  for (char c : text + ",") {
+    if (c == ',') {
+      if (!item.empty()) out.push_back(item);
+      item.clear();
+    } else if (c != ' ') {
+      item += c;
+    }
+  }
+  return out;
+}
+
+struct CompareArgs {
+  std::string file, controllers, out;
+  double duration{0};
+  int threads{1};
+  bool json{false};
+};
+
+/// Shared by `compare` and `run` (one controller).
+void runCompareCommand(const CompareArgs& a, bool durationSet) {
+  const exo::scenarios::Scenario sc = exo::scenarios::loadScenario(a.file);
+  exo::scenarios::CompareOptions o;
+  o.controllers = splitList(a.controllers);
+  o.out = a.out;
+  o.threads = a.threads;
+  if (durationSet) {
+    EXO_THROW_UNLESS(a.duration > 0 && a.duration <= 3600, "--duration must be in (0, 3600] s, got {}",
+                     a.duration);
+    o.duration = a.duration;
+  }
+  const auto rep = exo::scenarios::runCompare(sc, o, a.json ? nullptr : &std::cerr);
+  if (a.json) std::cout << rep.summary.dump(2) << '\n';
+  else std::cout << rep.table;
+  if (!a.out.empty() && !a.json) std::cout << "wrote " << a.out << "/summary.json and one CSV per controller\n";
+}
+
+/// `exozero compare SCENARIO.yaml [--controllers LIST] [--out DIR] [--duration S] [--threads N] [--json]`
+void addCompareCommand(CLI::App& app) {
+  auto a = std::make_shared<CompareArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare", "Run controllers on one scenario and subject; metrics table, summary.json, CSVs");
+  cmd->add_option("SCENARIO", a->file, "scenario YAML file")->required();
+  cmd->add_option("--controllers", a->controllers,
+                  "comma-separated list (default: the scenario's, else none,gravity,smc,itsmc,passivity,aitsmc)");
+  cmd->add_option("--out", a->out, "output directory (written atomically); none = print only");
+  cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
+  cmd->add_option("--threads", a->threads, "runs in parallel (default 1)");
+  cmd->add_flag("--json", a->json, "print summary.json instead of the table");
+  cmd->callback([a, cmd] { runCompareCommand(*a, cmd->count("--duration") > 0); });
+}
+
+/// `exozero run SCENARIO.yaml [--controller NAME] [--out DIR] [--duration S] [--json]`
+void addRunCommand(CLI::App& app) {
+  auto a = std::make_shared<CompareArgs>();
+  auto name = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("run", "Run one controller on a scenario (same outputs as compare)");
+  cmd->add_option("SCENARIO", a->file, "scenario YAML file")->required();
+  cmd->add_option("--controller", *name, "controller (default: the scenario's first)");
+  cmd->add_option("--out", a->out, "output directory (written atomically)");
+  cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
+  cmd->add_flag("--json", a->json, "print summary.json instead of the table");
+  cmd->callback([a, name, cmd] {
+    CompareArgs b = *a;
+    b.controllers = name->empty() ? exo::scenarios::loadScenario(a->file).controllers.front().name : *name;
+    runCompareCommand(b, cmd->count("--duration") > 0);
+  });
+}
+
+/// `exozero scenario check FILE...`: load and validate without running.
+void addScenarioCommand(CLI::App& app) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand("scenario", "Scenario files");
+  cmd->require_subcommand(1);
+  CLI::App* check = cmd->add_subcommand("check", "Validate scenario files without running them");
+  check->add_option("FILE", *files, "scenario YAML files")->required();
+  check->callback([files] {
+    for (const auto& f : *files) {
+      const auto sc = exo::scenarios::loadScenario(f);
+      std::cout << f << ": ok (" << sc.name << ", " << sc.duration << " s, "
+                << sc.controllers.size() << " controllers)\n";
+    }
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,6 +207,9 @@ int main(int argc, char** argv) {
   addExoSimCommand(app);
   addMeshInertiaCommand(app);
   addMeshGenCommand(app);
+  addCompareCommand(app);
+  addRunCommand(app);
+  addScenarioCommand(app);
   try {
     CLI11_PARSE(app, argc, argv);
   } catch (const std::exception& e) {  // only main catches: one line, non-zero exit

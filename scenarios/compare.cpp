@@ -1,0 +1,285 @@
+#include "scenarios/compare.h"
+
+#include <muParserDef.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <ostream>
+#include <sstream>
+#include <thread>
+
+#include "control/registry.h"
+#include "core/atomic_file.h"
+#include "core/simbody.h"
+#include "core/version.h"
+#include "scenarios/metrics.h"
+
+namespace exo::scenarios {
+
+using nlohmann::json;
+
+namespace {
+
+json numberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json versions() {
+  int smaj = 0, smin = 0, sbuild = 0;
+  SimTK_version_simbody(&smaj, &smin, &sbuild);
+  return {{"exozero", kVersion},
+          {"simbody", fmt::format("{}.{}.{}", smaj, smin, sbuild)},
+          {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
+          {"muparser", mu::ParserVersion},
+          {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR,
+                                        NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)}};
+}
+
+double ratio(double a, double b) { return b > 0 ? a / b : std::nan(""); }
+
+std::string fmtNum(const json& v, int width) {
+  if (!v.is_number()) return fmt::format("{:>{}}", "-", width);
+  return fmt::format("{:>{}.4g}", v.get<double>(), width);
+}
+
+}  // namespace
+
+json metricDefinitions() {
+  return {
+      {"E", "interaction torque error E = tau_int - tau_d, tau_d = 0 (DESIGN.md item 4), 5-vector "
+            "[N m] in exo joint order; ISE, ITSE, ACM use the TRUE tau_int from the straps "
+            "(world truth); 'measured' holds the same metrics of the tau_int the controller saw"},
+      {"ISE", "int_0^T E'E dt, trapezoidal rule over the control instants (eq. 49) [N^2 m^2 s]"},
+      {"ITSE", "int_0^T t E'E dt, trapezoidal (eq. 50) [N^2 m^2 s^2]"},
+      {"ACM", "eq. 51 as written with x_d = 0: RMS(|E|) = sqrt(ISE/T) [N m]; it measures error, "
+              "not chattering (DESIGN.md item 6)"},
+      {"CE", "int_0^T u'u dt of the torque applied at the joints (after the actuator model), "
+             "zero-order hold (eq. 52) [N^2 m^2 s]"},
+      {"chattering", "mean over control periods k of sum_i |u_i,k - u_i,k-1| / dt of the "
+                     "controller's command u (after the safety layer), i.e. the mean absolute "
+                     "rate of change of u summed over the 5 joints [N m/s]"},
+      {"cuffs", "per cuff, the force part of the cuff wrench w_C (what the human applies to the "
+                "exo), cuff frame, about the cuff origin: ISE = int |f|^2 dt [N^2 s], rms = "
+                "sqrt(ISE/T) [N], peak = max |f| [N]"},
+      {"effort", "human muscle effort int sum_m a_m^2 dt over the six arm26 muscles [s]"},
+      {"effort_ratio", "effort with the exo / effort of the same human doing the same task with "
+                       "the same disturbances and no exo; 1.0 = transparent"},
+      {"tracking_error", "RMS over time of |q_human - q_intended| (5-vector norm) [rad]"},
+      {"tracking_ratio", "tracking_error with the exo / without the exo; 1.0 = transparent"},
+      {"status", "ok | safety_stop (the protective stop latched; the run went on in damping "
+                 "mode) | diverged | non-finite state | integrator failed (the run ended; its "
+                 "metrics are null)"},
+      {"paper", "the paper's Tables 1-2 are not comparable in absolute value (there E = -J'F_e "
+                "is fixed by the disturbance, DESIGN.md item 8); compare only ratios to SMC"},
+  };
+}
+
+json calcRunSummary(const RunResult& r, const RunResult& base) {
+  const RunSeries& s = r.series;
+  json j;
+  j["status"] = r.status;
+  j["status_message"] = r.message;
+  j["safety_stop"] = r.stop ? json{{"t", r.stop->t}, {"cause", r.stop->cause}} : json(nullptr);
+  if (!r.gainSource.empty()) j["gain_source"] = r.gainSource;
+  j["simulated_time"] = s.t.empty() ? 0.0 : s.t.back() - s.t.front();
+  j["wall_time"] = r.wallSeconds;
+  const bool ok = r.completed() && s.t.size() >= 2;
+  const double nan = std::nan("");
+  const ErrorMetrics e = ok ? calcErrorMetrics(s.t, s.tauTrue) : ErrorMetrics{nan, nan, nan};
+  const ErrorMetrics em = ok ? calcErrorMetrics(s.t, s.tauMeasured) : ErrorMetrics{nan, nan, nan};
+  j["ISE"] = numberOrNull(e.ise);
+  j["ITSE"] = numberOrNull(e.itse);
+  j["ACM"] = numberOrNull(e.acm);
+  j["CE"] = numberOrNull(ok ? calcControlEnergy(s.t, s.uApplied) : nan);
+  j["chattering"] = numberOrNull(ok ? calcChatteringIndex(s.t, s.uCommand) : nan);
+  j["measured"] = {{"ISE", numberOrNull(em.ise)}, {"ITSE", numberOrNull(em.itse)}, {"ACM", numberOrNull(em.acm)}};
+  const bool baseOk = base.completed() && base.series.t.size() >= 2;
+  const double effort = ok ? calcMuscleEffort(s.t, s.activationSq) : nan;
+  const double track = ok ? calcRmsDifference(s.t, s.humanQ, s.desiredQ) : nan;
+  const double effort0 = baseOk ? calcMuscleEffort(base.series.t, base.series.activationSq) : nan;
+  const double track0 = baseOk ? calcRmsDifference(base.series.t, base.series.humanQ, base.series.desiredQ) : nan;
+  j["effort"] = numberOrNull(effort);
+  j["tracking_error"] = numberOrNull(track);
+  j["effort_ratio"] = numberOrNull(ratio(effort, effort0));
+  j["tracking_ratio"] = numberOrNull(ratio(track, track0));
+  json cuffs = json::object();
+  for (std::size_t c = 0; c < s.cuffNames.size(); ++c) {
+    const ForceMetrics f = ok ? calcForceMetrics(s.t, s.cuffForce[c]) : ForceMetrics{nan, nan, nan};
+    cuffs[s.cuffNames[c]] = {{"ISE", numberOrNull(f.ise)}, {"rms", numberOrNull(f.rms)}, {"peak", numberOrNull(f.peak)}};
+  }
+  j["cuffs"] = cuffs;
+  return j;
+}
+
+std::string formatCsv(const RunResult& r) {
+  const RunSeries& s = r.series;
+  std::string out = "t [s]";
+  auto cols = [&](const char* prefix, const char* unit) {
+    for (const char* j : kJointNames) out += fmt::format(",{}_{} [{}]", prefix, j, unit);
+  };
+  cols("exo_q", "rad");
+  cols("human_q", "rad");
+  cols("intended_q", "rad");
+  cols("u_command", "N m");
+  cols("u_applied", "N m");
+  cols("tau_int_true", "N m");
+  cols("tau_int_measured", "N m");
+  for (const auto& c : s.cuffNames)
+    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_f{} [N]", c, a);
+  out += ",activation_sq_sum [-]\n";
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    out += fmt::format("{:.6f}", s.t[k]);
+    for (const auto* v : {&s.exoQ, &s.humanQ, &s.desiredQ, &s.uCommand, &s.uApplied, &s.tauTrue, &s.tauMeasured})
+      for (int i = 0; i < kNumJoints; ++i) out += fmt::format(",{:.9g}", (*v)[k][i]);
+    for (const auto& f : s.cuffForce) out += fmt::format(",{:.9g},{:.9g},{:.9g}", f[k][0], f[k][1], f[k][2]);
+    out += fmt::format(",{:.9g}\n", s.activationSq[k]);
+  }
+  return out;
+}
+
+namespace {
+
+std::string formatTable(const Scenario& sc, const json& summary, const std::vector<std::string>& names) {
+  std::ostringstream o;
+  const json& cs = summary["controllers"];
+  o << fmt::format("scenario {} ({}), {} s simulated, subject {}, control period {} s\n", sc.name,
+                   sc.file, summary["scenario"]["duration"].get<double>(), sc.subject, sc.controlPeriod);
+  o << "E = true interaction torque [N m]; ISE [N^2 m^2 s], ITSE [N^2 m^2 s^2], CE [N^2 m^2 s], "
+       "ACM [N m] (eq. 51 as written = sqrt(ISE/T)), chatter = mean |du|/dt summed over joints "
+       "[N m/s], cuff RMS [N], effort/tracking ratios vs the human alone (1 = transparent)\n";
+  std::string head = fmt::format("{:<10} {:>11} {:>11} {:>11} {:>11} {:>11}", "controller", "ISE",
+                                 "ITSE", "CE", "ACM", "chatter");
+  std::vector<std::string> cuffNames;
+  if (!names.empty() && cs[names[0]].contains("cuffs"))
+    for (auto it = cs[names[0]]["cuffs"].begin(); it != cs[names[0]]["cuffs"].end(); ++it)
+      cuffNames.push_back(it.key());
+  for (const auto& c : cuffNames) head += fmt::format(" {:>10}", c.substr(0, 10));
+  head += fmt::format(" {:>8} {:>8}  {}", "effort_r", "track_r", "status");
+  o << head << '\n' << std::string(head.size() + 10, '-') << '\n';
+  for (const auto& n : names) {
+    const json& c = cs[n];
+    std::string line = fmt::format("{:<10} {} {} {} {} {}", n, fmtNum(c["ISE"], 11), fmtNum(c["ITSE"], 11),
+                                   fmtNum(c["CE"], 11), fmtNum(c["ACM"], 11), fmtNum(c["chattering"], 11));
+    for (const auto& cu : cuffNames) line += " " + fmtNum(c["cuffs"][cu]["rms"], 10);
+    line += fmt::format(" {} {}  {}", fmtNum(c["effort_ratio"], 8), fmtNum(c["tracking_ratio"], 8),
+                        c["status"].get<std::string>());
+    o << line << '\n';
+  }
+  for (const auto& n : names) {
+    const json& c = cs[n];
+    if (c["status"] != "ok") o << fmt::format("  {}: {}\n", n, c["status_message"].get<std::string>());
+    if (c.contains("gain_source")) o << fmt::format("  {}: {}\n", n, c["gain_source"].get<std::string>());
+  }
+  // Relative comparison with the paper (absolute values are not comparable, DESIGN.md item 8).
+  if (!sc.paperTable.empty()) {
+    o << fmt::format("\nRelative to smc (value / smc value), ours vs the paper's {}. The paper's "
+                     "absolute numbers are NOT comparable with ours (there E is fixed by the "
+                     "disturbance, DESIGN.md item 8); only these ratios are shown.\n",
+                     sc.paperTableName);
+    o << fmt::format("{:<10} {:>17} {:>17} {:>17} {:>17}\n", "controller", "ISE ours|paper",
+                     "ITSE ours|paper", "CE ours|paper", "ACM ours|paper");
+    const auto smcPaper = sc.paperTable.find("smc");
+    const bool haveSmc = cs.contains("smc") && cs["smc"]["ISE"].is_number();
+    for (const auto& n : names) {
+      const auto p = sc.paperTable.find(n);
+      if (p == sc.paperTable.end()) continue;
+      auto cell = [&](const char* key, double paperValue, double paperSmc) {
+        std::string ours = "-";
+        if (haveSmc && cs[n][key].is_number())
+          ours = fmt::format("{:.3g}", ratio(cs[n][key].get<double>(), cs["smc"][key].get<double>()));
+        const std::string theirs = smcPaper != sc.paperTable.end() ? fmt::format("{:.3g}", ratio(paperValue, paperSmc)) : "-";
+        return fmt::format("{:>17}", ours + " | " + theirs);
+      };
+      const PaperRow& s0 = smcPaper != sc.paperTable.end() ? smcPaper->second : p->second;
+      o << fmt::format("{:<10} {} {} {} {}\n", n, cell("ISE", p->second.ise, s0.ise),
+                       cell("ITSE", p->second.itse, s0.itse), cell("CE", p->second.ce, s0.ce),
+                       cell("ACM", p->second.acm, s0.acm));
+    }
+  } else {
+    o << "\nThe paper's absolute numbers are not comparable with ours (DESIGN.md item 8).\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ostream* progress) {
+  std::vector<ControllerSpec> specs;
+  if (opt.controllers.empty()) specs = sc.controllers;
+  else
+    for (const auto& n : opt.controllers) specs.push_back(findControllerSpec(sc, n));
+  EXO_THROW_UNLESS(!specs.empty(), "compare: no controllers to run");
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      EXO_THROW_UNLESS(specs[i].name != specs[k].name, "compare: controller '{}' listed twice", specs[i].name);
+  EXO_THROW_UNLESS(opt.threads >= 1 && opt.threads <= 64, "--threads must be in [1, 64], got {}", opt.threads);
+  // Fail on an unwritable output before spending minutes simulating.
+  std::optional<AtomicDirectory> dir;
+  if (!opt.out.empty()) dir.emplace(opt.out);
+
+  // Job 0 is the human alone; jobs 1.. the controllers. Each job owns its world: the results do
+  // not depend on the thread count.
+  std::vector<RunResult> results(specs.size() + 1);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (std::size_t j; (j = next++) < results.size();) {
+      try {
+        results[j] = j == 0 ? runHumanOnly(sc, opt.duration) : runController(sc, specs[j - 1], opt.duration);
+        std::lock_guard<std::mutex> lock(mutex);
+        if (progress)
+          *progress << fmt::format("  {:<10} {:<12} {:6.1f} s wall\n", results[j].controller,
+                                   results[j].status, results[j].wallSeconds) << std::flush;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::min<int>(opt.threads, static_cast<int>(results.size())); ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+
+  json summary;
+  summary["scenario"] = toJson(sc);
+  if (opt.duration) summary["scenario"]["duration"] = *opt.duration;
+  summary["seed"] = sc.seed;
+  summary["versions"] = versions();
+  summary["definitions"] = metricDefinitions();
+  const RunResult& base = results[0];
+  summary["human_only"] = {{"status", base.status}, {"status_message", base.message},
+                           {"effort", numberOrNull(base.completed() ? calcMuscleEffort(base.series.t, base.series.activationSq) : std::nan(""))},
+                           {"tracking_error", numberOrNull(base.completed() ? calcRmsDifference(base.series.t, base.series.humanQ, base.series.desiredQ) : std::nan(""))}};
+  json controllers = json::object();
+  std::vector<std::string> names;
+  for (std::size_t i = 1; i < results.size(); ++i) {
+    controllers[results[i].controller] = calcRunSummary(results[i], base);
+    names.push_back(results[i].controller);
+  }
+  summary["controllers"] = controllers;
+  summary["controller_order"] = names;
+  if (!sc.paperTable.empty()) {
+    json paper = {{"table", sc.paperTableName}, {"note", metricDefinitions()["paper"]}};
+    for (const auto& [k, row] : sc.paperTable)
+      paper["rows"][k] = {{"label", row.label}, {"ISE", row.ise}, {"ITSE", row.itse}, {"CE", row.ce}, {"ACM", row.acm}};
+    summary["paper"] = paper;
+  }
+
+  CompareReport rep;
+  rep.summary = summary;
+  rep.table = formatTable(sc, summary, names);
+  if (dir) {
+    for (std::size_t i = 1; i < results.size(); ++i)
+      writeFileAtomically(dir->path() / (results[i].controller + ".csv"), formatCsv(results[i]));
+    writeFileAtomically(dir->path() / "human_only.csv", formatCsv(results[0]));
+    writeFileAtomically(dir->path() / "table.txt", rep.table);
+    writeFileAtomically(dir->path() / "summary.json", summary.dump(2) + "\n");
+    dir->commit();
+  }
+  return rep;
+}
+
+}  // namespace exo::scenarios

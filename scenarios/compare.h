@@ -1,0 +1,41 @@
+#pragma once
+/// `exozero compare`: the listed controllers on the same scenario and subject, plus the human
+/// alone (the transparency baseline); metrics, summary.json, one CSV per controller and a table
+/// shaped like the paper's Tables 1-2 with the extra metrics.
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scenarios/runner.h"
+#include "scenarios/scenario.h"
+
+namespace exo::scenarios {
+
+struct CompareOptions {
+  std::vector<std::string> controllers;  ///< empty: the scenario's list (all six by default)
+  std::filesystem::path out;             ///< output directory; empty: write nothing
+  std::optional<double> duration;        ///< [s], overrides the scenario's
+  int threads{1};                        ///< runs in parallel (one world each)
+};
+
+struct CompareReport {
+  nlohmann::json summary;   ///< what summary.json holds
+  std::string table;        ///< the printed table
+};
+
+/// Metrics of one run against the human-only baseline, in the summary.json layout.
+nlohmann::json calcRunSummary(const RunResult& run, const RunResult& humanOnly);
+/// What each metric means (written into summary.json beside the numbers).
+nlohmann::json metricDefinitions();
+/// One CSV with units in the header.
+std::string formatCsv(const RunResult& run);
+
+/// Runs everything; writes `out` atomically (a temporary directory renamed at the end) when set.
+/// `progress` (may be null) gets one line per finished run.
+CompareReport runCompare(const Scenario& s, const CompareOptions& opt, std::ostream* progress);
+
+}  // namespace exo::scenarios

@@ -1,0 +1,88 @@
+#include "scenarios/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace exo::scenarios {
+
+namespace {
+void checkSizes(const std::vector<double>& t, std::size_t n) {
+  EXO_THROW_UNLESS(!t.empty() && t.size() == n, "metric: {} times for {} samples", t.size(), n);
+}
+double span(const std::vector<double>& t) { return t.back() - t.front(); }
+}  // namespace
+
+double integrateTrapezoid(const std::vector<double>& t, const std::vector<double>& f) {
+  checkSizes(t, f.size());
+  double sum = 0;
+  for (std::size_t k = 1; k < t.size(); ++k) sum += 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]);
+  return sum;
+}
+
+double integrateZeroOrderHold(const std::vector<double>& t, const std::vector<double>& f) {
+  checkSizes(t, f.size());
+  double sum = 0;
+  for (std::size_t k = 1; k < t.size(); ++k) sum += f[k - 1] * (t[k] - t[k - 1]);
+  return sum;
+}
+
+ErrorMetrics calcErrorMetrics(const std::vector<double>& t, const std::vector<Vector5>& E) {
+  checkSizes(t, E.size());
+  std::vector<double> sq(E.size()), tsq(E.size());
+  for (std::size_t k = 0; k < E.size(); ++k) {
+    sq[k] = E[k].squaredNorm();
+    tsq[k] = t[k] * sq[k];
+  }
+  ErrorMetrics m;
+  m.ise = integrateTrapezoid(t, sq);
+  m.itse = integrateTrapezoid(t, tsq);
+  m.acm = span(t) > 0 ? std::sqrt(m.ise / span(t)) : 0.0;
+  return m;
+}
+
+double calcControlEnergy(const std::vector<double>& t, const std::vector<Vector5>& u) {
+  checkSizes(t, u.size());
+  std::vector<double> sq(u.size());
+  for (std::size_t k = 0; k < u.size(); ++k) sq[k] = u[k].squaredNorm();
+  return integrateZeroOrderHold(t, sq);
+}
+
+double calcChatteringIndex(const std::vector<double>& t, const std::vector<Vector5>& u) {
+  checkSizes(t, u.size());
+  if (u.size() < 3) return 0.0;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 1; k + 1 < u.size(); ++k, ++n)
+    sum += (u[k] - u[k - 1]).cwiseAbs().sum() / (t[k] - t[k - 1]);
+  return sum / static_cast<double>(n);
+}
+
+ForceMetrics calcForceMetrics(const std::vector<double>& t, const std::vector<Vector3>& f) {
+  checkSizes(t, f.size());
+  std::vector<double> sq(f.size());
+  ForceMetrics m;
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    sq[k] = f[k].squaredNorm();
+    m.peak = std::max(m.peak, f[k].norm());
+  }
+  m.ise = integrateTrapezoid(t, sq);
+  m.rms = span(t) > 0 ? std::sqrt(m.ise / span(t)) : 0.0;
+  return m;
+}
+
+double calcRmsDifference(const std::vector<double>& t, const std::vector<Vector5>& a,
+                         const std::vector<Vector5>& b) {
+  checkSizes(t, a.size());
+  checkSizes(t, b.size());
+  std::vector<double> sq(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) sq[k] = (a[k] - b[k]).squaredNorm();
+  return span(t) > 0 ? std::sqrt(integrateTrapezoid(t, sq) / span(t)) : 0.0;
+}
+
+double calcMuscleEffort(const std::vector<double>& t, const std::vector<double>& sumSquares) {
+  return integrateTrapezoid(t, sumSquares);
+}
+
+}  // namespace exo::scenarios

@@ -1,0 +1,101 @@
+#pragma once
+/// A scenario file (DESIGN.md section 8) read into plain data. The loader is the only code here
+/// that opens files; the runner takes a Scenario. Every key, its unit and default: README.md
+/// ("Scenario files") and the comments of scenarios/paper_scenario1.yaml.
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "control/param_table.h"
+#include "core/types.h"
+
+namespace exo::scenarios {
+
+/// One segment of the human's intended motion (human_model IntendedMotion).
+struct TaskSegment {
+  enum class Kind { kHold, kReach, kSinusoid };
+  Kind kind{Kind::kHold};
+  double duration{1.0};               ///< [s]
+  Vector5 target{Vector5::Zero()};    ///< reach: target posture [rad]
+  int joint{3};                       ///< sinusoid: joint index (convention order)
+  double amplitude{0.0};              ///< sinusoid: [rad]
+  double frequency{0.0};              ///< sinusoid: [Hz]
+};
+
+/// A force applied to a body: three expression strings in t for the ground-frame components [N].
+struct DisturbanceSpec {
+  std::string body{"human_hand"};        ///< see coupling::ExternalLoadSite
+  Vector3 point{Vector3::Zero()};        ///< application point in the body frame [m]
+  std::array<std::string, 3> force{"0", "0", "0"};  ///< F_x, F_y, F_z in ground [N]
+};
+
+struct ControllerSpec {
+  std::string name;
+  control::ParamValues params;   ///< controller parameters (registry defaults for the rest)
+  control::ParamValues safety;   ///< safety-layer parameters
+};
+
+/// The paper's numbers for one controller (Tables 1-2), for relative comparisons only.
+struct PaperRow {
+  std::string label;             ///< the paper's row label
+  double ise{0}, itse{0}, ce{0}, acm{0};
+};
+
+struct Scenario {
+  std::string file;              ///< where it was read from ("" if built in code)
+  std::string name;
+  std::string description;
+  double duration{10.0};         ///< [s]
+  double controlPeriod{0.001};   ///< [s]
+  double policyPeriod{0.010};    ///< [s]
+  std::uint64_t seed{1};         ///< sensor noise stream
+  std::string integrator{"rk-merson"};
+  double accuracy{1e-5};
+  std::string subject{"male50"};  ///< human_model preset
+  /// Exo (always the anatomical preset in the co-simulation). Link lengths default to the
+  /// subject's segment lengths (aligned exo).
+  std::optional<double> exoUpperArmLength, exoForearmLength;  ///< [m]
+  Vector3 exoShoulderOffset{Vector3::Zero()};  ///< misalignment of the exo shoulder centre [m]
+  double massError{0.0};         ///< controller's nominal mass = (1 + e) true
+  double comError{0.0};          ///< controller's nominal COM = (1 + e) true
+  /// Initial state: q(0) = clip(neutral + q_offset, exo joint ranges), q'(0) = scale * qdot.
+  Vector5 neutral{0.5, 0.3, 0.0, 1.57, 0.0};   ///< [rad]
+  Vector5 qOffset{Vector5::Zero()};            ///< [rad]
+  Vector5 qdot{Vector5::Zero()};               ///< [rad/s]
+  double initialVelocityScale{1.0};            ///< [-]
+  /// The human's intended motion from q(0); empty = hold q(0) for the whole run.
+  std::vector<TaskSegment> task;
+  std::vector<DisturbanceSpec> disturbances;
+  /// Controllers of `exozero compare` in order (entries carry their parameters).
+  std::vector<ControllerSpec> controllers;
+  /// Optional: the paper's table for this scenario, keyed by our controller name.
+  std::string paperTableName;
+  std::map<std::string, PaperRow> paperTable;
+};
+
+/// Reads and validates a scenario file. Errors are one line
+/// `FILE:LINE:COL: key 'a.b': expected ...` (unknown keys, wrong types, out-of-range values,
+/// bad expressions, unknown controllers or parameters).
+Scenario loadScenario(const std::filesystem::path& path);
+Scenario loadScenarioString(const std::string& text, const std::string& sourceName);
+
+/// The initial exo posture q(0) [rad] after clipping into the exo joint ranges, and which
+/// joints were clipped.
+struct InitialState {
+  Vector5 q{Vector5::Zero()}, qdot{Vector5::Zero()};
+  std::array<bool, kNumJoints> clipped{};
+};
+InitialState resolveInitialState(const Scenario& s);
+
+/// The settings as resolved (defaults filled in), for summary.json.
+nlohmann::json toJson(const Scenario& s);
+
+/// The spec for `name` from the file, or the registry defaults if the file does not list it.
+ControllerSpec findControllerSpec(const Scenario& s, const std::string& name);
+
+}  // namespace exo::scenarios

@@ -1,0 +1,120 @@
+// Runs on the co-simulation world: every shipped scenario runs, `compare` writes a complete
+// summary atomically, and the same scenario twice gives identical numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "scenarios/compare.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace exo::scenarios;
+using nlohmann::json;
+
+fs::path scenarioFile(const char* name) { return fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / name; }
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("exozero_test_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
+  for (const auto& e : fs::directory_iterator(fs::path(EXOZERO_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Scenario s = loadScenario(e.path());
+    const RunResult r = runController(s, findControllerSpec(s, "gravity"), 1.0);
+    EXPECT_EQ(r.status, "ok") << e.path() << ": " << r.message;
+    ASSERT_EQ(r.series.t.size(), 1001u) << e.path();
+    EXPECT_NEAR(r.series.t.back(), 1.0, 1e-9);
+    for (const auto& tau : r.series.tauTrue) ASSERT_TRUE(tau.allFinite());
+  }
+}
+
+void expectFiniteNumber(const json& j, const std::string& what) {
+  ASSERT_TRUE(j.is_number()) << what << " = " << j.dump();
+  EXPECT_TRUE(std::isfinite(j.get<double>())) << what;
+}
+
+TEST(Compare, TwoControllersWriteACompleteSummaryAtomically) {
+  const fs::path root = freshDir("compare");
+  const fs::path out = root / "run";
+  // A stale file in an existing target disappears: the directory is replaced as a whole.
+  fs::create_directories(out);
+  std::ofstream(out / "stale.txt") << "old";
+
+  const Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  CompareOptions o;
+  o.controllers = {"gravity", "itsmc"};
+  o.out = out;
+  o.duration = 0.5;
+  o.threads = 2;
+  const CompareReport rep = runCompare(s, o, nullptr);
+
+  EXPECT_FALSE(fs::exists(out / "stale.txt"));
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(root)) entries.push_back(e.path().filename().string());
+  EXPECT_EQ(entries, std::vector<std::string>{"run"}) << "temporary directories left behind";
+  for (const char* f : {"summary.json", "gravity.csv", "itsmc.csv", "human_only.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+
+  const json j = json::parse(exo::readFile(out / "summary.json"));
+  EXPECT_EQ(j, rep.summary);
+  for (const char* k : {"definitions", "scenario", "versions", "seed"}) EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_DOUBLE_EQ(j["scenario"]["duration"].get<double>(), 0.5);
+  ASSERT_EQ(j["controllers"].size(), 2u);
+  for (const char* name : {"gravity", "itsmc"}) {
+    const json& c = j["controllers"][name];
+    EXPECT_EQ(c["status"], "ok") << name << ": " << c["status_message"];
+    for (const char* k : {"ISE", "ITSE", "ACM", "CE", "chattering", "effort_ratio", "tracking_ratio"})
+      expectFiniteNumber(c[k], fmt::format("{}.{}", name, k));
+    for (const char* cuff : {"upper_arm", "forearm", "handle"})
+      for (const char* k : {"ISE", "rms", "peak"})
+        expectFiniteNumber(c["cuffs"][cuff][k], fmt::format("{}.cuffs.{}.{}", name, cuff, k));
+    // ACM is eq. 51 with x_d = 0: sqrt(ISE / T).
+    EXPECT_NEAR(c["ACM"].get<double>(), std::sqrt(c["ISE"].get<double>() / 0.5), 1e-12);
+  }
+  // CSV: a header with units and one row per control instant (0.5 s at 1 ms: 501 rows).
+  std::ifstream csv(out / "itsmc.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t [s],exo_q_shoulder_flexion [rad]", 0), 0u) << header;
+  EXPECT_NE(header.find("tau_int_measured_elbow_flexion [N m]"), std::string::npos);
+  EXPECT_NE(header.find("cuff_forearm_fz [N]"), std::string::npos);
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 501);
+  fs::remove_all(root);
+}
+
+TEST(Compare, AFailedCompareLeavesNoOutput) {
+  const fs::path root = freshDir("compare_fail");
+  const Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  CompareOptions o;
+  o.controllers = {"gravity"};
+  o.out = root / "run";
+  o.duration = -1.0;  // the runs throw after the temporary directory exists
+  EXPECT_THROW(runCompare(s, o, nullptr), exo::Error);
+  EXPECT_TRUE(fs::is_empty(root));
+  fs::remove_all(root);
+}
+
+TEST(Compare, SameScenarioTwiceGivesIdenticalNumbers) {
+  const Scenario s = loadScenario(scenarioFile("paper_scenario2.yaml"));
+  CompareOptions o;
+  o.controllers = {"smc"};
+  o.duration = 0.3;
+  json a = runCompare(s, o, nullptr).summary["controllers"];
+  o.threads = 2;  // the thread count does not change the numbers either
+  json b = runCompare(s, o, nullptr).summary["controllers"];
+  for (json* j : {&a, &b}) (*j)["smc"].erase("wall_time");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+}  // namespace
