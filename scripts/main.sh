@@ -1,11 +1,9 @@
 #!/usr/bin/env bash
-# The README's main job: install what is missing, build, run the paper-scenario controller
-# comparison on the default subject. Until the co-simulation comparison exists, it replays the
-# paper's scenario-1 initial state on the exo alone (seed-dh, gravity compensation) and prints a
-# summary.
+# The README's main job: install what is missing, build, then compare the controllers (none,
+# gravity, smc, itsmc, passivity, aitsmc) on the paper's scenario 1 co-simulated on the default
+# subject. Prints the metrics table; writes runs/paper_scenario1/{summary.json,*.csv,table.txt}.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/app/exozero exo-sim --exo seed-dh --q 0.4,0.4,-0.1,-0.1,0.1 --qdot -0.4,0.6,-1.5,-1.5,1 \
-  --duration 3 --controller gravity
+time ./build/app/exozero compare scenarios/paper_scenario1.yaml --out runs/paper_scenario1 --threads 2
