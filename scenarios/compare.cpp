@@ -160,7 +160,7 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
     const json& c = cs[n];
     std::string line = fmt::format("{:<10} {} {} {} {} {}", n, fmtNum(c["ISE"], 11), fmtNum(c["ITSE"], 11),
                                    fmtNum(c["CE"], 11), fmtNum(c["ACM"], 11), fmtNum(c["chattering"], 11));
-    for (const auto& cu : cuffNames) line += " " + fmtNum(c["cuffs"][cu]["rms"], 10);
+    for (const auto& cu : cuffNames) line += fmt::format(" {}", fmtNum(c["cuffs"][cu]["rms"], 10));
     line += fmt::format(" {} {}  {}", fmtNum(c["effort_ratio"], 8), fmtNum(c["tracking_ratio"], 8),
                         c["status"].get<std::string>());
     o << line << '\n';
@@ -188,7 +188,7 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
         if (haveSmc && cs[n][key].is_number())
           ours = fmt::format("{:.3g}", ratio(cs[n][key].get<double>(), cs["smc"][key].get<double>()));
         const std::string theirs = smcPaper != sc.paperTable.end() ? fmt::format("{:.3g}", ratio(paperValue, paperSmc)) : "-";
-        return fmt::format("{:>17}", ours + " | " + theirs);
+        return fmt::format("{:>17}", fmt::format("{} | {}", ours, theirs));
       };
       const PaperRow& s0 = smcPaper != sc.paperTable.end() ? smcPaper->second : p->second;
       o << fmt::format("{:<10} {} {} {} {}\n", n, cell("ISE", p->second.ise, s0.ise),

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "control/registry.h"
+#include "core/yaml_reader.h"
 #include "coupling/world.h"
 #include "exo_model/exo_params.h"
 #include "human_model/human_params.h"
