@@ -74,4 +74,30 @@ TEST(Cli, ExoSimIsDeterministic) {
   EXPECT_EQ(strip(a.out), strip(b.out));
 }
 
+TEST(Cli, CompareJsonHasEveryListedController) {
+  const Result r = run(std::string("compare ") + EXOZERO_SOURCE_DIR +
+                       "/scenarios/paper_scenario1.yaml --controllers none,gravity --duration 0.2 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["controllers"].size(), 2u);
+  EXPECT_EQ(j["controllers"]["gravity"]["status"], "ok");
+  // u = 0 for `none`: no control energy, no chattering.
+  EXPECT_EQ(j["controllers"]["none"]["CE"].get<double>(), 0.0);
+  EXPECT_EQ(j["controllers"]["none"]["chattering"].get<double>(), 0.0);
+}
+
+TEST(Cli, ScenarioErrorsAreOneLineWithFileLineAndKey) {
+  const std::string file = ::testing::TempDir() + "exozero_bad_scenario.yaml";
+  FILE* f = std::fopen(file.c_str(), "w");
+  std::fputs("duration: 2\ncontrollers: [smc, pid]\n", f);
+  std::fclose(f);
+  for (const std::string& cmd : {"scenario check " + file, "compare " + file}) {
+    const Result r = run(cmd);
+    EXPECT_EQ(r.status, 1) << cmd;
+    EXPECT_EQ(r.out, "exozero: error: " + file + ":2:20: key 'controllers[1]': unknown controller "
+                     "'pid'; expected one of: none, gravity, smc, itsmc, aitsmc, passivity\n") << cmd;
+  }
+  std::remove(file.c_str());
+}
+
 }  // namespace
