@@ -113,24 +113,26 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
 
 std::string formatCsv(const RunResult& r) {
   const RunSeries& s = r.series;
+  const bool exo = r.controller != "human_only";  // the baseline has no exo columns
+  std::vector<std::pair<const std::vector<Vector5>*, std::string>> cols = {
+      {&s.exoQ, "exo_q [rad]"},          {&s.humanQ, "human_q [rad]"},
+      {&s.desiredQ, "intended_q [rad]"}, {&s.uCommand, "u_command [N m]"},
+      {&s.uApplied, "u_applied [N m]"},  {&s.tauTrue, "tau_int_true [N m]"},
+      {&s.tauMeasured, "tau_int_measured [N m]"}};
+  if (!exo) cols = {cols[1], cols[2]};
   std::string out = "t [s]";
-  auto cols = [&](const char* prefix, const char* unit) {
-    for (const char* j : kJointNames) out += fmt::format(",{}_{} [{}]", prefix, j, unit);
-  };
-  cols("exo_q", "rad");
-  cols("human_q", "rad");
-  cols("intended_q", "rad");
-  cols("u_command", "N m");
-  cols("u_applied", "N m");
-  cols("tau_int_true", "N m");
-  cols("tau_int_measured", "N m");
+  for (const auto& [v, label] : cols) {
+    const std::string prefix = label.substr(0, label.find(' '));
+    const std::string unit = label.substr(label.find(' ') + 1);
+    for (const char* j : kJointNames) out += fmt::format(",{}_{} {}", prefix, j, unit);
+  }
   for (const auto& c : s.cuffNames)
     for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_f{} [N]", c, a);
   out += ",activation_sq_sum [-]\n";
   for (std::size_t k = 0; k < s.t.size(); ++k) {
     out += fmt::format("{:.6f}", s.t[k]);
-    for (const auto* v : {&s.exoQ, &s.humanQ, &s.desiredQ, &s.uCommand, &s.uApplied, &s.tauTrue, &s.tauMeasured})
-      for (int i = 0; i < kNumJoints; ++i) out += fmt::format(",{:.9g}", (*v)[k][i]);
+    for (const auto& col : cols)
+      for (int i = 0; i < kNumJoints; ++i) out += fmt::format(",{:.9g}", (*col.first)[k][i]);
     for (const auto& f : s.cuffForce) out += fmt::format(",{:.9g},{:.9g},{:.9g}", f[k][0], f[k][1], f[k][2]);
     out += fmt::format(",{:.9g}\n", s.activationSq[k]);
   }

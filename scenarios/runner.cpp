@@ -100,7 +100,7 @@ RunResult run(const Scenario& s, const ControllerSpec* spec, std::optional<doubl
     }
     const human::MuscleVector act = world.human().getMuscleActivations(world.state());
     ser.t.push_back(t);
-    ser.exoQ.push_back(spec ? world.exoQ() : world.humanQ());
+    ser.exoQ.push_back(spec ? world.exoQ() : Vector5::Zero());  // human-only: no exo (zeros)
     ser.humanQ.push_back(world.humanQ());
     ser.desiredQ.push_back(human.motion().evaluate(t).q);
     ser.uCommand.push_back(u);

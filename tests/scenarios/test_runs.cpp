@@ -90,6 +90,11 @@ TEST(Compare, TwoControllersWriteACompleteSummaryAtomically) {
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 501);
+  // The human-only baseline has no exo columns.
+  std::ifstream base(out / "human_only.csv");
+  std::getline(base, header);
+  EXPECT_EQ(header.rfind("t [s],human_q_shoulder_flexion [rad]", 0), 0u) << header;
+  EXPECT_EQ(header.find("exo_q"), std::string::npos) << header;
   fs::remove_all(root);
 }
 
