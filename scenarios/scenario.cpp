@@ -90,7 +90,7 @@ TaskSegment readSegment(const YamlView& v) {
     seg.kind = TaskSegment::Kind::kSinusoid;
     seg.joint = jointIndex(s.at("joint"));
     seg.amplitude = s.at("amplitude").asDouble(0.0, 1.5, "rad");
-    seg.frequency = s.at("frequency").asDouble(0.0, 20.0, "Hz");
+    seg.frequency = s.at("frequency").asDouble(1e-3, 20.0, "Hz");
     seg.duration = s.at("duration").asDouble(1e-3, 1e6, "s");
   }
   return seg;
