@@ -201,7 +201,11 @@ Scenario readScenario(const YamlView& root) {
     const YamlView rows = v->at("rows");
     for (const std::string& key : rows.keys()) {
       const YamlView r = rows.at(key);
-      control::findControllerInfo(key);
+      try {
+        control::findControllerInfo(key);
+      } catch (const Error& e) {
+        r.fail(e.what());
+      }
       s.paperTable[key] = readPaperRow(r);
     }
   }

@@ -101,6 +101,8 @@ TEST(ScenarioLoader, MalformedFilesNameFileLineAndKey) {
        "task[0].sinusoid.joint", "joint name"},
       {"subject: giant\n", 1, "subject", "subject preset"},
       {"exo: {preset: seed-dh}\n", 1, "exo.preset", "anatomical"},
+      {"paper_table:\n  rows:\n    pid: {ISE: 1, ITSE: 1, CE: 1, ACM: 1}\n", 3, "paper_table.rows.pid",
+       "unknown controller 'pid'"},
   };
   for (const Bad& b : cases) {
     try {
