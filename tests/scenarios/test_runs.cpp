@@ -127,4 +127,23 @@ TEST(Compare, SameScenarioTwiceGivesIdenticalNumbers) {
   EXPECT_EQ(a.dump(), b.dump());
 }
 
+TEST(Compare, ADivergingRunReportsItsStatusAndNoMetrics) {
+  // 20 kN on the hand: within the first period a joint speed exceeds the world's divergence
+  // limit (50 rad/s) and the run ends as diverged; its metrics are null, never numbers from
+  // garbage.
+  const Scenario s = loadScenarioString(
+      "duration: 0.2\ncontrollers: [gravity]\n"
+      "disturbances:\n  - {body: human_hand, force: [\"20000*step(t)\", \"0\", \"0\"]}\n",
+      "diverge.yaml");
+  CompareOptions o;
+  const CompareReport rep = runCompare(s, o, nullptr);
+  const json& c = rep.summary["controllers"]["gravity"];
+  EXPECT_EQ(c["status"], "diverged") << c.dump();
+  EXPECT_NE(c["status_message"].get<std::string>().find("diverged at t = "), std::string::npos) << c.dump();
+  EXPECT_LT(c["simulated_time"].get<double>(), 0.2);
+  for (const char* k : {"ISE", "ITSE", "ACM", "CE", "chattering", "effort_ratio", "tracking_ratio"})
+    EXPECT_TRUE(c[k].is_null()) << k;
+  EXPECT_NE(rep.table.find("diverged"), std::string::npos) << rep.table;
+}
+
 }  // namespace
