@@ -151,10 +151,7 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
        "[N m/s], cuff RMS [N], effort/tracking ratios vs the human alone (1 = transparent)\n";
   std::string head = fmt::format("{:<10} {:>11} {:>11} {:>11} {:>11} {:>11}", "controller", "ISE",
                                  "ITSE", "CE", "ACM", "chatter");
-  std::vector<std::string> cuffNames;
-  if (!names.empty() && cs[names[0]].contains("cuffs"))
-    for (auto it = cs[names[0]]["cuffs"].begin(); it != cs[names[0]]["cuffs"].end(); ++it)
-      cuffNames.push_back(it.key());
+  const auto cuffNames = summary["cuff_order"].get<std::vector<std::string>>();
   for (const auto& c : cuffNames) head += fmt::format(" {:>10}", c.substr(0, 10));
   head += fmt::format(" {:>8} {:>8}  {}", "effort_r", "track_r", "status");
   o << head << '\n' << std::string(head.size() + 10, '-') << '\n';
@@ -262,6 +259,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     names.push_back(results[i].controller);
   }
   summary["controllers"] = controllers;
+  summary["cuff_order"] = results.size() > 1 ? results[1].series.cuffNames : std::vector<std::string>{};
   summary["controller_order"] = names;
   if (!sc.paperTable.empty()) {
     json paper = {{"table", sc.paperTableName}, {"note", metricDefinitions()["paper"]}};
