@@ -29,7 +29,10 @@ struct PassivityParams {
   Vector5 admittanceInertia{Vector5::Constant(0.05)};  ///< M_a [kg m^2]
   Vector5 admittanceDamping{Vector5::Constant(0.5)};   ///< B_a [N·m·s/rad]
   double lambda{5.0};                 ///< Lambda [1/s]
-  Vector5 kd{Vector5::Constant(3.0)};  ///< K_D [N·m·s/rad]
+  /// K_D [N·m·s/rad], per joint in proportion to the joint's inertia: pronation's is ~50x smaller
+  /// than the shoulder's, and K_D = 3 there made the 1 kHz loop oscillate between the torque
+  /// limits (measured with `exozero compare` on paper scenario 1).
+  Vector5 kd{3.0, 3.0, 3.0, 1.5, 0.1};
   double adaptationGain{0.5};         ///< Gamma [1/(N·m·rad/s·s)], same for every link
   double thetaMin{0.3}, thetaMax{3.0};
   double frictionCompensation{1.0};   ///< fraction of f^(q') fed forward

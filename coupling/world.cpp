@@ -165,6 +165,8 @@ void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5
   for (auto& f : m_siteForces) f.setZero();
   applyInputs(s);
   m_integ->initialize(s);
+  m_step = 0;
+  m_t0 = s.getTime();
   m_message.clear();
   if (m_exo) {
     std::vector<Vector6> w;
@@ -203,7 +205,7 @@ StepStatus World::step() {
   applyInputs(m_integ->updState());
   const double t0 = m_integ->getState().getTime();
   try {
-    m_integ->advanceTo(t0 + m_p.controlPeriod);
+    m_integ->advanceTo(m_t0 + static_cast<double>(++m_step) * m_p.controlPeriod);
   } catch (const std::exception& e) {
     m_message = fmt::format("integrator failed after t = {:.6f} s: {}", t0, e.what());
     std::replace(m_message.begin(), m_message.end(), '\n', ' ');

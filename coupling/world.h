@@ -127,6 +127,8 @@ class World {
   std::unique_ptr<Stepper> m_integ;
   SimTK::State m_initial;
   Vector5 m_command{Vector5::Zero()}, m_applied{Vector5::Zero()};
+  long m_step{0};  ///< control periods since reset: t_k = t_0 + k dt exactly, no drift
+  double m_t0{0};
   human::HumanControls m_humanControls;
   std::string m_message;
 };
