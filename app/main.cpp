@@ -12,6 +12,7 @@
 #include "human_model/human_report.h"
 #include "human_model/subject_io.h"
 #include "meshes/assets.h"
+#include "scenarios/export_gltf.h"
 #include "meshes/mesh_inertia.h"
 #include "scenarios/compare.h"
 
@@ -61,6 +62,26 @@ void addExoSimCommand(CLI::App& app) {
     opt->q = parseVector5(*q, "--q");
     opt->qdot = parseVector5(*qd, "--qdot");
     runExoSim(*opt);
+  });
+}
+
+/// `exozero export-gltf RUN --out FILE.glb [--controller NAME] [--pose T] [--fps F]`
+void addExportGltfCommand(CLI::App& app) {
+  struct Args {
+    std::string run, out;
+    exo::scenarios::GltfExportOptions opt;
+    double pose{0};
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("export-gltf", "A recorded run as an animated glTF 2.0 binary (.glb)");
+  cmd->add_option("RUN", a->run, "run directory written by compare / run --out")->required();
+  cmd->add_option("--out", a->out, "output .glb file")->required();
+  cmd->add_option("--controller", a->opt.controller, "which controller's run (default: the first)");
+  cmd->add_option("--pose", a->pose, "export the single pose nearest this time [s] instead");
+  cmd->add_option("--fps", a->opt.frameRate, "animation key frames per second (default 50)");
+  cmd->callback([a, cmd] {
+    if (cmd->count("--pose")) a->opt.poseTime = a->pose;
+    std::cout << exo::scenarios::exportRunGltf(a->run, a->out, a->opt) << "\n";
   });
 }
 
@@ -232,6 +253,7 @@ int main(int argc, char** argv) {
   addExoSimCommand(app);
   addHumanCommand(app);
   addBenchCommand(app);
+  addExportGltfCommand(app);
   addMeshInertiaCommand(app);
   addMeshGenCommand(app);
   addCompareCommand(app);

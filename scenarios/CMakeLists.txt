@@ -1,8 +1,9 @@
 # scenarios: scenario files (data, *.yaml) + loader + runner (one controller on the co-simulation
 # world) + metrics + the controller comparison behind `exozero compare`.
 find_package(muparser REQUIRED CONFIG)
-add_library(exozero_scenarios time_function.cpp scenario.cpp metrics.cpp runner.cpp compare.cpp)
+add_library(exozero_scenarios time_function.cpp scenario.cpp metrics.cpp runner.cpp compare.cpp
+            export_gltf.cpp)
 target_include_directories(exozero_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(exozero_scenarios PUBLIC exozero_coupling exozero_control muparser::muparser
+target_link_libraries(exozero_scenarios PUBLIC exozero_coupling exozero_control exozero_meshes muparser::muparser
                       nlohmann_json::nlohmann_json)
 target_precompile_headers(exozero_scenarios REUSE_FROM exozero_exo_model)

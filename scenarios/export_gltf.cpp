@@ -1,0 +1,190 @@
+#include "scenarios/export_gltf.h"
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "coupling/world.h"
+#include "meshes/assets.h"
+#include "meshes/gltf_export.h"
+
+namespace exo::scenarios {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& prefix, const fs::path& file) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i].rfind(prefix, 0) == 0) return static_cast<int>(i);
+    EXO_THROW("{}: no column '{}'", file.string(), prefix);
+  }
+};
+
+Csv readCsv(const fs::path& file) {
+  std::istringstream in(readFile(file));
+  Csv csv;
+  std::string line;
+  EXO_THROW_UNLESS(static_cast<bool>(std::getline(in, line)), "{}: empty file", file.string());
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
+  int lineNo = 1;
+  while (std::getline(in, line)) {
+    ++lineNo;
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) {
+      char* end = nullptr;
+      row.push_back(std::strtod(cell.c_str(), &end));
+      if (end == cell.c_str()) row.back() = std::nan("");
+    }
+    EXO_THROW_UNLESS(row.size() == csv.header.size(), "{}:{}: expected {} columns, got {}",
+                     file.string(), lineNo, csv.header.size(), row.size());
+    csv.rows.push_back(std::move(row));
+  }
+  EXO_THROW_UNLESS(!csv.rows.empty(), "{}: no samples", file.string());
+  return csv;
+}
+
+meshes::Pose toPose(const SimTK::Transform& X) {
+  meshes::Pose p;
+  p.p_GN = toVector3(X.p());
+  const SimTK::Quaternion q = X.R().convertRotationToQuaternion();
+  p.q_GN = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  return p;
+}
+
+Matrix3 rotationTakingZTo(const Vector3& axis) {
+  return Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis).toRotationMatrix();
+}
+
+}  // namespace
+
+std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const GltfExportOptions& o) {
+  const fs::path summaryFile = runDir / "summary.json";
+  EXO_THROW_UNLESS(fs::exists(summaryFile), "{}: not a run directory (no summary.json)", runDir.string());
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(readFile(summaryFile));
+  } catch (const nlohmann::json::exception& e) {
+    EXO_THROW("{}: not valid JSON: {}", summaryFile.string(), e.what());
+  }
+  std::string controller = o.controller;
+  if (controller.empty()) {
+    EXO_THROW_UNLESS(summary.contains("controller_order") && !summary["controller_order"].empty(),
+                     "{}: key 'controller_order' missing or empty", summaryFile.string());
+    controller = summary["controller_order"][0].get<std::string>();
+  }
+  const fs::path csvFile = runDir / (controller + ".csv");
+  EXO_THROW_UNLESS(fs::exists(csvFile), "{}: no time series for controller '{}'", csvFile.string(), controller);
+  const Csv csv = readCsv(csvFile);
+
+  // The world of the run: subject and exo as resolved in summary.json.
+  const auto& sc = summary.at("scenario");
+  coupling::WorldParams wp;
+  wp.human = human::makeSubject(sc.at("subject").get<std::string>());
+  const auto& ex = sc.at("exo");
+  wp.exo = makeExoParams(KinematicPreset::kAnatomical, ex.at("upper_arm_length").get<double>(),
+                         ex.at("forearm_length").get<double>());
+  const auto off = ex.value("shoulder_offset", std::vector<double>{0, 0, 0});
+  wp.exoShoulderOffset = Vector3(off[0], off[1], off[2]);
+  wp.straps.clear();  // geometry only
+  coupling::World world(wp);
+  world.reset(Vector5::Zero(), Vector5::Zero());
+  SimTK::State state = world.state();
+
+  // Meshes in node frames (docs/conventions.md: link/segment frames, segments along -y).
+  meshes::DefaultAssetParams ap;
+  ap.exoUpperArmLength = wp.exo.upperArmLength;
+  ap.exoForearmLength = wp.exo.forearmLength;
+  ap.upperArmLength = wp.human.upper_arm.length;
+  ap.forearmLength = wp.human.forearm.length;
+  std::map<std::string, meshes::TriangleMesh> asset;
+  for (auto& m : meshes::makeDefaultAssets(ap)) asset[m.name] = m.mesh;
+  const Vector3 beside(0, 0, 0.075);  // the exo's tubes run lateral to the arm
+  auto housing = [&](const Vector3& axis, const Vector3& at) {
+    return meshes::transformed(asset.at("exo_motor_housing"), rotationTakingZTo(axis), at);
+  };
+  const Vector3 exoColor(0.35, 0.45, 0.6), humanColor(0.85, 0.65, 0.5), cuffColor(0.9, 0.5, 0.1);
+  std::vector<meshes::GltfNode> nodes;
+  nodes.push_back({"exo_link0_shoulder_flexion", housing(Vector3::UnitZ(), Vector3(0, 0, 0.12)), exoColor});
+  nodes.push_back({"exo_link1_shoulder_abduction", housing(-Vector3::UnitX(), Vector3(-0.12, 0, 0)), exoColor});
+  meshes::TriangleMesh upper = meshes::transformed(asset.at("exo_upper_arm_link"), Matrix3::Identity(), beside);
+  meshes::append(upper, housing(Vector3::UnitY(), Vector3(0, 0.02, 0.0)));
+  nodes.push_back({"exo_link2_shoulder_rotation", upper, exoColor});
+  meshes::TriangleMesh fore = meshes::transformed(asset.at("exo_forearm_link"), Matrix3::Identity(), beside);
+  meshes::append(fore, housing(Vector3::UnitZ(), beside));
+  nodes.push_back({"exo_link3_elbow_flexion", fore, exoColor});
+  nodes.push_back({"exo_link4_pronation",
+                   housing(Vector3::UnitY(), Vector3(0, -wp.exo.forearmLength, 0)), exoColor});
+  nodes.push_back({"human_upper_arm", asset.at("human_upper_arm"), humanColor});
+  nodes.push_back({"human_forearm", asset.at("human_forearm"), humanColor});
+  nodes.push_back({"human_hand", asset.at("human_hand"), humanColor});
+  nodes.push_back({"cuff_upper_arm", asset.at("exo_upper_arm_cuff"), cuffColor});
+  nodes.push_back({"cuff_forearm", asset.at("exo_forearm_cuff"), cuffColor});
+  const ExoFrameSpec& cuffUpper = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("upper_arm"))];
+  const ExoFrameSpec& cuffFore = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("forearm"))];
+
+  const int tCol = csv.column("t [s]", csvFile);
+  std::array<int, 5> exoCol{}, humCol{};
+  for (int i = 0; i < 5; ++i) {
+    exoCol[static_cast<std::size_t>(i)] = csv.column(std::string("exo_q_") + kJointNames[static_cast<std::size_t>(i)] + " ", csvFile);
+    humCol[static_cast<std::size_t>(i)] = csv.column(std::string("human_q_") + kJointNames[static_cast<std::size_t>(i)] + " ", csvFile);
+  }
+  auto posesAt = [&](const std::vector<double>& row) {
+    Vector5 qe, qh;
+    for (int i = 0; i < 5; ++i) {
+      qe[i] = row[static_cast<std::size_t>(exoCol[static_cast<std::size_t>(i)])];
+      qh[i] = row[static_cast<std::size_t>(humCol[static_cast<std::size_t>(i)])];
+    }
+    world.exo().setQ(state, qe);
+    world.human().setJointAngles(state, qh);
+    world.exo().matter().getSystem().realize(state, SimTK::Stage::Position);
+    std::vector<meshes::Pose> p;
+    for (int k = 0; k < 5; ++k) p.push_back(toPose(world.exo().getLinkPose(state, k)));
+    const auto& matter = world.exo().matter();
+    for (auto b : {world.human().upper_arm, world.human().forearm, world.human().hand})
+      p.push_back(toPose(matter.getMobilizedBody(b).getBodyTransform(state)));
+    p.push_back(toPose(world.exo().getLinkPose(state, cuffUpper.link) * SimTK::Transform(toVec3(cuffUpper.p_L))));
+    p.push_back(toPose(world.exo().getLinkPose(state, cuffFore.link) * SimTK::Transform(toVec3(cuffFore.p_L))));
+    return p;
+  };
+
+  if (o.poseTime) {
+    std::size_t best = 0;
+    for (std::size_t r = 0; r < csv.rows.size(); ++r)
+      if (std::abs(csv.rows[r][static_cast<std::size_t>(tCol)] - *o.poseTime) <
+          std::abs(csv.rows[best][static_cast<std::size_t>(tCol)] - *o.poseTime))
+        best = r;
+    meshes::exportPoseGlb(out, nodes, posesAt(csv.rows[best]));
+    return fmt::format("{}: {} nodes, pose of '{}' at t = {:.4f} s", out.string(), nodes.size(),
+                       controller, csv.rows[best][static_cast<std::size_t>(tCol)]);
+  }
+  EXO_THROW_UNLESS(o.frameRate > 0, "--fps must be > 0, got {}", o.frameRate);
+  std::vector<meshes::PoseTrack> tracks(nodes.size());
+  double nextKey = -1e300;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const double t = csv.rows[r][static_cast<std::size_t>(tCol)];
+    const bool last = r + 1 == csv.rows.size();
+    if (t + 1e-12 < nextKey && !last) continue;
+    nextKey = t + 1.0 / o.frameRate;
+    const auto poses = posesAt(csv.rows[r]);
+    for (std::size_t n = 0; n < nodes.size(); ++n) {
+      if (!tracks[n].times.empty() && t <= tracks[n].times.back()) continue;
+      tracks[n].times.push_back(t);
+      tracks[n].poses.push_back(poses[n]);
+    }
+  }
+  meshes::exportAnimatedGlb(out, nodes, tracks);
+  return fmt::format("{}: {} nodes, {} key frames of '{}' over {:.3f} s", out.string(), nodes.size(),
+                     tracks[0].times.size(), controller, tracks[0].times.back() - tracks[0].times.front());
+}
+
+}  // namespace exo::scenarios
