@@ -2,5 +2,5 @@
 add_library(exozero_exo_model exo_params.cpp exo_params_io.cpp exo_builder.cpp nominal_model.cpp
             actuator_model.cpp)
 target_include_directories(exozero_exo_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(exozero_exo_model PUBLIC exozero_core exozero_simbody)
+target_link_libraries(exozero_exo_model PUBLIC exozero_core exozero_meshes exozero_simbody)
 target_precompile_headers(exozero_exo_model PUBLIC "${PROJECT_SOURCE_DIR}/core/simbody.h")

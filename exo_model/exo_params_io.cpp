@@ -1,5 +1,7 @@
 #include "exo_model/exo_params_io.h"
 
+#include "meshes/mesh_yaml.h"
+
 
 
 namespace exo {
@@ -19,7 +21,13 @@ int jointIndex(const std::string& name) {
 }
 
 void readLink(const YamlView& n, LinkInertia& L) {
-  n.requireKnownKeys({"mass", "com", "inertia"});
+  if (n.has("mesh")) {  // mass properties of a uniform solid mesh in the link frame
+    n.requireKnownKeys(meshes::meshSpecKeys());
+    const meshes::MassProperties m = meshes::massPropertiesFromYaml(n);
+    L = LinkInertia{m.mass, m.com, m.inertiaCom};
+    return;
+  }
+  n.requireKnownKeys({"mass", "com", "inertia", "mesh"});
   L.mass = n.at("mass").asDouble(1e-6, 1000.0, "kg");
   L.com = n.at("com").asVector3();
   const YamlView in = n.at("inertia");

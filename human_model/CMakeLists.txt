@@ -13,5 +13,5 @@ add_library(exozero_human_model
   subject_io.cpp
   human_report.cpp)
 target_link_libraries(exozero_human_model
-  PUBLIC exozero_core exozero_simbody yaml-cpp
+  PUBLIC exozero_core exozero_meshes exozero_simbody yaml-cpp
   PRIVATE nlohmann_json::nlohmann_json)

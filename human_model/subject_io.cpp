@@ -1,5 +1,9 @@
 #include "human_model/subject_io.h"
 
+#include <algorithm>
+
+#include "meshes/mesh_yaml.h"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -26,7 +30,25 @@ void writeSegment(std::string& o, const char* name, const SegmentParams& s) {
 }
 
 void readSegment(const YamlView& v, SegmentParams& s) {
-  v.requireKnownKeys({"mass", "length", "com", "inertia"});
+  if (v.has("mesh")) {  // mass properties of a uniform solid mesh in the segment frame
+    std::vector<std::string> keys = meshes::meshSpecKeys();
+    keys.push_back("length");
+    v.requireKnownKeys(keys);
+    v.read("length", s.length, 0.02, 1.0, "m");
+    const meshes::MassProperties m = meshes::massPropertiesFromYaml(v);
+    // The arm model takes principal moments in the segment axes: refuse a mesh whose principal
+    // axes are turned away from them.
+    const double off = std::max({std::abs(m.inertiaCom(0, 1)), std::abs(m.inertiaCom(0, 2)),
+                                 std::abs(m.inertiaCom(1, 2))});
+    if (off > 1e-3 * m.inertiaCom.diagonal().maxCoeff())
+      v.at("mesh").fail(fmt::format("the mesh's principal axes must be the segment axes (products of "
+                                    "inertia up to {:.3g} kg m^2)", off));
+    s.mass = m.mass;
+    s.com = m.com;
+    s.inertia = m.inertiaCom.diagonal();
+    return;
+  }
+  v.requireKnownKeys({"mass", "length", "com", "inertia", "mesh"});
   v.read("mass", s.mass, 1e-3, 50, "kg");
   v.read("length", s.length, 0.02, 1.0, "m");
   v.read("com", s.com);

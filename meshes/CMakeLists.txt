@@ -10,6 +10,7 @@ add_library(exozero_meshes
   mesh_io.cpp
   mesh_inertia.cpp
   assets.cpp
-  gltf_export.cpp)
+  gltf_export.cpp
+  mesh_yaml.cpp)
 target_link_libraries(exozero_meshes PUBLIC exozero_core Eigen3::Eigen
                       PRIVATE assimp::assimp nlohmann_json::nlohmann_json)

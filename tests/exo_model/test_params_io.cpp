@@ -104,3 +104,42 @@ TEST(ExoParamsFile, MissingFileIsNamed) {
 
 }  // namespace
 }  // namespace exo
+
+#include "meshes/mesh_generator.h"
+#include "meshes/mesh_io.h"
+
+namespace exo {
+namespace {
+
+TEST(ExoParamsFile, LinkInertiaFromAMeshEqualsTheBoxFormula) {
+  // A 0.04 x 0.20 x 0.06 m box 0.1 m below the elbow and 0.05 m lateral, aluminium.
+  const fs::path dir = fs::temp_directory_path() / fmt::format("exozero_meshlink_{}", ::getpid());
+  fs::create_directories(dir);
+  const Vector3 size(0.04, 0.20, 0.06), centre(0.0, -0.10, 0.05);
+  meshes::writeBinaryStl(dir / "forearm_link.stl",
+                         meshes::transformed(meshes::makeBox({size}), Matrix3::Identity(), centre), "test box");
+  writeFileAtomically(dir / "exo.yaml", "preset: anatomical\nlinks:\n  elbow_flexion: {mesh: forearm_link.stl, density: 2700}\n");
+  const ExoParams p = loadExoParams(dir / "exo.yaml");
+  const double m = 2700 * size.prod();
+  const LinkInertia& L = p.links[3];
+  EXPECT_NEAR(L.mass, m, 1e-6 * m);  // float32 STL vertices
+  EXPECT_LT((L.com - centre).norm(), 1e-7);
+  const Vector3 I(m / 12 * (size.y() * size.y() + size.z() * size.z()),
+                  m / 12 * (size.x() * size.x() + size.z() * size.z()),
+                  m / 12 * (size.x() * size.x() + size.y() * size.y()));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(L.inertiaCom(k, k), I[k], 1e-5 * I.maxCoeff());
+  // Both a density and a mass is ambiguous; a missing mesh names the key.
+  writeFileAtomically(dir / "bad.yaml", "preset: anatomical\nlinks:\n  elbow_flexion: {mesh: forearm_link.stl, density: 2700, mass: 1}\n");
+  const std::string msg = loadError("meshboth", "preset: anatomical\nlinks:\n  elbow_flexion: {mesh: /nonexistent.stl, mass: 1}\n");
+  EXPECT_NE(msg.find("key 'links.elbow_flexion.mesh'"), std::string::npos) << msg;
+  try {
+    loadExoParams(dir / "bad.yaml");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("either density or mass"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace exo

@@ -1,6 +1,7 @@
 // Population sampler, subject YAML and the `exozero human` report.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -157,3 +158,47 @@ TEST(HumanReport, JsonHoldsTheSubjectsSegmentsAndMuscleMomentArms) {
   for (const char* name : kMuscleNames) EXPECT_NE(text.find(name), std::string::npos) << name;
   EXPECT_NE(text.find("upper_arm"), std::string::npos);
 }
+
+#include "core/atomic_file.h"
+#include "meshes/mesh_generator.h"
+#include "meshes/mesh_io.h"
+
+namespace exo::human {
+namespace {
+
+TEST(SubjectYaml, SegmentMassPropertiesFromAMesh) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("exozero_meshseg_{}", ::getpid());
+  fs::create_directories(dir);
+  const Vector3 size(0.08, 0.26, 0.07), centre(0.0, -0.12, 0.0);
+  const meshes::TriangleMesh box = meshes::makeBox({size});
+  meshes::writeBinaryStl(dir / "forearm.stl", meshes::transformed(box, Matrix3::Identity(), centre), "box");
+  writeFileAtomically(dir / "subject.yaml",
+                      "sex: male\nbody_mass: 73\nheight: 1.741\n"
+                      "segments:\n  forearm: {mesh: forearm.stl, density: 1060, length: 0.27}\n");
+  const HumanParams p = loadSubjectFile(dir / "subject.yaml");
+  const double m = 1060 * size.prod();
+  EXPECT_NEAR(p.forearm.mass, m, 1e-6 * m);
+  EXPECT_EQ(p.forearm.length, 0.27);
+  EXPECT_LT((p.forearm.com - centre).norm(), 1e-7);
+  EXPECT_NEAR(p.forearm.inertia[0], m / 12 * (size.y() * size.y() + size.z() * size.z()), 1e-8);
+  // A mesh turned 30 deg about z: its principal axes are not the segment axes, refused.
+  const Matrix3 R = Eigen::AngleAxisd(0.5236, Vector3::UnitZ()).toRotationMatrix();
+  meshes::writeBinaryStl(dir / "turned.stl", meshes::transformed(box, R, centre), "turned box");
+  writeFileAtomically(dir / "turned.yaml",
+                      "sex: male\nbody_mass: 73\nheight: 1.741\n"
+                      "segments:\n  forearm: {mesh: turned.stl, density: 1060}\n");
+  try {
+    loadSubjectFile(dir / "turned.yaml");
+    ADD_FAILURE() << "no throw";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("turned.yaml:5:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("segments.forearm.mesh"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("principal axes must be the segment axes"), std::string::npos) << msg;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace exo::human
