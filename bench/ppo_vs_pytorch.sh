@@ -70,7 +70,7 @@ for f, r in ours.items():
     for prec, T, peak in (("fp32", "float", peak32), ("fp64", "double", peak64)):
         b = r[f"BM_FullPpoUpdate<{T}>"]
         if f == "portable":
-            peak = peak / 4 if prec == "fp32" else peak / 4  # SSE2: 4 fp32 / 2 fp64 lanes vs 16 / 8
+            peak = peak / 4  # SSE2: 4 fp32 / 2 fp64 lanes instead of 16 / 8 (AVX-512)
         gflops = b["GFLOP_per_s"] / 1e9 if b["GFLOP_per_s"] > 1e6 else b["GFLOP_per_s"]
         print(f"exozero_{f}_{prec}_full_update_s={b['real_s']:.3f}")
         print(f"exozero_{f}_{prec}_samples_per_s={b['samples_per_s']:.0f}")

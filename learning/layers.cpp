@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/rng.h"
@@ -43,6 +44,19 @@ auto sigmoidOf(const Eigen::ArrayBase<Derived>& x) {
   return S(1) / (S(1) + (-x).exp());
 }
 
+// tanh for the LSTM. Eigen 3.4 vectorises tanh for float (a rational approximation) but evaluates
+// it with scalar std::tanh for double, which made the fp64 LSTM ~3x slower than needed. For
+// double use tanh(x) = 2 / (1 + exp(-2x)) - 1 with Eigen's vectorised exp (absolute error ~1e-16;
+// exact limits +-1 for large |x|). The backward pass uses 1 - y^2 of this y, as for std::tanh.
+template <typename Derived>
+auto tanhOf(const Eigen::ArrayBase<Derived>& x) {
+  using S = typename Derived::Scalar;
+  if constexpr (std::is_same_v<S, double>)
+    return S(2) / (S(1) + (S(-2) * x).exp()) - S(1);
+  else
+    return x.tanh();
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------- LSTM
@@ -78,7 +92,7 @@ void LstmLayer<T>::forward(const T* p, const MatX<T>& X, int window, int batch,
     auto G = c.gates.middleCols(static_cast<Eigen::Index>(t) * B, B);
     if (t > 0) G.noalias() += Wh * c.h.middleCols(static_cast<Eigen::Index>(t - 1) * B, B);
     G.topRows(3 * H).array() = sigmoidOf(G.topRows(3 * H).array());
-    G.bottomRows(H).array() = G.bottomRows(H).array().tanh();
+    G.bottomRows(H).array() = tanhOf(G.bottomRows(H).array());
     auto C = c.cell.middleCols(static_cast<Eigen::Index>(t) * B, B);
     const auto i = G.topRows(H).array();
     const auto f = G.middleRows(H, H).array();
@@ -88,7 +102,7 @@ void LstmLayer<T>::forward(const T* p, const MatX<T>& X, int window, int batch,
     else
       C.array() = i * g;
     auto TC = c.tanhCell.middleCols(static_cast<Eigen::Index>(t) * B, B);
-    TC.array() = C.array().tanh();
+    TC.array() = tanhOf(C.array());
     c.h.middleCols(static_cast<Eigen::Index>(t) * B, B).array() =
         G.middleRows(2 * H, H).array() * TC.array();
   }

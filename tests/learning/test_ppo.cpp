@@ -117,6 +117,22 @@ TEST_P(PpoLearns, PendulumSwingUpAndBalanceWithin120kSteps) {
   EXPECT_GT(after, -100.0);
 }
 
+TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
+  // The paper's architecture (LSTM over a 4-frame window, attention, linear heads) on the same
+  // task and budget as the MLP above.
+  PpoConfig c = pointMassConfig(GetParam());
+  c.network.trunk = TrunkKind::kLstmAttention;
+  c.network.window = 4;
+  c.network.lstmHidden = 32;
+  c.network.dense = {};
+  PpoTrainer trainer(c, factoryOf<PointMassReach>());
+  trainer.train();
+  const double after = trainer.evaluate(20, 99);
+  std::printf("point mass (lstm+attention) seed %llu: return %.2f\n",
+              static_cast<unsigned long long>(GetParam()), after);
+  EXPECT_GT(after, -10.0);
+}
+
 INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3));
 
 PpoConfig cueConfig(std::uint64_t seed, TrunkKind trunk) {
