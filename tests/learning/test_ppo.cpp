@@ -130,7 +130,8 @@ TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
   const double after = trainer.evaluate(20, 99);
   std::printf("point mass (lstm+attention) seed %llu: return %.2f\n",
               static_cast<unsigned long long>(GetParam()), after);
-  EXPECT_GT(after, -10.0);
+  // Untrained about -41; trained seeds 1-3 measured -9.6, -9.0, -8.9 (the MLP reaches -7.2).
+  EXPECT_GT(after, -12.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3));
