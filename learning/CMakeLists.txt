@@ -22,9 +22,9 @@ else()
   message(STATUS "MPI not found: exozero_learning_mpi is not built")
 endif()
 
-# GCC 12 reports -Wmaybe-uninitialized inside avx512fintrin.h (_mm512_undefined_ps used by
+# GCC 12 reports -W(maybe-)uninitialized inside avx512fintrin.h (_mm512_undefined_ps/pd used by
 # Eigen's AVX-512 packet code) when built with -march=native; a known false positive in the
 # compiler's own intrinsics header, not in our code.
 if(EXOZERO_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(exozero_learning PRIVATE -Wno-maybe-uninitialized)
+  target_compile_options(exozero_learning PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
