@@ -107,12 +107,16 @@ Policy Policy::readFrom(const KeyValueFile& f) {
   EXO_THROW_UNLESS(net.params().allFinite(), "{}: params contain non-finite values", f.source());
   std::vector<ActionBound> bounds;
   for (int a = 0; a < s.actionDim; ++a) {
-    std::stringstream ss(f.get(fmt::format("action.{}", a)));
-    std::string kind, lo, hi;
-    ss >> kind >> lo >> hi;
-    EXO_THROW_UNLESS(!hi.empty(), "{}: action.{} must be 'kind lo hi'", f.source(), a);
-    bounds.push_back({parseBoundKind(kind), std::strtod(lo.c_str(), nullptr),
-                      std::strtod(hi.c_str(), nullptr)});
+    const std::string& text = f.get(fmt::format("action.{}", a));
+    std::stringstream ss(text);
+    std::string kind, lo, hi, extra;
+    ss >> kind >> lo >> hi >> extra;
+    char *endLo = nullptr, *endHi = nullptr;
+    const double vlo = std::strtod(lo.c_str(), &endLo), vhi = std::strtod(hi.c_str(), &endHi);
+    EXO_THROW_UNLESS(!lo.empty() && !hi.empty() && extra.empty() && *endLo == '\0' &&
+                         *endHi == '\0',
+                     "{}: action.{} must be 'kind lo hi', got '{:.60}'", f.source(), a, text);
+    bounds.push_back({parseBoundKind(kind), vlo, vhi});
   }
   RunningNormalizer norm(s.inputDim);
   norm.setState(f.getReal("normalizer.count"), f.getVector("normalizer.mean", s.inputDim),

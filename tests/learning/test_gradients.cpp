@@ -306,5 +306,32 @@ TEST(Network, FloatAndDoubleAgreeToFloatPrecision) {
   EXPECT_LT((wd.value() - wf.value().cast<double>()).cwiseAbs().maxCoeff(), 1e-5);
 }
 
+TEST(Network, FloatPpoGradientAgreesWithDoubleToFloatPrecision) {
+  // The fp32 path (benchmarks) runs the same templated code; its gradient must match fp64's.
+  ActorCritic<double> nd(smallSpec(TrunkKind::kLstmAttention, false), 31);
+  ActorCritic<float> nf(smallSpec(TrunkKind::kLstmAttention, false), 31);
+  nf.params() = nd.params().cast<float>();
+  Rng rng = makeRng(32);
+  PpoLossConfig cfg;
+  const PpoMinibatch<double> md = randomMinibatch(nd, rng, 16, cfg);
+  PpoMinibatch<float> mf;
+  mf.batch = md.batch;
+  mf.X = md.X.cast<float>();
+  mf.u = md.u.cast<float>();
+  mf.logpOld = md.logpOld.cast<float>();
+  mf.advantages = md.advantages.cast<float>();
+  mf.returns = md.returns.cast<float>();
+  mf.valuesOld = md.valuesOld.cast<float>();
+  PpoLossWorkspace<double> wd;
+  PpoLossWorkspace<float> wf;
+  Vec gd = Vec::Zero(nd.numParams());
+  VecX<float> gf = VecX<float>::Zero(nf.numParams());
+  const double ld = ppoLossAndGradient(nd, md, cfg, wd, gd).total;
+  const double lf = ppoLossAndGradient(nf, mf, cfg, wf, gf).total;
+  EXPECT_NEAR(lf, ld, 1e-5 * std::max(1.0, std::abs(ld)));
+  // Norm-wise relative error of the whole gradient (fp32 rounding, ~1e-7 per operation).
+  EXPECT_LT((gf.cast<double>() - gd).norm() / gd.norm(), 1e-4);
+}
+
 }  // namespace
 }  // namespace exo::learning

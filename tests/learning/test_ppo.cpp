@@ -339,6 +339,26 @@ TEST(PpoDivergence, NonFiniteEpisodesAreDroppedNotThrownAndTrainingGoesOn) {
   EXPECT_TRUE(t.normalizer().mean().allFinite());
 }
 
+TEST(PpoKlEarlyStop, StopsTheEpochsWhenApproxKlExceedsTheTarget) {
+  PpoConfig c = smallLstmConfig(6);
+  c.totalUpdates = 1;
+  c.epochs = 10;
+  c.learningRate = 1e-2;
+  c.targetKl = 1e-7;  // the first minibatch is at KL 0; any later one exceeds 1.5e-7
+  PpoTrainer t(c, factoryOf<PointMassReach>());
+  const UpdateStats s = t.update();
+  EXPECT_TRUE(s.earlyStopped);
+  EXPECT_EQ(s.epochsDone, 0);
+  EXPECT_GE(s.minibatches, 1);
+  EXPECT_LT(s.minibatches, c.numWorkers * c.stepsPerWorker / c.minibatchSize);
+  c.targetKl = 0;  // off: all epochs run
+  PpoTrainer u(c, factoryOf<PointMassReach>());
+  const UpdateStats su = u.update();
+  EXPECT_FALSE(su.earlyStopped);
+  EXPECT_EQ(su.epochsDone, 10);
+  EXPECT_EQ(su.minibatches, 10 * c.numWorkers * c.stepsPerWorker / c.minibatchSize);
+}
+
 TEST(PpoConfig, BadValuesNameTheField) {
   PpoConfig c;
   c.gamma = 1.5;
