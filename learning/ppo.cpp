@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace exo::learning {
@@ -560,6 +561,17 @@ void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
     w.newFrames.clear();
     for (std::size_t j = 0; j < frames.size(); j += static_cast<std::size_t>(D))
       w.newFrames.push_back(Eigen::Map<const Eigen::VectorXd>(frames.data() + j, D));
+  }
+  // Rows a crashed run logged after this checkpoint would be logged again: drop them.
+  if (!m_cfg.csvLog.empty() && m_comm->rank() == 0 && std::filesystem::exists(m_cfg.csvLog)) {
+    std::ifstream in(m_cfg.csvLog);
+    std::string line, kept;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (header || std::strtoll(line.c_str(), nullptr, 10) <= m_updates) kept += line + '\n';
+      header = false;
+    }
+    writeFileAtomically(m_cfg.csvLog, kept);
   }
 }
 

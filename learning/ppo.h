@@ -151,6 +151,7 @@ class PpoTrainer {
   /// streams, worker windows and, when the environment supports it, its episode state).
   void saveCheckpoint(const std::filesystem::path& path) const;
   /// Throws exo::Error naming the file when it is corrupt or was written by another config.
+  /// Rows of the CSV log after the checkpoint's update (a crashed run's) are removed.
   void loadCheckpoint(const std::filesystem::path& path);
 
   /// Mean env return of `episodes` deterministic (mean-action) episodes on a fresh environment

@@ -267,6 +267,29 @@ TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
     EXPECT_NE(std::string(e.what()).find("2 workers"), std::string::npos) << e.what();
   }
 
+  // A run that crashed after logging update 3 resumes from its update-2 checkpoint: the CSV
+  // keeps rows 1-2, then gets 3-4 again, matching the uninterrupted run's columns.
+  {
+    PpoConfig cc = c;
+    cc.csvLog = d / "crashed.csv";
+    cc.checkpointPath = d / "crashed.ckpt";
+    {
+      PpoTrainer crashed(cc, factoryOf<PointMassReach>());
+      for (int k = 0; k < 3; ++k) crashed.update();
+    }
+    PpoTrainer again(cc, factoryOf<PointMassReach>());
+    again.loadCheckpoint(cc.checkpointPath);
+    again.train();
+    auto rows = [](const fs::path& p) {
+      std::ifstream in(p);
+      std::vector<std::string> out;
+      for (std::string l; std::getline(in, l);)  // drop the two timing columns
+        out.push_back(l.substr(0, l.rfind(',', l.rfind(',') - 1)));
+      return out;
+    };
+    EXPECT_EQ(rows(cc.csvLog), rows(c.csvLog));
+  }
+
   // The CSV log has a header naming every diagnostic and one row per update.
   std::ifstream csv(c.csvLog);
   std::string header, line;
