@@ -1,10 +1,40 @@
 #include "learning/policy.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "core/error.h"
 
 namespace exo::learning {
+
+ObservationWindow::ObservationWindow(int dim, int window) {
+  EXO_THROW_UNLESS(dim >= 1 && window >= 1, "observation window must be at least 1x1, got {}x{}",
+                   dim, window);
+  m_frames.setZero(dim, window);
+}
+
+void ObservationWindow::reset() {
+  m_frames.setZero();
+  m_valid = 0;
+}
+
+void ObservationWindow::push(const Eigen::Ref<const Eigen::VectorXd>& frame) {
+  EXO_THROW_UNLESS(frame.size() == m_frames.rows(), "observation frame has {} values, expected {}",
+                   frame.size(), m_frames.rows());
+  const Eigen::Index W = m_frames.cols();
+  for (Eigen::Index c = 0; c + 1 < W; ++c) m_frames.col(c) = m_frames.col(c + 1);  // no temporary
+  m_frames.col(W - 1) = frame;
+  m_valid = std::min<int>(m_valid + 1, static_cast<int>(W));
+}
+
+void ObservationWindow::set(const Eigen::MatrixXd& frames, int validFrames) {
+  EXO_THROW_UNLESS(frames.rows() == m_frames.rows() && frames.cols() == m_frames.cols() &&
+                       validFrames >= 0 && validFrames <= frames.cols(),
+                   "observation window restore: {}x{} with {} valid frames does not fit {}x{}",
+                   frames.rows(), frames.cols(), validFrames, m_frames.rows(), m_frames.cols());
+  m_frames = frames;
+  m_valid = validFrames;
+}
 
 Policy::Policy(ActorCritic<double> net, RunningNormalizer normalizer, ActionMap actionMap,
                Pins pins)

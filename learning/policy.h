@@ -23,6 +23,25 @@ using Pins = std::map<std::string, std::string>;
 inline constexpr int kPolicyFileVersion = 1;
 inline constexpr const char* kPolicyFileMagic = "exozero-policy";
 
+/// The last W raw frames (D x W, oldest first) of the current episode, as training builds them:
+/// reset() at an episode start, push() every policy period. push() does not allocate.
+class ObservationWindow {
+ public:
+  ObservationWindow() = default;
+  ObservationWindow(int dim, int window);
+  void reset();
+  void push(const Eigen::Ref<const Eigen::VectorXd>& frame);
+  const Eigen::MatrixXd& frames() const { return m_frames; }
+  /// Frames of this episode in the window (<= W); older columns are padding.
+  int validFrames() const { return m_valid; }
+  /// Restores a saved window (checkpoints).
+  void set(const Eigen::MatrixXd& frames, int validFrames);
+
+ private:
+  Eigen::MatrixXd m_frames;
+  int m_valid{0};
+};
+
 class Policy {
  public:
   Policy() = default;
@@ -48,6 +67,10 @@ class Policy {
   /// older ones are set to zero after normalisation (the running mean), as in training.
   void act(const Eigen::Ref<const Eigen::MatrixXd>& rawWindow, Workspace& ws,
            Eigen::Ref<Eigen::VectorXd> action, int validFrames = -1) const;
+  void act(const ObservationWindow& window, Workspace& ws,
+           Eigen::Ref<Eigen::VectorXd> action) const {
+    act(window.frames(), ws, action, window.validFrames());
+  }
 
   /// Throws exo::Error naming every key whose pinned value differs from `expected` (or is
   /// missing on either side); `who` names the caller in the message.

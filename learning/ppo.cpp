@@ -209,8 +209,7 @@ template class PpoOptimizer<double>;
 struct PpoTrainer::Worker {
   std::unique_ptr<Environment> env;
   Rng rng;
-  Eigen::MatrixXd rawWindow;  ///< D x W raw frames, oldest first
-  int filled{0};              ///< frames of the current episode in the window (<= W)
+  ObservationWindow window;  ///< raw frames, as a deployed Policy sees them
   double epReturn{0};
   int epLength{0};
   // per rollout
@@ -224,16 +223,9 @@ struct PpoTrainer::Worker {
   Eigen::VectorXd u, a;
   std::exception_ptr error;
 
-  void push(const Eigen::VectorXd& frame) {
-    const Eigen::Index W = rawWindow.cols();
-    if (W > 1) rawWindow.leftCols(W - 1) = rawWindow.rightCols(W - 1).eval();
-    rawWindow.col(W - 1) = frame;
-    filled = std::min<int>(filled + 1, static_cast<int>(W));
-  }
   void startEpisode(const Eigen::VectorXd& first) {
-    rawWindow.setZero();
-    filled = 0;
-    push(first);
+    window.reset();
+    window.push(first);
     newFrames.push_back(first);
     epReturn = 0;
     epLength = 0;
@@ -264,7 +256,7 @@ PpoTrainer::PpoTrainer(PpoConfig cfg, EnvironmentFactory factory, Communicator* 
                      worker->env->observationDim(), worker->env->actionDim(), D,
                      m_cfg.network.actionDim);
     worker->rng = makeRng(m_cfg.seed, 1000 + static_cast<std::uint64_t>(global));
-    worker->rawWindow.setZero(D, W);
+    worker->window = ObservationWindow(D, W);
     worker->startEpisode(worker->env->reset(worker->rng));
     m_workers.push_back(std::move(worker));
   }
@@ -306,12 +298,13 @@ void PpoTrainer::collect(Worker& w, int index) {
   w.u.resize(A);
   w.a.resize(A);
   auto normalizedWindow = [&]() -> const Eigen::MatrixXd& {
-    w.normWindow.resize(w.rawWindow.rows(), W);
+    w.normWindow.resize(w.window.frames().rows(), W);
     // With normalizeObservations off the statistics stay at their prior (mean 0, var 1), so
     // training and a deployed Policy see exactly the same transform.
-    m_norm.normalize(w.rawWindow, w.normWindow);
+    m_norm.normalize(w.window.frames(), w.normWindow);
     // Frames before the episode start are zero in the normalised space (the running mean).
-    if (w.filled < W) w.normWindow.leftCols(W - w.filled).setZero();
+    const int filled = w.window.validFrames();
+    if (filled < W) w.normWindow.leftCols(W - filled).setZero();
     return w.normWindow;
   };
   auto valueOfWindow = [&]() {
@@ -335,7 +328,7 @@ void PpoTrainer::collect(Worker& w, int index) {
     m_map.apply(w.u, w.a);
     const StepResult res = w.env->step(w.a, w.rng);
     const bool diverged = res.diverged || !std::isfinite(res.reward) ||
-                          res.observation.size() != w.rawWindow.rows() ||
+                          res.observation.size() != w.window.frames().rows() ||
                           !res.observation.allFinite();
     const double envReward = std::isfinite(res.reward) ? res.reward : 0.0;
     const double cost = diverged ? 0.0 : stepCost(res);
@@ -346,7 +339,7 @@ void PpoTrainer::collect(Worker& w, int index) {
     ++w.epLength;
     const bool done = diverged || res.terminated || res.truncated;
     if (!diverged) {
-      w.push(res.observation);
+      w.window.push(res.observation);
       w.newFrames.push_back(res.observation);
       if (res.truncated && !res.terminated) r += m_cfg.gamma * valueOfWindow() / m_cfg.rewardScale;
     }
@@ -504,9 +497,9 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
     const Worker& w = *m_workers[i];
     const std::string k = fmt::format("worker.{}.", i);
     f.set(k + "rng", rngState(w.rng));
-    f.setVector(k + "window", Eigen::Map<const Eigen::VectorXd>(w.rawWindow.data(),
-                                                                w.rawWindow.size()));
-    f.setInt(k + "filled", w.filled);
+    f.setVector(k + "window", Eigen::Map<const Eigen::VectorXd>(w.window.frames().data(),
+                                                                w.window.frames().size()));
+    f.setInt(k + "filled", w.window.validFrames());
     f.setReal(k + "episode_return", w.epReturn);
     f.setInt(k + "episode_length", w.epLength);
     f.set(k + "env_state", hexEncode(w.env->saveState()));
@@ -544,9 +537,9 @@ void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
     Worker& w = *m_workers[i];
     const std::string k = fmt::format("worker.{}.", i);
     setRngState(w.rng, f.get(k + "rng"), src, "worker rng");
-    w.rawWindow = Eigen::Map<const Eigen::MatrixXd>(
-        f.getVector(k + "window", static_cast<std::int64_t>(D) * W).data(), D, W);
-    w.filled = static_cast<int>(f.getInt(k + "filled"));
+    const Eigen::VectorXd frames0 = f.getVector(k + "window", static_cast<std::int64_t>(D) * W);
+    w.window.set(Eigen::Map<const Eigen::MatrixXd>(frames0.data(), D, W),
+                 static_cast<int>(f.getInt(k + "filled")));
     w.epReturn = f.getReal(k + "episode_return");
     w.epLength = static_cast<int>(f.getInt(k + "episode_length"));
     const std::string env = hexDecode(f.get(k + "env_state"));
@@ -582,22 +575,15 @@ double PpoTrainer::evaluate(int episodes, std::uint64_t seed, int maxSteps) cons
   for (int e = 0; e < episodes; ++e) {
     auto env = m_factory(10000 + e);
     Rng rng = makeRng(seed, static_cast<std::uint64_t>(e));
-    const int D = m_cfg.network.inputDim, W = m_cfg.network.window;
-    Eigen::MatrixXd window = Eigen::MatrixXd::Zero(D, W);
-    int filled = 0;
-    auto push = [&](const Eigen::VectorXd& f) {
-      if (W > 1) window.leftCols(W - 1) = window.rightCols(W - 1).eval();
-      window.col(W - 1) = f;
-      filled = std::min(filled + 1, W);
-    };
-    push(env->reset(rng));
+    ObservationWindow window(m_cfg.network.inputDim, m_cfg.network.window);
+    window.push(env->reset(rng));
     Eigen::VectorXd a(m_cfg.network.actionDim);
     for (int t = 0; t < maxSteps; ++t) {
-      p.act(window, ws, a, filled);
+      p.act(window, ws, a);
       const StepResult r = env->step(a, rng);
       total += std::isfinite(r.reward) ? r.reward : 0.0;
       if (r.terminated || r.truncated || r.diverged) break;
-      push(r.observation);
+      window.push(r.observation);
     }
   }
   return total / episodes;

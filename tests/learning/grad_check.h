@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 namespace exo::learning::testing {
@@ -36,6 +37,8 @@ inline double checkGradient(Eigen::VectorXd& x, const Eigen::VectorXd& analytic,
     EXPECT_LT(e, tol) << what << " entry " << i << ": analytic " << analytic[i] << " numeric "
                       << numeric;
   }
+  std::printf("  [grad check] %-18s %4lld entries, worst relative error %.2e\n", what,
+              static_cast<long long>(x.size()), worst);
   return worst;
 }
 

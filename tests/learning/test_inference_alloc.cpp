@@ -56,6 +56,19 @@ TEST(PolicyInference, ActDoesNotAllocateAfterTheFirstCall) {
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   EXPECT_TRUE(a.allFinite());
+  // The same through an ObservationWindow fed frame by frame, as a controller does.
+  ObservationWindow window(20, 16);
+  Eigen::VectorXd frame = Eigen::VectorXd::Random(20);
+  window.push(frame);
+  p.act(window, ws, a);
+  const long before2 = g_allocations.load();
+  for (int k = 0; k < 40; ++k) {
+    frame[k % 20] += 0.1;
+    window.push(frame);
+    p.act(window, ws, a);
+  }
+  EXPECT_EQ(g_allocations.load() - before2, 0);
+  EXPECT_EQ(window.validFrames(), 16);
   // The counter sees Eigen's allocations (so the zero above can fail).
   const long c0 = g_allocations.load();
   Eigen::VectorXd v = Eigen::VectorXd::Random(1000);

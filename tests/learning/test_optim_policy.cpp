@@ -195,6 +195,36 @@ TEST(PolicyFile, CorruptTruncatedOrMismatchedFilesGiveOneLineNamingFileAndProble
   fs::remove_all(d);
 }
 
+TEST(ObservationWindow, KeepsTheLastWFramesOldestFirstAndCountsTheEpisodesFrames) {
+  ObservationWindow w(2, 4);
+  auto frame = [](double k) { return Eigen::Vector2d(k, -k); };
+  for (int k = 1; k <= 3; ++k) w.push(frame(k));
+  EXPECT_EQ(w.validFrames(), 3);
+  EXPECT_EQ(w.frames().col(0), Eigen::Vector2d::Zero());
+  for (int c = 1; c < 4; ++c) EXPECT_EQ(w.frames().col(c), frame(c));
+  for (int k = 4; k <= 7; ++k) w.push(frame(k));
+  EXPECT_EQ(w.validFrames(), 4);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(w.frames().col(c), frame(4 + c));
+  w.reset();
+  EXPECT_EQ(w.validFrames(), 0);
+  EXPECT_THROW(w.push(Eigen::Vector3d::Zero()), Error);
+}
+
+TEST(Policy, PaddingFramesAreZeroAfterNormalisationWhateverTheirRawValue) {
+  // At an episode start only validFrames columns are real: the rest must not matter.
+  const Policy p = makePolicy(8);
+  Rng rng = makeRng(9);
+  Mat w1 = randomMat(rng, 4, 6), w2 = w1;
+  w2.leftCols(4) = randomMat(rng, 4, 4, 5.0);  // different padding
+  Policy::Workspace ws;
+  Vec a1(3), a2(3), a3(3);
+  p.act(w1, ws, a1, 2);
+  p.act(w2, ws, a2, 2);
+  p.act(w2, ws, a3, 6);
+  EXPECT_EQ(a1, a2);
+  EXPECT_NE(a2, a3);
+}
+
 TEST(PolicyFile, PinMismatchNamesTheKeyAndBothValues) {
   const Policy p = makePolicy(6);
   EXPECT_NO_THROW(p.requirePins({{"alpha1", "2"}, {"policy_period", "0.01"}}, "aitsmc"));
