@@ -146,7 +146,8 @@ TEST_P(DenseGradient, BackwardMatchesFiniteDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Activations, DenseGradient,
                          ::testing::Values(Activation::kIdentity, Activation::kTanh,
-                                           Activation::kRelu));
+                                           Activation::kRelu),
+                         [](const auto& info) { return std::string(activationName(info.param)); });
 
 TEST(ActionMap, DerivativeMatchesFiniteDifferencesAndBoundsHold) {
   const ActionMap map({{BoundKind::kSoftplus, 0.0, 0.0},
@@ -255,7 +256,12 @@ INSTANTIATE_TEST_SUITE_P(
     Architectures, PpoLossGradient,
     ::testing::Values(LossCase{TrunkKind::kLstmAttention, false, false},
                       LossCase{TrunkKind::kLstmAttention, true, true},
-                      LossCase{TrunkKind::kLastFrameMlp, false, true}));
+                      LossCase{TrunkKind::kLastFrameMlp, false, true}),
+    [](const auto& info) {
+      const LossCase& c = info.param;
+      return std::string(trunkKindName(c.trunk)) + (c.shared ? "_shared" : "_separate") +
+             (c.clipValue ? "_clipped_value" : "_plain_value");
+    });
 
 TEST(PpoLoss, TermsMatchAnIndependentScalarComputation) {
   ActorCritic<double> net(smallSpec(TrunkKind::kLstmAttention, false), 3);

@@ -134,7 +134,9 @@ TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
   EXPECT_GT(after, -12.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3));
+INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3), [](const auto& info) {
+  return "seed" + std::to_string(info.param);
+});
 
 PpoConfig cueConfig(std::uint64_t seed, TrunkKind trunk) {
   PpoConfig c;
