@@ -34,6 +34,14 @@ void setRngState(Rng& rng, const std::string& s, const std::string& source, cons
   EXO_THROW_UNLESS(!is.fail(), "{}: key '{}' is not a random-generator state", source, key);
 }
 
+/// Rank 0 uses the path as given; rank r > 0 its own file "<path>.rank<r>" (its workers differ).
+std::filesystem::path rankPath(const std::filesystem::path& p, int rank) {
+  if (rank == 0) return p;
+  std::filesystem::path q = p;
+  q += fmt::format(".rank{}", rank);
+  return q;
+}
+
 std::string hexEncode(const std::string& s) {
   std::string out;
   out.reserve(2 * s.size());
@@ -415,20 +423,22 @@ UpdateStats PpoTrainer::update() {
   // Normaliser statistics of this rollout's frames, combined over ranks (sum, sum of squares).
   {
     const int D = m_cfg.network.inputDim;
+    // Sums are taken about the current mean (identical on every rank), which keeps
+    // E[x^2] - E[x]^2 from cancelling when the mean is large against the spread.
     Eigen::VectorXd buf = Eigen::VectorXd::Zero(1 + 2 * D);
     buf[0] = nFrames;
+    const Eigen::VectorXd& shift = m_norm.mean();
     for (auto& w : m_workers)
       for (const Eigen::VectorXd& f : w->newFrames) {
-        buf.segment(1, D) += f;
-        buf.segment(1 + D, D) += f.cwiseAbs2();
+        buf.segment(1, D) += f - shift;
+        buf.segment(1 + D, D) += (f - shift).cwiseAbs2();
       }
     for (auto& w : m_workers) w->newFrames.clear();
     m_comm->allreduceSum(buf.data(), static_cast<std::size_t>(buf.size()));
     if (m_cfg.normalizeObservations && buf[0] > 0) {
-      const Eigen::VectorXd mean = buf.segment(1, D) / buf[0];
-      const Eigen::VectorXd var =
-          (buf.segment(1 + D, D) / buf[0] - mean.cwiseAbs2()).cwiseMax(0.0);
-      m_norm.merge(buf[0], mean, var);
+      const Eigen::VectorXd d = buf.segment(1, D) / buf[0];
+      const Eigen::VectorXd var = (buf.segment(1 + D, D) / buf[0] - d.cwiseAbs2()).cwiseMax(0.0);
+      m_norm.merge(buf[0], shift + d, var);
     }
   }
   st.rolloutSeconds = seconds(t0);
@@ -465,8 +475,7 @@ UpdateStats PpoTrainer::update() {
     if (fresh) csv << UpdateStats::csvHeader() << '\n';
     csv << st.csvRow() << '\n';
   }
-  if (m_cfg.checkpointEvery > 0 && m_updates % m_cfg.checkpointEvery == 0 &&
-      m_comm->rank() == 0)
+  if (m_cfg.checkpointEvery > 0 && m_updates % m_cfg.checkpointEvery == 0)
     saveCheckpoint(m_cfg.checkpointPath);
   return st;
 }
@@ -487,6 +496,8 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
   f.setInt("trainer.seed", static_cast<std::int64_t>(m_cfg.seed));
   f.setInt("trainer.num_workers", m_cfg.numWorkers);
   f.setInt("trainer.steps_per_worker", m_cfg.stepsPerWorker);
+  f.setInt("trainer.rank", m_comm->rank());
+  f.setInt("trainer.ranks", m_comm->size());
   f.setInt("trainer.updates", m_updates);
   f.setInt("trainer.total_steps", m_totalSteps);
   f.set("trainer.shuffle_rng", rngState(m_shuffleRng));
@@ -507,12 +518,18 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
     for (const auto& fr : w.newFrames) frames.insert(frames.end(), fr.data(), fr.data() + fr.size());
     f.setReals(k + "pending_frames", frames.data(), static_cast<std::int64_t>(frames.size()));
   }
-  f.write(path);
+  f.write(rankPath(path, m_comm->rank()));
 }
 
 void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
-  const KeyValueFile f = KeyValueFile::read(path, kCheckpointMagic, kCheckpointVersion);
+  const KeyValueFile f =
+      KeyValueFile::read(rankPath(path, m_comm->rank()), kCheckpointMagic, kCheckpointVersion);
   const std::string& src = f.source();
+  EXO_THROW_UNLESS(f.getInt("trainer.rank") == m_comm->rank() &&
+                       f.getInt("trainer.ranks") == m_comm->size(),
+                   "{}: written by rank {} of {}, this is rank {} of {}", src,
+                   f.getInt("trainer.rank"), f.getInt("trainer.ranks"), m_comm->rank(),
+                   m_comm->size());
   EXO_THROW_UNLESS(f.getInt("trainer.seed") == static_cast<std::int64_t>(m_cfg.seed) &&
                        f.getInt("trainer.num_workers") == m_cfg.numWorkers &&
                        f.getInt("trainer.steps_per_worker") == m_cfg.stepsPerWorker,

@@ -149,6 +149,7 @@ class PpoTrainer {
 
   /// Atomic; everything needed to resume bit-identically (parameters, Adam, normaliser, RNG
   /// streams, worker windows and, when the environment supports it, its episode state).
+  /// Under MPI every rank writes its own file: rank 0 `path`, rank r `path.rank<r>`.
   void saveCheckpoint(const std::filesystem::path& path) const;
   /// Throws exo::Error naming the file when it is corrupt or was written by another config.
   /// Rows of the CSV log after the checkpoint's update (a crashed run's) are removed.

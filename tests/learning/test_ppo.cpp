@@ -384,6 +384,61 @@ TEST(PpoKlEarlyStop, StopsTheEpochsWhenApproxKlExceedsTheTarget) {
   EXPECT_EQ(su.minibatches, 10 * c.numWorkers * c.stepsPerWorker / c.minibatchSize);
 }
 
+/// Observations far from zero with a small spread, recorded as they are emitted.
+class Drifting final : public Environment {
+ public:
+  explicit Drifting(std::vector<Eigen::VectorXd>* log) : m_log(log) {}
+  int observationDim() const override { return 2; }
+  int actionDim() const override { return 1; }
+  Eigen::VectorXd reset(Rng&) override {
+    m_t = 0;
+    return emit();
+  }
+  StepResult step(const Eigen::VectorXd&, Rng&) override {
+    StepResult r;
+    ++m_t;
+    r.observation = emit();
+    r.truncated = m_t >= 10;
+    return r;
+  }
+
+ private:
+  Eigen::VectorXd emit() {
+    ++m_k;
+    Eigen::VectorXd o(2);
+    o << 1000.0 + 0.01 * std::sin(0.7 * m_k), 5.0 - 0.1 * m_k;
+    m_log->push_back(o);
+    return o;
+  }
+  std::vector<Eigen::VectorXd>* m_log;
+  int m_t{0}, m_k{0};
+};
+
+TEST(PpoNormalizer, StatisticsEqualThoseOfEveryFrameSeen) {
+  std::vector<Eigen::VectorXd> log;
+  PpoConfig c;
+  c.network.inputDim = 2;
+  c.network.trunk = TrunkKind::kLastFrameMlp;
+  c.network.dense = {4};
+  c.stepsPerWorker = 45;
+  c.minibatchSize = 15;
+  c.totalUpdates = 2;
+  PpoTrainer t(c, [&](int) { return std::make_unique<Drifting>(&log); });
+  t.update();
+  // Every frame emitted so far (first reset, 45 steps, 4 resets) entered the statistics.
+  const std::size_t seen = log.size();
+  ASSERT_EQ(seen, 50u);
+  Eigen::MatrixXd frames(2, static_cast<Eigen::Index>(seen));
+  for (std::size_t k = 0; k < seen; ++k) frames.col(static_cast<Eigen::Index>(k)) = log[k];
+  RunningNormalizer ref(2);
+  ref.update(frames);  // independent: two-pass mean and variance of the batch
+  EXPECT_NEAR(t.normalizer().count(), ref.count(), 1e-9);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(t.normalizer().mean()[i], ref.mean()[i], 1e-9 * std::abs(ref.mean()[i]));
+    EXPECT_NEAR(t.normalizer().var()[i], ref.var()[i], 1e-7 * ref.var()[i]);
+  }
+}
+
 TEST(PpoConfig, BadValuesNameTheField) {
   PpoConfig c;
   c.gamma = 1.5;
