@@ -6,7 +6,7 @@ window, context = sum_j alpha_j h_j, linear mean head (3 actions) with state-ind
 log-std, and a separate critic trunk with a linear value head. Same PPO update: 8192 windows,
 10 epochs of shuffled 256-window minibatches, clipped surrogate (eps 0.2), value loss 0.5 MSE
 (coef 0.5), Adam (lr 3e-4, eps 1e-5), global-norm clipping 0.5.
-Prints key=value lines (times in seconds / microseconds).
+Prints key=value lines (times in seconds / microseconds; wall clock and process CPU time).
 """
 import math
 import sys
@@ -78,16 +78,18 @@ def measure(dtype, threads):
         for _ in range(200):
             net.mean(net.actor(x))
         reps = 3000
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(reps):
             net.mean(net.actor(x))
         infer_us = (time.perf_counter() - t0) / reps * 1e6
-    best = float("inf")
+        infer_cpu_us = (time.process_time() - c0) / reps * 1e6
+    best, best_cpu = float("inf"), float("inf")
     for _ in range(2):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         ppo_update(net, opt, data)
         best = min(best, time.perf_counter() - t0)
-    return infer_us, best
+        best_cpu = min(best_cpu, time.process_time() - c0)
+    return infer_us, best, infer_cpu_us, best_cpu
 
 
 def main():
@@ -95,9 +97,11 @@ def main():
     print(f"torch_version={torch.__version__}")
     for name, dtype in (("fp32", torch.float32), ("fp64", torch.float64)):
         for t in threads:
-            infer_us, update_s = measure(dtype, t)
+            infer_us, update_s, infer_cpu_us, update_cpu_s = measure(dtype, t)
             print(f"torch_{name}_threads{t}_inference_us={infer_us:.2f}")
             print(f"torch_{name}_threads{t}_update_s={update_s:.3f}")
+            print(f"torch_{name}_threads{t}_inference_cpu_us={infer_cpu_us:.2f}")
+            print(f"torch_{name}_threads{t}_update_cpu_s={update_cpu_s:.3f}")
             sys.stdout.flush()
 
 

@@ -9,7 +9,11 @@
 #   speedup_vs_pytorch_inference=<ratio>   (PyTorch's best inference / exozero Policy::act, fp64)
 #   speedup_vs_pytorch=<ratio>             (full update, fp32 both, native build)
 # Environment: TORCH_THREADS="1 2" to try more PyTorch thread counts (best is used; default 1,
-# the fastest setting measured for this network), PEAK_FP32/PEAK_FP64 [GFLOP/s per core].
+# the fastest setting measured for this network), PEAK_FP32/PEAK_FP64 [GFLOP/s per core],
+# CLOCK=cpu|wall for the headline ratios (default cpu: process CPU time of single-threaded runs,
+# which does not count time the process waited for a core on a shared machine; wall-clock
+# numbers are printed too).
+# Reuse an existing run's measurements without re-running: SUMMARY_ONLY=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=/usr/bin/python3
@@ -21,10 +25,12 @@ if ! dpkg -s libopenblas0-pthread >/dev/null 2>&1; then
   apt-get install -y --no-install-recommends libopenblas0-pthread >&2
 fi
 TORCH_THREADS=${TORCH_THREADS:-1}
+CLOCK=${CLOCK:-cpu}   # cpu or wall: the clock of the headline ratios
 PEAK_FP32=${PEAK_FP32:-233}
 PEAK_FP64=${PEAK_FP64:-117}
 out=build-bench
 mkdir -p "$out"
+if [ -z "${SUMMARY_ONLY:-}" ]; then
 for flavour in native portable; do
   native=OFF
   [ "$flavour" = native ] && native=ON
@@ -41,45 +47,52 @@ echo "running PyTorch (threads: $TORCH_THREADS, BLAS: $(readlink -f /usr/lib/x86
 for t in $TORCH_THREADS; do
   OPENBLAS_NUM_THREADS=$t OMP_NUM_THREADS=$t "$PY" bench/ppo_vs_pytorch.py "$t" >> "$out/torch.txt"
 done
-"$PY" - "$out" "$PEAK_FP32" "$PEAK_FP64" <<'PYEOF'
+fi
+"$PY" - "$out" "$PEAK_FP32" "$PEAK_FP64" "$CLOCK" <<'PYEOF'
 import json, sys
-out, peak32, peak64 = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+out, peak32, peak64, clock = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
 def load(flavour):
     d = json.load(open(f"{out}/{flavour}.json"))
     r = {}
     for b in d["benchmarks"]:
         unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-        r[b["name"].split("/")[0]] = dict(b, real_s=b["real_time"] * unit, cpu_s=b["cpu_time"] * unit)
+        r[b["name"].split("/")[0]] = dict(b, wall=b["real_time"] * unit, cpu=b["cpu_time"] * unit)
     return r
 torch = {}
 for line in open(f"{out}/torch.txt"):
     k, v = line.strip().split("=", 1)
     torch[k] = v
-def torch_best(prec, what):
-    vals = [float(v) for k, v in torch.items() if k.startswith(f"torch_{prec}_") and k.endswith(what)]
-    return min(vals)
+def torch_best(prec, what, c):
+    suffix = {"inf": "_inference", "upd": "_update"}[what] + ("_cpu" if c == "cpu" else "")
+    suffix += "_us" if what == "inf" else "_s"
+    return min(float(v) for k, v in torch.items()
+               if k.startswith(f"torch_{prec}_threads") and k.endswith(suffix))
 ours = {f: load(f) for f in ("native", "portable")}
 print(f"torch_version={torch['torch_version']}")
-for prec in ("fp32", "fp64"):
-    print(f"pytorch_{prec}_inference_us={torch_best(prec, '_inference_us'):.2f}")
-    print(f"pytorch_{prec}_full_update_s={torch_best(prec, '_update_s'):.3f}")
+print(f"clock={clock} (headline ratios; 'cpu' = process CPU time, robust on a shared machine)")
+for c in ("wall", "cpu"):
+    for prec in ("fp32", "fp64"):
+        print(f"pytorch_{prec}_inference_{c}_us={torch_best(prec, 'inf', c):.2f}")
+        print(f"pytorch_{prec}_full_update_{c}_s={torch_best(prec, 'upd', c):.3f}")
 for f, r in ours.items():
-    print(f"exozero_{f}_policy_act_fp64_us={r['BM_PolicyInference']['real_s']*1e6:.2f}")
-    print(f"exozero_{f}_actor_forward_fp32_us={r['BM_ActorForwardSingle<float>']['real_s']*1e6:.2f}")
-    print(f"exozero_{f}_actor_forward_fp64_us={r['BM_ActorForwardSingle<double>']['real_s']*1e6:.2f}")
+    for c in ("wall", "cpu"):
+        print(f"exozero_{f}_policy_act_fp64_{c}_us={r['BM_PolicyInference'][c]*1e6:.2f}")
+        print(f"exozero_{f}_actor_forward_fp32_{c}_us={r['BM_ActorForwardSingle<float>'][c]*1e6:.2f}")
+        print(f"exozero_{f}_actor_forward_fp64_{c}_us={r['BM_ActorForwardSingle<double>'][c]*1e6:.2f}")
     for prec, T, peak in (("fp32", "float", peak32), ("fp64", "double", peak64)):
         b = r[f"BM_FullPpoUpdate<{T}>"]
         if f == "portable":
             peak = peak / 4  # SSE2: 4 fp32 / 2 fp64 lanes instead of 16 / 8 (AVX-512)
-        gflops = b["GFLOP_per_s"] / 1e9 if b["GFLOP_per_s"] > 1e6 else b["GFLOP_per_s"]
-        print(f"exozero_{f}_{prec}_full_update_s={b['real_s']:.3f}")
-        print(f"exozero_{f}_{prec}_samples_per_s={b['samples_per_s']:.0f}")
-        print(f"exozero_{f}_{prec}_gflops={gflops:.1f} (of {peak:.0f} peak per core = {100*gflops/peak:.0f}%; "
-              f"{b['MFLOP_per_sample']:.3f} MFLOP/sample of matrix products)")
-        print(f"speedup_vs_pytorch_{f}_{prec}={torch_best(prec, '_update_s')/b['real_s']:.2f}")
+        flop = b["MFLOP_per_sample"] * 1e6 * 8192 * 10
+        for c in ("wall", "cpu"):
+            gflops = flop / b[c] * 1e-9
+            print(f"exozero_{f}_{prec}_full_update_{c}_s={b[c]:.3f} samples_per_s={81920/b[c]:.0f} "
+                  f"gflops={gflops:.1f} ({100*gflops/peak:.0f}% of {peak:.0f} peak per core; "
+                  f"{b['MFLOP_per_sample']:.3f} MFLOP/sample of matrix products)")
+            print(f"speedup_vs_pytorch_{f}_{prec}_{c}={torch_best(prec, 'upd', c)/b[c]:.2f}")
 nat = ours["native"]
-best_torch_inf = min(torch_best("fp32", "_inference_us"), torch_best("fp64", "_inference_us"))
-print(f"speedup_vs_pytorch_inference_fp32_actor={torch_best('fp32', '_inference_us')/(nat['BM_ActorForwardSingle<float>']['real_s']*1e6):.2f}")
-print(f"speedup_vs_pytorch_inference={best_torch_inf/(nat['BM_PolicyInference']['real_s']*1e6):.2f}")
-print(f"speedup_vs_pytorch={torch_best('fp32', '_update_s')/nat['BM_FullPpoUpdate<float>']['real_s']:.2f}")
+best_inf = min(torch_best("fp32", "inf", clock), torch_best("fp64", "inf", clock))
+print(f"speedup_vs_pytorch_inference_fp32_actor={torch_best('fp32', 'inf', clock)/(nat['BM_ActorForwardSingle<float>'][clock]*1e6):.2f}")
+print(f"speedup_vs_pytorch_inference={best_inf/(nat['BM_PolicyInference'][clock]*1e6):.2f}")
+print(f"speedup_vs_pytorch={torch_best('fp32', 'upd', clock)/nat['BM_FullPpoUpdate<float>'][clock]:.2f}")
 PYEOF

@@ -113,7 +113,7 @@ TEST_P(PpoLearns, PendulumSwingUpAndBalanceWithin120kSteps) {
   const double after = trainer.evaluate(20, 99);
   std::printf("pendulum seed %llu: return %.2f -> %.2f\n",
               static_cast<unsigned long long>(GetParam()), before, after);
-  // Untrained: about -640. Trained seeds 1-3 measured -68, -48, -50.
+  // Untrained: about -640. Trained seeds 1-3 measured -62, -49, -50.
   EXPECT_GT(after, -100.0);
 }
 
