@@ -24,7 +24,8 @@ endif()
 
 # GCC 12 reports -W(maybe-)uninitialized inside avx512fintrin.h (_mm512_undefined_ps/pd used by
 # Eigen's AVX-512 packet code) when built with -march=native; a known false positive in the
-# compiler's own intrinsics header, not in our code.
+# compiler's own intrinsics header, not in our code. PUBLIC: every target that instantiates
+# Eigen's AVX-512 code through these headers (tests, benchmarks) hits the same false positive.
 if(EXOZERO_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(exozero_learning PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+  target_compile_options(exozero_learning PUBLIC -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
