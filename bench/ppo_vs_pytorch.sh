@@ -56,7 +56,9 @@ def load(flavour):
     r = {}
     for b in d["benchmarks"]:
         unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b["time_unit"]]
-        r[b["name"].split("/")[0]] = dict(b, wall=b["real_time"] * unit, cpu=b["cpu_time"] * unit)
+        name = b["name"].split("/")
+        key = name[0] + ("_2threads" if len(name) > 1 and name[1] == "2" else "")
+        r[key] = dict(b, wall=b["real_time"] * unit, cpu=b["cpu_time"] * unit)
     return r
 torch = {}
 for line in open(f"{out}/torch.txt"):
@@ -90,6 +92,9 @@ for f, r in ours.items():
                   f"gflops={gflops:.1f} ({100*gflops/peak:.0f}% of {peak:.0f} peak per core; "
                   f"{b['MFLOP_per_sample']:.3f} MFLOP/sample of matrix products)")
             print(f"speedup_vs_pytorch_{f}_{prec}_{c}={torch_best(prec, 'upd', c)/b[c]:.2f}")
+        b2 = r[f"BM_FullPpoUpdate<{T}>_2threads"]
+        print(f"exozero_{f}_{prec}_full_update_2threads_wall_s={b2['wall']:.3f} "
+              f"(optimizer_threads=2; vs PyTorch's best wall {torch_best(prec, 'upd', 'wall'):.3f} s)")
 nat = ours["native"]
 best_inf = min(torch_best("fp32", "inf", clock), torch_best("fp64", "inf", clock))
 print(f"speedup_vs_pytorch_inference_fp32_actor={torch_best('fp32', 'inf', clock)/(nat['BM_ActorForwardSingle<float>'][clock]*1e6):.2f}")

@@ -73,6 +73,8 @@ void PpoConfig::validate() const {
                    gaeLambda);
   EXO_THROW_UNLESS(epochs >= 1, "ppo.epochs must be >= 1, got {}", epochs);
   EXO_THROW_UNLESS(minibatchSize >= 1, "ppo.minibatch_size must be >= 1, got {}", minibatchSize);
+  EXO_THROW_UNLESS(optimizerThreads >= 1, "ppo.optimizer_threads must be >= 1, got {}",
+                   optimizerThreads);
   EXO_THROW_UNLESS(loss.clipEps > 0, "ppo.clip_eps must be > 0, got {}", loss.clipEps);
   EXO_THROW_UNLESS(learningRate > 0, "ppo.learning_rate must be > 0, got {}", learningRate);
   EXO_THROW_UNLESS(lyapunovBeta >= 0 && lyapunovLambda >= 0,
@@ -125,7 +127,9 @@ void computeGae(const double* rewards, const std::uint8_t* dones, const double* 
 
 template <typename T>
 PpoOptimizer<T>::PpoOptimizer(const PpoConfig& cfg, Communicator& comm)
-    : m_cfg(cfg), m_comm(comm) {}
+    : m_cfg(cfg),
+      m_comm(comm),
+      m_shards(static_cast<std::size_t>(std::max(1, cfg.optimizerThreads))) {}
 
 template <typename T>
 OptimizeStats PpoOptimizer<T>::optimize(ActorCritic<T>& net, Adam<T>& adam,
@@ -152,27 +156,71 @@ OptimizeStats PpoOptimizer<T>::optimize(ActorCritic<T>& net, Adam<T>& adam,
                 m_perm[static_cast<std::size_t>(shuffleRng() % static_cast<std::uint64_t>(i + 1))]);
     for (int start = 0; start < S; start += M) {
       const int B = std::min(M, S - start);
-      PpoMinibatch<T>& mb = m_mb;
-      mb.batch = B;
-      mb.X.resize(D, static_cast<Eigen::Index>(W) * B);
-      mb.u.resize(A, B);
-      mb.logpOld.resize(B);
-      mb.advantages.resize(B);
-      mb.returns.resize(B);
-      mb.valuesOld.resize(B);
-      for (int b = 0; b < B; ++b) {
-        const int s = m_perm[static_cast<std::size_t>(start + b)];
-        for (int t = 0; t < W; ++t)
-          mb.X.col(static_cast<Eigen::Index>(t) * B + b) =
-              batch.obs.col(static_cast<Eigen::Index>(s) * W + t);
-        mb.u.col(b) = batch.u.col(s);
-        mb.logpOld[b] = batch.logp[s];
-        mb.advantages[b] = batch.advantages[s];
-        mb.returns[b] = batch.returns[s];
-        mb.valuesOld[b] = batch.values[s];
+      // The minibatch is split into contiguous shards, one per optimizer thread; the loss is a
+      // mean over samples, so the total gradient is the shard gradients weighted by size / B,
+      // summed in shard order (deterministic for a given thread count).
+      const int K = std::min(static_cast<int>(m_shards.size()), B);
+      auto runShard = [&](int k) {
+        const int b0 = static_cast<int>(static_cast<std::int64_t>(B) * k / K);
+        const int nb = static_cast<int>(static_cast<std::int64_t>(B) * (k + 1) / K) - b0;
+        Shard& sh = m_shards[static_cast<std::size_t>(k)];
+        PpoMinibatch<T>& mb = sh.mb;
+        mb.batch = nb;
+        mb.X.resize(D, static_cast<Eigen::Index>(W) * nb);
+        mb.u.resize(A, nb);
+        mb.logpOld.resize(nb);
+        mb.advantages.resize(nb);
+        mb.returns.resize(nb);
+        mb.valuesOld.resize(nb);
+        for (int b = 0; b < nb; ++b) {
+          const int s = m_perm[static_cast<std::size_t>(start + b0 + b)];
+          for (int t = 0; t < W; ++t)
+            mb.X.col(static_cast<Eigen::Index>(t) * nb + b) =
+                batch.obs.col(static_cast<Eigen::Index>(s) * W + t);
+          mb.u.col(b) = batch.u.col(s);
+          mb.logpOld[b] = batch.logp[s];
+          mb.advantages[b] = batch.advantages[s];
+          mb.returns[b] = batch.returns[s];
+          mb.valuesOld[b] = batch.values[s];
+        }
+        sh.grad.setZero(net.numParams());
+        sh.terms = ppoLossAndGradient(net, mb, m_cfg.loss, sh.ws, sh.grad);
+        sh.weight = static_cast<double>(nb) / B;
+      };
+      if (K == 1) {
+        runShard(0);
+      } else {
+        std::vector<std::thread> threads;
+        std::vector<std::exception_ptr> errors(static_cast<std::size_t>(K));
+        for (int k = 1; k < K; ++k)
+          threads.emplace_back([&, k] {
+            try {
+              runShard(k);
+            } catch (...) {  // carried to the calling thread
+              errors[static_cast<std::size_t>(k)] = std::current_exception();
+            }
+          });
+        runShard(0);
+        for (auto& th : threads) th.join();
+        for (auto& e : errors)
+          if (e) std::rethrow_exception(e);
       }
+      PpoLossTerms terms;
       m_grad.setZero();
-      const PpoLossTerms terms = ppoLossAndGradient(net, mb, m_cfg.loss, m_ws, m_grad);
+      for (int k = 0; k < K; ++k) {
+        const Shard& sh = m_shards[static_cast<std::size_t>(k)];
+        const double w = sh.weight;
+        if (K == 1)
+          m_grad = sh.grad;
+        else
+          m_grad += static_cast<T>(w) * sh.grad;
+        terms.total += w * sh.terms.total;
+        terms.policy += w * sh.terms.policy;
+        terms.value += w * sh.terms.value;
+        terms.entropy += w * sh.terms.entropy;
+        terms.approxKl += w * sh.terms.approxKl;
+        terms.clipFraction += w * sh.terms.clipFraction;
+      }
       double kl = terms.approxKl;
       if (ranks > 1) {
         m_comm.allreduceSum(m_grad.data(), static_cast<std::size_t>(m_grad.size()));

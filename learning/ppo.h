@@ -41,6 +41,9 @@ struct PpoConfig {
   // optimisation
   int epochs{10};
   int minibatchSize{64};  ///< windows per minibatch
+  /// Threads computing one minibatch's gradient (contiguous shards of the minibatch). Results
+  /// are identical for a given count; different counts differ by summation rounding only.
+  int optimizerThreads{1};
   PpoLossConfig loss;
   bool normalizeAdvantages{true};
   double learningRate{3e-4};
@@ -116,8 +119,14 @@ class PpoOptimizer {
  private:
   PpoConfig m_cfg;
   Communicator& m_comm;
-  PpoMinibatch<T> m_mb;
-  PpoLossWorkspace<T> m_ws;
+  struct Shard {
+    PpoMinibatch<T> mb;
+    PpoLossWorkspace<T> ws;
+    VecX<T> grad;
+    PpoLossTerms terms;
+    double weight{1};
+  };
+  std::vector<Shard> m_shards;
   VecX<T> m_grad;
   std::vector<int> m_perm;
 };

@@ -123,7 +123,8 @@ BENCHMARK_TEMPLATE(BM_PpoMinibatchStep, double)->Unit(benchmark::kMillisecond);
 // One full PPO update: 8192 windows, 10 epochs, minibatch 256 (320 optimiser steps).
 template <typename T>
 void BM_FullPpoUpdate(benchmark::State& state) {
-  const PpoConfig c = referenceConfig();
+  PpoConfig c = referenceConfig();
+  c.optimizerThreads = static_cast<int>(state.range(0));
   LocalCommunicator comm;
   PpoOptimizer<T> opt(c, comm);
   ActorCritic<T> net(referenceSpec(), 1);
@@ -140,8 +141,10 @@ void BM_FullPpoUpdate(benchmark::State& state) {
       benchmark::Counter(samples * flopsPerSample() * 1e-9, benchmark::Counter::kIsRate);
   state.counters["MFLOP_per_sample"] = flopsPerSample() * 1e-6;
 }
-BENCHMARK_TEMPLATE(BM_FullPpoUpdate, float)->Unit(benchmark::kSecond)->Iterations(2);
-BENCHMARK_TEMPLATE(BM_FullPpoUpdate, double)->Unit(benchmark::kSecond)->Iterations(2);
+// Arg: optimizer threads. /1 is the single-thread comparison with PyTorch; /2 uses both cores
+// (wall clock is the meaningful time there).
+BENCHMARK_TEMPLATE(BM_FullPpoUpdate, float)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(2)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_FullPpoUpdate, double)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(2)->UseRealTime();
 
 }  // namespace
 }  // namespace exo::learning

@@ -220,6 +220,28 @@ TEST(PpoDeterminism, SameSeedAndWorkersGiveIdenticalCurvesAndParameters) {
   }
 }
 
+TEST(PpoOptimizerThreads, ShardedGradientsMatchOneThreadAndAreDeterministic) {
+  PpoConfig c = smallLstmConfig(12);
+  c.totalUpdates = 2;
+  c.minibatchSize = 37;  // shards of unequal size
+  PpoTrainer one(c, factoryOf<PointMassReach>());
+  one.train();
+  c.optimizerThreads = 3;
+  PpoTrainer three(c, factoryOf<PointMassReach>()), again(c, factoryOf<PointMassReach>());
+  const auto s3 = three.train(), sa = again.train();
+  for (std::size_t k = 0; k < s3.size(); ++k)
+    EXPECT_EQ(s3[k].deterministicFields(), sa[k].deterministicFields()) << k;
+  EXPECT_TRUE(sameParams(three.network(), again.network()));
+  // Only the summation order differs from one thread: parameters agree to rounding (two updates
+  // of Adam amplify a relative 1e-16 difference to about 1e-12 at most).
+  const Eigen::VectorXd d = three.network().params() - one.network().params();
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT((three.network().params() - PpoTrainer(c, factoryOf<PointMassReach>()).network().params())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-6);  // and training moved them
+}
+
 TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
   const fs::path d = freshDir("ppo_ckpt");
   PpoConfig c = smallLstmConfig(4);
