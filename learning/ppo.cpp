@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace exo::learning {
@@ -31,6 +32,14 @@ void setRngState(Rng& rng, const std::string& s, const std::string& source, cons
   std::istringstream is(s);
   is >> rng;
   EXO_THROW_UNLESS(!is.fail(), "{}: key '{}' is not a random-generator state", source, key);
+}
+
+/// Rank 0 uses the path as given; rank r > 0 its own file "<path>.rank<r>" (its workers differ).
+std::filesystem::path rankPath(const std::filesystem::path& p, int rank) {
+  if (rank == 0) return p;
+  std::filesystem::path q = p;
+  q += fmt::format(".rank{}", rank);
+  return q;
 }
 
 std::string hexEncode(const std::string& s) {
@@ -64,6 +73,8 @@ void PpoConfig::validate() const {
                    gaeLambda);
   EXO_THROW_UNLESS(epochs >= 1, "ppo.epochs must be >= 1, got {}", epochs);
   EXO_THROW_UNLESS(minibatchSize >= 1, "ppo.minibatch_size must be >= 1, got {}", minibatchSize);
+  EXO_THROW_UNLESS(optimizerThreads >= 1, "ppo.optimizer_threads must be >= 1, got {}",
+                   optimizerThreads);
   EXO_THROW_UNLESS(loss.clipEps > 0, "ppo.clip_eps must be > 0, got {}", loss.clipEps);
   EXO_THROW_UNLESS(learningRate > 0, "ppo.learning_rate must be > 0, got {}", learningRate);
   EXO_THROW_UNLESS(lyapunovBeta >= 0 && lyapunovLambda >= 0,
@@ -116,7 +127,9 @@ void computeGae(const double* rewards, const std::uint8_t* dones, const double* 
 
 template <typename T>
 PpoOptimizer<T>::PpoOptimizer(const PpoConfig& cfg, Communicator& comm)
-    : m_cfg(cfg), m_comm(comm) {}
+    : m_cfg(cfg),
+      m_comm(comm),
+      m_shards(static_cast<std::size_t>(std::max(1, cfg.optimizerThreads))) {}
 
 template <typename T>
 OptimizeStats PpoOptimizer<T>::optimize(ActorCritic<T>& net, Adam<T>& adam,
@@ -143,27 +156,71 @@ OptimizeStats PpoOptimizer<T>::optimize(ActorCritic<T>& net, Adam<T>& adam,
                 m_perm[static_cast<std::size_t>(shuffleRng() % static_cast<std::uint64_t>(i + 1))]);
     for (int start = 0; start < S; start += M) {
       const int B = std::min(M, S - start);
-      PpoMinibatch<T>& mb = m_mb;
-      mb.batch = B;
-      mb.X.resize(D, static_cast<Eigen::Index>(W) * B);
-      mb.u.resize(A, B);
-      mb.logpOld.resize(B);
-      mb.advantages.resize(B);
-      mb.returns.resize(B);
-      mb.valuesOld.resize(B);
-      for (int b = 0; b < B; ++b) {
-        const int s = m_perm[static_cast<std::size_t>(start + b)];
-        for (int t = 0; t < W; ++t)
-          mb.X.col(static_cast<Eigen::Index>(t) * B + b) =
-              batch.obs.col(static_cast<Eigen::Index>(s) * W + t);
-        mb.u.col(b) = batch.u.col(s);
-        mb.logpOld[b] = batch.logp[s];
-        mb.advantages[b] = batch.advantages[s];
-        mb.returns[b] = batch.returns[s];
-        mb.valuesOld[b] = batch.values[s];
+      // The minibatch is split into contiguous shards, one per optimizer thread; the loss is a
+      // mean over samples, so the total gradient is the shard gradients weighted by size / B,
+      // summed in shard order (deterministic for a given thread count).
+      const int K = std::min(static_cast<int>(m_shards.size()), B);
+      auto runShard = [&](int k) {
+        const int b0 = static_cast<int>(static_cast<std::int64_t>(B) * k / K);
+        const int nb = static_cast<int>(static_cast<std::int64_t>(B) * (k + 1) / K) - b0;
+        Shard& sh = m_shards[static_cast<std::size_t>(k)];
+        PpoMinibatch<T>& mb = sh.mb;
+        mb.batch = nb;
+        mb.X.resize(D, static_cast<Eigen::Index>(W) * nb);
+        mb.u.resize(A, nb);
+        mb.logpOld.resize(nb);
+        mb.advantages.resize(nb);
+        mb.returns.resize(nb);
+        mb.valuesOld.resize(nb);
+        for (int b = 0; b < nb; ++b) {
+          const int s = m_perm[static_cast<std::size_t>(start + b0 + b)];
+          for (int t = 0; t < W; ++t)
+            mb.X.col(static_cast<Eigen::Index>(t) * nb + b) =
+                batch.obs.col(static_cast<Eigen::Index>(s) * W + t);
+          mb.u.col(b) = batch.u.col(s);
+          mb.logpOld[b] = batch.logp[s];
+          mb.advantages[b] = batch.advantages[s];
+          mb.returns[b] = batch.returns[s];
+          mb.valuesOld[b] = batch.values[s];
+        }
+        sh.grad.setZero(net.numParams());
+        sh.terms = ppoLossAndGradient(net, mb, m_cfg.loss, sh.ws, sh.grad);
+        sh.weight = static_cast<double>(nb) / B;
+      };
+      if (K == 1) {
+        runShard(0);
+      } else {
+        std::vector<std::thread> threads;
+        std::vector<std::exception_ptr> errors(static_cast<std::size_t>(K));
+        for (int k = 1; k < K; ++k)
+          threads.emplace_back([&, k] {
+            try {
+              runShard(k);
+            } catch (...) {  // carried to the calling thread
+              errors[static_cast<std::size_t>(k)] = std::current_exception();
+            }
+          });
+        runShard(0);
+        for (auto& th : threads) th.join();
+        for (auto& e : errors)
+          if (e) std::rethrow_exception(e);
       }
+      PpoLossTerms terms;
       m_grad.setZero();
-      const PpoLossTerms terms = ppoLossAndGradient(net, mb, m_cfg.loss, m_ws, m_grad);
+      for (int k = 0; k < K; ++k) {
+        const Shard& sh = m_shards[static_cast<std::size_t>(k)];
+        const double w = sh.weight;
+        if (K == 1)
+          m_grad = sh.grad;
+        else
+          m_grad += static_cast<T>(w) * sh.grad;
+        terms.total += w * sh.terms.total;
+        terms.policy += w * sh.terms.policy;
+        terms.value += w * sh.terms.value;
+        terms.entropy += w * sh.terms.entropy;
+        terms.approxKl += w * sh.terms.approxKl;
+        terms.clipFraction += w * sh.terms.clipFraction;
+      }
       double kl = terms.approxKl;
       if (ranks > 1) {
         m_comm.allreduceSum(m_grad.data(), static_cast<std::size_t>(m_grad.size()));
@@ -208,8 +265,7 @@ template class PpoOptimizer<double>;
 struct PpoTrainer::Worker {
   std::unique_ptr<Environment> env;
   Rng rng;
-  Eigen::MatrixXd rawWindow;  ///< D x W raw frames, oldest first
-  int filled{0};              ///< frames of the current episode in the window (<= W)
+  ObservationWindow window;  ///< raw frames, as a deployed Policy sees them
   double epReturn{0};
   int epLength{0};
   // per rollout
@@ -223,16 +279,9 @@ struct PpoTrainer::Worker {
   Eigen::VectorXd u, a;
   std::exception_ptr error;
 
-  void push(const Eigen::VectorXd& frame) {
-    const Eigen::Index W = rawWindow.cols();
-    if (W > 1) rawWindow.leftCols(W - 1) = rawWindow.rightCols(W - 1).eval();
-    rawWindow.col(W - 1) = frame;
-    filled = std::min<int>(filled + 1, static_cast<int>(W));
-  }
   void startEpisode(const Eigen::VectorXd& first) {
-    rawWindow.setZero();
-    filled = 0;
-    push(first);
+    window.reset();
+    window.push(first);
     newFrames.push_back(first);
     epReturn = 0;
     epLength = 0;
@@ -263,7 +312,7 @@ PpoTrainer::PpoTrainer(PpoConfig cfg, EnvironmentFactory factory, Communicator* 
                      worker->env->observationDim(), worker->env->actionDim(), D,
                      m_cfg.network.actionDim);
     worker->rng = makeRng(m_cfg.seed, 1000 + static_cast<std::uint64_t>(global));
-    worker->rawWindow.setZero(D, W);
+    worker->window = ObservationWindow(D, W);
     worker->startEpisode(worker->env->reset(worker->rng));
     m_workers.push_back(std::move(worker));
   }
@@ -305,12 +354,13 @@ void PpoTrainer::collect(Worker& w, int index) {
   w.u.resize(A);
   w.a.resize(A);
   auto normalizedWindow = [&]() -> const Eigen::MatrixXd& {
-    w.normWindow.resize(w.rawWindow.rows(), W);
+    w.normWindow.resize(w.window.frames().rows(), W);
     // With normalizeObservations off the statistics stay at their prior (mean 0, var 1), so
     // training and a deployed Policy see exactly the same transform.
-    m_norm.normalize(w.rawWindow, w.normWindow);
+    m_norm.normalize(w.window.frames(), w.normWindow);
     // Frames before the episode start are zero in the normalised space (the running mean).
-    if (w.filled < W) w.normWindow.leftCols(W - w.filled).setZero();
+    const int filled = w.window.validFrames();
+    if (filled < W) w.normWindow.leftCols(W - filled).setZero();
     return w.normWindow;
   };
   auto valueOfWindow = [&]() {
@@ -334,7 +384,7 @@ void PpoTrainer::collect(Worker& w, int index) {
     m_map.apply(w.u, w.a);
     const StepResult res = w.env->step(w.a, w.rng);
     const bool diverged = res.diverged || !std::isfinite(res.reward) ||
-                          res.observation.size() != w.rawWindow.rows() ||
+                          res.observation.size() != w.window.frames().rows() ||
                           !res.observation.allFinite();
     const double envReward = std::isfinite(res.reward) ? res.reward : 0.0;
     const double cost = diverged ? 0.0 : stepCost(res);
@@ -345,7 +395,7 @@ void PpoTrainer::collect(Worker& w, int index) {
     ++w.epLength;
     const bool done = diverged || res.terminated || res.truncated;
     if (!diverged) {
-      w.push(res.observation);
+      w.window.push(res.observation);
       w.newFrames.push_back(res.observation);
       if (res.truncated && !res.terminated) r += m_cfg.gamma * valueOfWindow() / m_cfg.rewardScale;
     }
@@ -421,20 +471,22 @@ UpdateStats PpoTrainer::update() {
   // Normaliser statistics of this rollout's frames, combined over ranks (sum, sum of squares).
   {
     const int D = m_cfg.network.inputDim;
+    // Sums are taken about the current mean (identical on every rank), which keeps
+    // E[x^2] - E[x]^2 from cancelling when the mean is large against the spread.
     Eigen::VectorXd buf = Eigen::VectorXd::Zero(1 + 2 * D);
     buf[0] = nFrames;
+    const Eigen::VectorXd& shift = m_norm.mean();
     for (auto& w : m_workers)
       for (const Eigen::VectorXd& f : w->newFrames) {
-        buf.segment(1, D) += f;
-        buf.segment(1 + D, D) += f.cwiseAbs2();
+        buf.segment(1, D) += f - shift;
+        buf.segment(1 + D, D) += (f - shift).cwiseAbs2();
       }
     for (auto& w : m_workers) w->newFrames.clear();
     m_comm->allreduceSum(buf.data(), static_cast<std::size_t>(buf.size()));
     if (m_cfg.normalizeObservations && buf[0] > 0) {
-      const Eigen::VectorXd mean = buf.segment(1, D) / buf[0];
-      const Eigen::VectorXd var =
-          (buf.segment(1 + D, D) / buf[0] - mean.cwiseAbs2()).cwiseMax(0.0);
-      m_norm.merge(buf[0], mean, var);
+      const Eigen::VectorXd d = buf.segment(1, D) / buf[0];
+      const Eigen::VectorXd var = (buf.segment(1 + D, D) / buf[0] - d.cwiseAbs2()).cwiseMax(0.0);
+      m_norm.merge(buf[0], shift + d, var);
     }
   }
   st.rolloutSeconds = seconds(t0);
@@ -471,8 +523,7 @@ UpdateStats PpoTrainer::update() {
     if (fresh) csv << UpdateStats::csvHeader() << '\n';
     csv << st.csvRow() << '\n';
   }
-  if (m_cfg.checkpointEvery > 0 && m_updates % m_cfg.checkpointEvery == 0 &&
-      m_comm->rank() == 0)
+  if (m_cfg.checkpointEvery > 0 && m_updates % m_cfg.checkpointEvery == 0)
     saveCheckpoint(m_cfg.checkpointPath);
   return st;
 }
@@ -493,6 +544,8 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
   f.setInt("trainer.seed", static_cast<std::int64_t>(m_cfg.seed));
   f.setInt("trainer.num_workers", m_cfg.numWorkers);
   f.setInt("trainer.steps_per_worker", m_cfg.stepsPerWorker);
+  f.setInt("trainer.rank", m_comm->rank());
+  f.setInt("trainer.ranks", m_comm->size());
   f.setInt("trainer.updates", m_updates);
   f.setInt("trainer.total_steps", m_totalSteps);
   f.set("trainer.shuffle_rng", rngState(m_shuffleRng));
@@ -503,9 +556,9 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
     const Worker& w = *m_workers[i];
     const std::string k = fmt::format("worker.{}.", i);
     f.set(k + "rng", rngState(w.rng));
-    f.setVector(k + "window", Eigen::Map<const Eigen::VectorXd>(w.rawWindow.data(),
-                                                                w.rawWindow.size()));
-    f.setInt(k + "filled", w.filled);
+    f.setVector(k + "window", Eigen::Map<const Eigen::VectorXd>(w.window.frames().data(),
+                                                                w.window.frames().size()));
+    f.setInt(k + "filled", w.window.validFrames());
     f.setReal(k + "episode_return", w.epReturn);
     f.setInt(k + "episode_length", w.epLength);
     f.set(k + "env_state", hexEncode(w.env->saveState()));
@@ -513,12 +566,18 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
     for (const auto& fr : w.newFrames) frames.insert(frames.end(), fr.data(), fr.data() + fr.size());
     f.setReals(k + "pending_frames", frames.data(), static_cast<std::int64_t>(frames.size()));
   }
-  f.write(path);
+  f.write(rankPath(path, m_comm->rank()));
 }
 
 void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
-  const KeyValueFile f = KeyValueFile::read(path, kCheckpointMagic, kCheckpointVersion);
+  const KeyValueFile f =
+      KeyValueFile::read(rankPath(path, m_comm->rank()), kCheckpointMagic, kCheckpointVersion);
   const std::string& src = f.source();
+  EXO_THROW_UNLESS(f.getInt("trainer.rank") == m_comm->rank() &&
+                       f.getInt("trainer.ranks") == m_comm->size(),
+                   "{}: written by rank {} of {}, this is rank {} of {}", src,
+                   f.getInt("trainer.rank"), f.getInt("trainer.ranks"), m_comm->rank(),
+                   m_comm->size());
   EXO_THROW_UNLESS(f.getInt("trainer.seed") == static_cast<std::int64_t>(m_cfg.seed) &&
                        f.getInt("trainer.num_workers") == m_cfg.numWorkers &&
                        f.getInt("trainer.steps_per_worker") == m_cfg.stepsPerWorker,
@@ -543,9 +602,9 @@ void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
     Worker& w = *m_workers[i];
     const std::string k = fmt::format("worker.{}.", i);
     setRngState(w.rng, f.get(k + "rng"), src, "worker rng");
-    w.rawWindow = Eigen::Map<const Eigen::MatrixXd>(
-        f.getVector(k + "window", static_cast<std::int64_t>(D) * W).data(), D, W);
-    w.filled = static_cast<int>(f.getInt(k + "filled"));
+    const Eigen::VectorXd frames0 = f.getVector(k + "window", static_cast<std::int64_t>(D) * W);
+    w.window.set(Eigen::Map<const Eigen::MatrixXd>(frames0.data(), D, W),
+                 static_cast<int>(f.getInt(k + "filled")));
     w.epReturn = f.getReal(k + "episode_return");
     w.epLength = static_cast<int>(f.getInt(k + "episode_length"));
     const std::string env = hexDecode(f.get(k + "env_state"));
@@ -561,6 +620,17 @@ void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
     for (std::size_t j = 0; j < frames.size(); j += static_cast<std::size_t>(D))
       w.newFrames.push_back(Eigen::Map<const Eigen::VectorXd>(frames.data() + j, D));
   }
+  // Rows a crashed run logged after this checkpoint would be logged again: drop them.
+  if (!m_cfg.csvLog.empty() && m_comm->rank() == 0 && std::filesystem::exists(m_cfg.csvLog)) {
+    std::ifstream in(m_cfg.csvLog);
+    std::string line, kept;
+    bool header = true;
+    while (std::getline(in, line)) {
+      if (header || std::strtoll(line.c_str(), nullptr, 10) <= m_updates) kept += line + '\n';
+      header = false;
+    }
+    writeFileAtomically(m_cfg.csvLog, kept);
+  }
 }
 
 double PpoTrainer::evaluate(int episodes, std::uint64_t seed, int maxSteps) const {
@@ -570,22 +640,15 @@ double PpoTrainer::evaluate(int episodes, std::uint64_t seed, int maxSteps) cons
   for (int e = 0; e < episodes; ++e) {
     auto env = m_factory(10000 + e);
     Rng rng = makeRng(seed, static_cast<std::uint64_t>(e));
-    const int D = m_cfg.network.inputDim, W = m_cfg.network.window;
-    Eigen::MatrixXd window = Eigen::MatrixXd::Zero(D, W);
-    int filled = 0;
-    auto push = [&](const Eigen::VectorXd& f) {
-      if (W > 1) window.leftCols(W - 1) = window.rightCols(W - 1).eval();
-      window.col(W - 1) = f;
-      filled = std::min(filled + 1, W);
-    };
-    push(env->reset(rng));
+    ObservationWindow window(m_cfg.network.inputDim, m_cfg.network.window);
+    window.push(env->reset(rng));
     Eigen::VectorXd a(m_cfg.network.actionDim);
     for (int t = 0; t < maxSteps; ++t) {
-      p.act(window, ws, a, filled);
+      p.act(window, ws, a);
       const StepResult r = env->step(a, rng);
       total += std::isfinite(r.reward) ? r.reward : 0.0;
       if (r.terminated || r.truncated || r.diverged) break;
-      push(r.observation);
+      window.push(r.observation);
     }
   }
   return total / episodes;

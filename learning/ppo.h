@@ -41,6 +41,9 @@ struct PpoConfig {
   // optimisation
   int epochs{10};
   int minibatchSize{64};  ///< windows per minibatch
+  /// Threads computing one minibatch's gradient (contiguous shards of the minibatch). Results
+  /// are identical for a given count; different counts differ by summation rounding only.
+  int optimizerThreads{1};
   PpoLossConfig loss;
   bool normalizeAdvantages{true};
   double learningRate{3e-4};
@@ -116,8 +119,14 @@ class PpoOptimizer {
  private:
   PpoConfig m_cfg;
   Communicator& m_comm;
-  PpoMinibatch<T> m_mb;
-  PpoLossWorkspace<T> m_ws;
+  struct Shard {
+    PpoMinibatch<T> mb;
+    PpoLossWorkspace<T> ws;
+    VecX<T> grad;
+    PpoLossTerms terms;
+    double weight{1};
+  };
+  std::vector<Shard> m_shards;
   VecX<T> m_grad;
   std::vector<int> m_perm;
 };
@@ -149,8 +158,10 @@ class PpoTrainer {
 
   /// Atomic; everything needed to resume bit-identically (parameters, Adam, normaliser, RNG
   /// streams, worker windows and, when the environment supports it, its episode state).
+  /// Under MPI every rank writes its own file: rank 0 `path`, rank r `path.rank<r>`.
   void saveCheckpoint(const std::filesystem::path& path) const;
   /// Throws exo::Error naming the file when it is corrupt or was written by another config.
+  /// Rows of the CSV log after the checkpoint's update (a crashed run's) are removed.
   void loadCheckpoint(const std::filesystem::path& path);
 
   /// Mean env return of `episodes` deterministic (mean-action) episodes on a fresh environment

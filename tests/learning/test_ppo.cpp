@@ -113,11 +113,30 @@ TEST_P(PpoLearns, PendulumSwingUpAndBalanceWithin120kSteps) {
   const double after = trainer.evaluate(20, 99);
   std::printf("pendulum seed %llu: return %.2f -> %.2f\n",
               static_cast<unsigned long long>(GetParam()), before, after);
-  // Untrained: about -640. Trained seeds 1-3 measured -68, -48, -50.
+  // Untrained: about -640. Trained seeds 1-3 measured -62, -49, -50.
   EXPECT_GT(after, -100.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3));
+TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
+  // The paper's architecture (LSTM over a 4-frame window, attention, linear heads) on the same
+  // task and budget as the MLP above.
+  PpoConfig c = pointMassConfig(GetParam());
+  c.network.trunk = TrunkKind::kLstmAttention;
+  c.network.window = 4;
+  c.network.lstmHidden = 32;
+  c.network.dense = {};
+  PpoTrainer trainer(c, factoryOf<PointMassReach>());
+  trainer.train();
+  const double after = trainer.evaluate(20, 99);
+  std::printf("point mass (lstm+attention) seed %llu: return %.2f\n",
+              static_cast<unsigned long long>(GetParam()), after);
+  // Untrained about -41; trained seeds 1-3 measured -9.6, -9.0, -8.9 (the MLP reaches -7.2).
+  EXPECT_GT(after, -12.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3), [](const auto& info) {
+  return "seed" + std::to_string(info.param);
+});
 
 PpoConfig cueConfig(std::uint64_t seed, TrunkKind trunk) {
   PpoConfig c;
@@ -201,6 +220,28 @@ TEST(PpoDeterminism, SameSeedAndWorkersGiveIdenticalCurvesAndParameters) {
   }
 }
 
+TEST(PpoOptimizerThreads, ShardedGradientsMatchOneThreadAndAreDeterministic) {
+  PpoConfig c = smallLstmConfig(12);
+  c.totalUpdates = 2;
+  c.minibatchSize = 37;  // shards of unequal size
+  PpoTrainer one(c, factoryOf<PointMassReach>());
+  one.train();
+  c.optimizerThreads = 3;
+  PpoTrainer three(c, factoryOf<PointMassReach>()), again(c, factoryOf<PointMassReach>());
+  const auto s3 = three.train(), sa = again.train();
+  for (std::size_t k = 0; k < s3.size(); ++k)
+    EXPECT_EQ(s3[k].deterministicFields(), sa[k].deterministicFields()) << k;
+  EXPECT_TRUE(sameParams(three.network(), again.network()));
+  // Only the summation order differs from one thread: parameters agree to rounding (two updates
+  // of Adam amplify a relative 1e-16 difference to about 1e-12 at most).
+  const Eigen::VectorXd d = three.network().params() - one.network().params();
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT((three.network().params() - PpoTrainer(c, factoryOf<PointMassReach>()).network().params())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-6);  // and training moved them
+}
+
 TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
   const fs::path d = freshDir("ppo_ckpt");
   PpoConfig c = smallLstmConfig(4);
@@ -248,6 +289,29 @@ TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("run.ckpt"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("2 workers"), std::string::npos) << e.what();
+  }
+
+  // A run that crashed after logging update 3 resumes from its update-2 checkpoint: the CSV
+  // keeps rows 1-2, then gets 3-4 again, matching the uninterrupted run's columns.
+  {
+    PpoConfig cc = c;
+    cc.csvLog = d / "crashed.csv";
+    cc.checkpointPath = d / "crashed.ckpt";
+    {
+      PpoTrainer crashed(cc, factoryOf<PointMassReach>());
+      for (int k = 0; k < 3; ++k) crashed.update();
+    }
+    PpoTrainer again(cc, factoryOf<PointMassReach>());
+    again.loadCheckpoint(cc.checkpointPath);
+    again.train();
+    auto rows = [](const fs::path& p) {
+      std::ifstream in(p);
+      std::vector<std::string> out;
+      for (std::string l; std::getline(in, l);)  // drop the two timing columns
+        out.push_back(l.substr(0, l.rfind(',', l.rfind(',') - 1)));
+      return out;
+    };
+    EXPECT_EQ(rows(cc.csvLog), rows(c.csvLog));
   }
 
   // The CSV log has a header naming every diagnostic and one row per update.
@@ -320,6 +384,81 @@ TEST(PpoDivergence, NonFiniteEpisodesAreDroppedNotThrownAndTrainingGoesOn) {
   EXPECT_EQ(s.episodes, 4);
   EXPECT_TRUE(t.network().params().allFinite());
   EXPECT_TRUE(t.normalizer().mean().allFinite());
+}
+
+TEST(PpoKlEarlyStop, StopsTheEpochsWhenApproxKlExceedsTheTarget) {
+  PpoConfig c = smallLstmConfig(6);
+  c.totalUpdates = 1;
+  c.epochs = 10;
+  c.learningRate = 1e-2;
+  c.targetKl = 1e-7;  // the first minibatch is at KL 0; any later one exceeds 1.5e-7
+  PpoTrainer t(c, factoryOf<PointMassReach>());
+  const UpdateStats s = t.update();
+  EXPECT_TRUE(s.earlyStopped);
+  EXPECT_EQ(s.epochsDone, 0);
+  EXPECT_GE(s.minibatches, 1);
+  EXPECT_LT(s.minibatches, c.numWorkers * c.stepsPerWorker / c.minibatchSize);
+  c.targetKl = 0;  // off: all epochs run
+  PpoTrainer u(c, factoryOf<PointMassReach>());
+  const UpdateStats su = u.update();
+  EXPECT_FALSE(su.earlyStopped);
+  EXPECT_EQ(su.epochsDone, 10);
+  EXPECT_EQ(su.minibatches, 10 * c.numWorkers * c.stepsPerWorker / c.minibatchSize);
+}
+
+/// Observations far from zero with a small spread, recorded as they are emitted.
+class Drifting final : public Environment {
+ public:
+  explicit Drifting(std::vector<Eigen::VectorXd>* log) : m_log(log) {}
+  int observationDim() const override { return 2; }
+  int actionDim() const override { return 1; }
+  Eigen::VectorXd reset(Rng&) override {
+    m_t = 0;
+    return emit();
+  }
+  StepResult step(const Eigen::VectorXd&, Rng&) override {
+    StepResult r;
+    ++m_t;
+    r.observation = emit();
+    r.truncated = m_t >= 10;
+    return r;
+  }
+
+ private:
+  Eigen::VectorXd emit() {
+    ++m_k;
+    Eigen::VectorXd o(2);
+    o << 1000.0 + 0.01 * std::sin(0.7 * m_k), 5.0 - 0.1 * m_k;
+    m_log->push_back(o);
+    return o;
+  }
+  std::vector<Eigen::VectorXd>* m_log;
+  int m_t{0}, m_k{0};
+};
+
+TEST(PpoNormalizer, StatisticsEqualThoseOfEveryFrameSeen) {
+  std::vector<Eigen::VectorXd> log;
+  PpoConfig c;
+  c.network.inputDim = 2;
+  c.network.trunk = TrunkKind::kLastFrameMlp;
+  c.network.dense = {4};
+  c.stepsPerWorker = 45;
+  c.minibatchSize = 15;
+  c.totalUpdates = 2;
+  PpoTrainer t(c, [&](int) { return std::make_unique<Drifting>(&log); });
+  t.update();
+  // Every frame emitted so far (first reset, 45 steps, 4 resets) entered the statistics.
+  const std::size_t seen = log.size();
+  ASSERT_EQ(seen, 50u);
+  Eigen::MatrixXd frames(2, static_cast<Eigen::Index>(seen));
+  for (std::size_t k = 0; k < seen; ++k) frames.col(static_cast<Eigen::Index>(k)) = log[k];
+  RunningNormalizer ref(2);
+  ref.update(frames);  // independent: two-pass mean and variance of the batch
+  EXPECT_NEAR(t.normalizer().count(), ref.count(), 1e-9);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(t.normalizer().mean()[i], ref.mean()[i], 1e-9 * std::abs(ref.mean()[i]));
+    EXPECT_NEAR(t.normalizer().var()[i], ref.var()[i], 1e-7 * ref.var()[i]);
+  }
 }
 
 TEST(PpoConfig, BadValuesNameTheField) {
