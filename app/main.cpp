@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "human_model/subject_io.h"
 #include "meshes/assets.h"
 #include "scenarios/export_gltf.h"
+#include "scenarios/tune.h"
 #include "meshes/mesh_inertia.h"
 #include "scenarios/compare.h"
 
@@ -82,6 +84,37 @@ void addExportGltfCommand(CLI::App& app) {
   cmd->callback([a, cmd] {
     if (cmd->count("--pose")) a->opt.poseTime = a->pose;
     std::cout << exo::scenarios::exportRunGltf(a->run, a->out, a->opt) << "\n";
+  });
+}
+
+/// `exozero tune --out DIR [--controller itsmc|smc] [--scenarios LIST] [--subjects LIST] ...`
+void addTuneCommand(CLI::App& app) {
+  auto o = std::make_shared<exo::scenarios::TuneOptions>();
+  auto scen = std::make_shared<std::string>("scenarios/paper_scenario1.yaml,scenarios/paper_scenario2.yaml");
+  auto subj = std::make_shared<std::string>("male50,female50");
+  auto* cmd = app.add_subcommand("tune", "Best fixed gains of itsmc or smc on training scenarios and subjects");
+  cmd->add_option("--controller", o->controller, "itsmc | smc")->check(CLI::IsMember({"itsmc", "smc"}));
+  cmd->add_option("--scenarios", *scen, "comma-separated scenario files");
+  cmd->add_option("--subjects", *subj, "comma-separated subject presets");
+  cmd->add_option("--duration", o->duration, "seconds per run (default 4)");
+  cmd->add_option("--evaluations", o->maxEvaluations, "objective evaluations (default 60)");
+  cmd->add_option("--threads", o->threads, "runs in parallel (default 2)");
+  cmd->add_option("--ce-weight", o->ceWeight, "weight of CE in the objective (default 1e-3)");
+  cmd->add_option("--chattering-weight", o->chatteringWeight, "weight of chattering (default 1e-3)");
+  cmd->add_option("--out", o->out, "directory for tune.json and the resumable tune_state.json")->required();
+  cmd->callback([o, scen, subj] {
+    auto split = [](const std::string& s) {
+      std::vector<std::string> v;
+      std::stringstream ss(s);
+      for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) v.push_back(item);
+      return v;
+    };
+    o->scenarios.clear();
+    for (const auto& f : split(*scen)) o->scenarios.emplace_back(f);
+    o->subjects = split(*subj);
+    const auto r = exo::scenarios::runTune(*o, &std::cerr);
+    std::cout << r.report.dump(2) << "\n";
   });
 }
 
@@ -254,6 +287,7 @@ int main(int argc, char** argv) {
   addHumanCommand(app);
   addBenchCommand(app);
   addExportGltfCommand(app);
+  addTuneCommand(app);
   addMeshInertiaCommand(app);
   addMeshGenCommand(app);
   addCompareCommand(app);
