@@ -45,78 +45,27 @@ class SimbodyStepper final : public Stepper {
   std::unique_ptr<SimTK::Integrator> m_i;
 };
 
-/// CVODE on y = [q; u; z] of the Simbody state; the right-hand side is Simbody's realize to
-/// Acceleration. The inputs change every control period (a discontinuity), so each advance
-/// restarts CVODE (CVodeReInit) from the current state.
-class CvodeStepper final : public Stepper {
+/// What the SUNDIALS steppers share: y = [q; u; z] of the Simbody state, the right-hand side
+/// (Simbody's realize to Acceleration with this period's inputs), copies in and out.
+class SundialsStepper : public Stepper {
  public:
-  CvodeStepper(const SimTK::MultibodySystem& sys, bool bdf, double accuracy)
-      : m_sys(sys), m_bdf(bdf), m_rtol(accuracy), m_atol(accuracy) {
+  explicit SundialsStepper(const SimTK::MultibodySystem& sys) : m_sys(sys) {
     EXO_DEMAND(SUNContext_Create(nullptr, &m_ctx) == 0, "SUNContext_Create");
   }
-  ~CvodeStepper() override {
-    if (m_mem) CVodeFree(&m_mem);
-    if (m_ls) SUNLinSolFree(m_ls);
-    if (m_A) SUNMatDestroy(m_A);
-    if (m_nls) SUNNonlinSolFree(m_nls);
+  ~SundialsStepper() override {
     if (m_y) N_VDestroy(m_y);
     SUNContext_Free(&m_ctx);
-  }
-
-  void initialize(const SimTK::State& s) override {
-    m_state = s;
-    m_sys.realize(m_state, SimTK::Stage::Acceleration);
-    const int n = m_state.getNY();
-    if (!m_mem) {
-      m_y = N_VNew_Serial(n, m_ctx);
-      m_mem = CVodeCreate(m_bdf ? CV_BDF : CV_ADAMS, m_ctx);
-      copyIn();
-      check(CVodeInit(m_mem, &CvodeStepper::rhs, m_state.getTime(), m_y), "CVodeInit");
-      check(CVodeSetUserData(m_mem, this), "CVodeSetUserData");
-      check(CVodeSStolerances(m_mem, m_rtol, m_atol), "CVodeSStolerances");
-      check(CVodeSetMaxNumSteps(m_mem, 100000), "CVodeSetMaxNumSteps");
-      if (m_bdf) {
-        m_A = SUNDenseMatrix(n, n, m_ctx);
-        m_ls = SUNLinSol_Dense(m_y, m_A, m_ctx);
-        check(CVodeSetLinearSolver(m_mem, m_ls, m_A), "CVodeSetLinearSolver");
-      } else {
-        m_nls = SUNNonlinSol_FixedPoint(m_y, 0, m_ctx);
-        check(CVodeSetNonlinearSolver(m_mem, m_nls), "CVodeSetNonlinearSolver");
-      }
-    }
-    m_dirty = true;
   }
   SimTK::State& updState() override {
     m_dirty = true;
     return m_state;
   }
   const SimTK::State& getState() const override { return m_state; }
-
-  void advanceTo(double t) override {
-    if (m_dirty) {  // inputs or state changed: restart the multistep history
-      copyIn();
-      check(CVodeReInit(m_mem, m_state.getTime(), m_y), "CVodeReInit");
-      m_lastSteps = 0;  // CVodeReInit zeroes CVODE's own counters
-      m_dirty = false;
-    }
-    check(CVodeSetStopTime(m_mem, t), "CVodeSetStopTime");
-    double tret = m_state.getTime();
-    while (tret < t - 1e-12) {
-      const int flag = CVode(m_mem, t, m_y, &tret, CV_NORMAL);
-      if (flag < 0) EXO_THROW("CVODE failed at t = {:.6f} s (flag {})", tret, flag);
-    }
-    long nst = 0;
-    CVodeGetNumSteps(m_mem, &nst);
-    m_steps += static_cast<std::uint64_t>(nst) - m_lastSteps;
-    m_lastSteps = static_cast<std::uint64_t>(nst);
-    copyOut(t);
-    m_dirty = true;  // the next advance follows an input change
-  }
   std::uint64_t steps() const override { return m_steps; }
 
- private:
+ protected:
   static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
-    auto* self = static_cast<CvodeStepper*>(user);
+    auto* self = static_cast<SundialsStepper*>(user);
     try {
       SimTK::State& s = self->m_work;
       s = self->m_state;  // the inputs (discrete variables) of this period
@@ -133,6 +82,16 @@ class CvodeStepper final : public Stepper {
       return -1;  // unrecoverable
     }
   }
+  /// Takes the state, allocates y on first use; returns true the first time.
+  bool takeState(const SimTK::State& s) {
+    m_state = s;
+    m_sys.realize(m_state, SimTK::Stage::Acceleration);
+    m_dirty = true;
+    if (m_y) return false;
+    m_y = N_VNew_Serial(m_state.getNY(), m_ctx);
+    copyIn();
+    return true;
+  }
   void copyIn() {
     double* p = N_VGetArrayPointer(m_y);
     const SimTK::Vector& Y = m_state.getY();
@@ -144,60 +103,98 @@ class CvodeStepper final : public Stepper {
     SimTK::Vector& Y = m_state.updY();
     for (int i = 0; i < Y.size(); ++i) Y[i] = p[i];
     m_sys.realize(m_state, SimTK::Stage::Acceleration);
-  }
-  static void check(int flag, const char* what) {
-    EXO_THROW_UNLESS(flag >= 0, "CVODE: {} failed (flag {})", what, flag);
+    m_dirty = true;  // the next advance follows an input change
   }
 
   const SimTK::MultibodySystem& m_sys;
-  bool m_bdf;
-  double m_rtol, m_atol;
   SUNContext m_ctx{nullptr};
-  void* m_mem{nullptr};
   N_Vector m_y{nullptr};
+  SimTK::State m_state, m_work;
+  bool m_dirty{true};
+  std::uint64_t m_steps{0};
+};
+
+/// CVODE: BDF with a dense Newton solver (finite-difference Jacobian) or Adams with fixed-point
+/// iteration. The inputs change every control period (a discontinuity), so each advance restarts
+/// CVODE (CVodeReInit) from the current state.
+class CvodeStepper final : public SundialsStepper {
+ public:
+  CvodeStepper(const SimTK::MultibodySystem& sys, bool bdf, double accuracy)
+      : SundialsStepper(sys), m_bdf(bdf), m_tol(accuracy) {}
+  ~CvodeStepper() override {
+    if (m_mem) CVodeFree(&m_mem);
+    if (m_ls) SUNLinSolFree(m_ls);
+    if (m_A) SUNMatDestroy(m_A);
+    if (m_nls) SUNNonlinSolFree(m_nls);
+  }
+  void initialize(const SimTK::State& s) override {
+    if (!takeState(s)) return;
+    const int n = m_state.getNY();
+    m_mem = CVodeCreate(m_bdf ? CV_BDF : CV_ADAMS, m_ctx);
+    check(CVodeInit(m_mem, &SundialsStepper::rhs, m_state.getTime(), m_y), "CVodeInit");
+    check(CVodeSetUserData(m_mem, static_cast<SundialsStepper*>(this)), "CVodeSetUserData");
+    check(CVodeSStolerances(m_mem, m_tol, m_tol), "CVodeSStolerances");
+    check(CVodeSetMaxNumSteps(m_mem, 100000), "CVodeSetMaxNumSteps");
+    if (m_bdf) {
+      m_A = SUNDenseMatrix(n, n, m_ctx);
+      m_ls = SUNLinSol_Dense(m_y, m_A, m_ctx);
+      check(CVodeSetLinearSolver(m_mem, m_ls, m_A), "CVodeSetLinearSolver");
+    } else {
+      m_nls = SUNNonlinSol_FixedPoint(m_y, 0, m_ctx);
+      check(CVodeSetNonlinearSolver(m_mem, m_nls), "CVodeSetNonlinearSolver");
+    }
+  }
+  void advanceTo(double t) override {
+    if (m_dirty) {  // inputs or state changed: restart the multistep history
+      copyIn();
+      check(CVodeReInit(m_mem, m_state.getTime(), m_y), "CVodeReInit");
+      m_dirty = false;
+    }
+    check(CVodeSetStopTime(m_mem, t), "CVodeSetStopTime");
+    double tret = m_state.getTime();
+    while (tret < t - 1e-12) {
+      const int flag = CVode(m_mem, t, m_y, &tret, CV_NORMAL);
+      if (flag < 0) EXO_THROW("CVODE failed at t = {:.6f} s (flag {})", tret, flag);
+    }
+    long nst = 0;
+    CVodeGetNumSteps(m_mem, &nst);  // since the last ReInit, which zeroes it
+    m_steps += static_cast<std::uint64_t>(nst);
+    copyOut(t);
+  }
+
+ private:
+  static void check(int flag, const char* what) {
+    EXO_THROW_UNLESS(flag >= 0, "CVODE: {} failed (flag {})", what, flag);
+  }
+  bool m_bdf;
+  double m_tol;
+  void* m_mem{nullptr};
   SUNMatrix m_A{nullptr};
   SUNLinearSolver m_ls{nullptr};
   SUNNonlinearSolver m_nls{nullptr};
-  SimTK::State m_state, m_work;
-  bool m_dirty{true};
-  std::uint64_t m_steps{0}, m_lastSteps{0};
 };
 
-/// ARKODE's explicit Runge-Kutta stepper (ERKStep, adaptive, order 4 by default) on the same
-/// right-hand side, restarted at every control period.
-class ArkodeErkStepper final : public Stepper {
+/// ARKODE's explicit Runge-Kutta stepper (ERKStep, adaptive, order 4 by default), restarted at
+/// every control period like CVODE.
+class ArkodeErkStepper final : public SundialsStepper {
  public:
-  ArkodeErkStepper(const SimTK::MultibodySystem& sys, double accuracy) : m_sys(sys), m_tol(accuracy) {
-    EXO_DEMAND(SUNContext_Create(nullptr, &m_ctx) == 0, "SUNContext_Create");
-  }
+  ArkodeErkStepper(const SimTK::MultibodySystem& sys, double accuracy)
+      : SundialsStepper(sys), m_tol(accuracy) {}
   ~ArkodeErkStepper() override {
     if (m_mem) ERKStepFree(&m_mem);
-    if (m_y) N_VDestroy(m_y);
-    SUNContext_Free(&m_ctx);
   }
   void initialize(const SimTK::State& s) override {
-    m_state = s;
-    m_sys.realize(m_state, SimTK::Stage::Acceleration);
-    if (!m_mem) {
-      m_y = N_VNew_Serial(m_state.getNY(), m_ctx);
-      copyIn();
-      m_mem = ERKStepCreate(&ArkodeErkStepper::rhs, m_state.getTime(), m_y, m_ctx);
-      EXO_THROW_UNLESS(m_mem != nullptr, "ARKODE: ERKStepCreate failed");
-      check(ERKStepSetUserData(m_mem, this), "ERKStepSetUserData");
-      check(ERKStepSStolerances(m_mem, m_tol, m_tol), "ERKStepSStolerances");
-      check(ERKStepSetMaxNumSteps(m_mem, 100000), "ERKStepSetMaxNumSteps");
-    }
-    m_dirty = true;
+    if (!takeState(s)) return;
+    m_mem = ERKStepCreate(&SundialsStepper::rhs, m_state.getTime(), m_y, m_ctx);
+    EXO_THROW_UNLESS(m_mem != nullptr, "ARKODE: ERKStepCreate failed");
+    check(ERKStepSetUserData(m_mem, static_cast<SundialsStepper*>(this)), "ERKStepSetUserData");
+    check(ERKStepSStolerances(m_mem, m_tol, m_tol), "ERKStepSStolerances");
+    check(ERKStepSetMaxNumSteps(m_mem, 100000), "ERKStepSetMaxNumSteps");
   }
-  SimTK::State& updState() override {
-    m_dirty = true;
-    return m_state;
-  }
-  const SimTK::State& getState() const override { return m_state; }
   void advanceTo(double t) override {
     if (m_dirty) {
       copyIn();
-      check(ERKStepReInit(m_mem, &ArkodeErkStepper::rhs, m_state.getTime(), m_y), "ERKStepReInit");
+      check(ERKStepReInit(m_mem, &SundialsStepper::rhs, m_state.getTime(), m_y), "ERKStepReInit");
       m_dirty = false;
     }
     check(ERKStepSetStopTime(m_mem, t), "ERKStepSetStopTime");
@@ -207,53 +204,17 @@ class ArkodeErkStepper final : public Stepper {
       if (flag < 0) EXO_THROW("ARKODE failed at t = {:.6f} s (flag {})", tret, flag);
     }
     long nst = 0;
-    ERKStepGetNumSteps(m_mem, &nst);
-    m_steps += static_cast<std::uint64_t>(nst);  // ReInit zeroes the counter every period
-    m_state.setTime(t);
-    const double* p = N_VGetArrayPointer(m_y);
-    SimTK::Vector& Y = m_state.updY();
-    for (int i = 0; i < Y.size(); ++i) Y[i] = p[i];
-    m_sys.realize(m_state, SimTK::Stage::Acceleration);
-    m_dirty = true;
+    ERKStepGetNumSteps(m_mem, &nst);  // since the last ReInit, which zeroes it
+    m_steps += static_cast<std::uint64_t>(nst);
+    copyOut(t);
   }
-  std::uint64_t steps() const override { return m_steps; }
 
  private:
-  static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
-    auto* self = static_cast<ArkodeErkStepper*>(user);
-    try {
-      SimTK::State& s = self->m_work;
-      s = self->m_state;
-      s.setTime(t);
-      const double* py = N_VGetArrayPointer(y);
-      SimTK::Vector& Y = s.updY();
-      for (int i = 0; i < Y.size(); ++i) Y[i] = py[i];
-      self->m_sys.realize(s, SimTK::Stage::Acceleration);
-      const SimTK::Vector& Yd = s.getYDot();
-      double* pd = N_VGetArrayPointer(ydot);
-      for (int i = 0; i < Yd.size(); ++i) pd[i] = Yd[i];
-      return 0;
-    } catch (const std::exception&) {
-      return -1;
-    }
-  }
-  void copyIn() {
-    double* p = N_VGetArrayPointer(m_y);
-    const SimTK::Vector& Y = m_state.getY();
-    for (int i = 0; i < Y.size(); ++i) p[i] = Y[i];
-  }
   static void check(int flag, const char* what) {
     EXO_THROW_UNLESS(flag >= 0, "ARKODE: {} failed (flag {})", what, flag);
   }
-
-  const SimTK::MultibodySystem& m_sys;
   double m_tol;
-  SUNContext m_ctx{nullptr};
   void* m_mem{nullptr};
-  N_Vector m_y{nullptr};
-  SimTK::State m_state, m_work;
-  bool m_dirty{true};
-  std::uint64_t m_steps{0};
 };
 
 }  // namespace
