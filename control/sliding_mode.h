@@ -18,23 +18,28 @@
 
 namespace exo::control {
 
+/// Defaults tuned by `exozero tune --controller smc --evaluations 20 --duration 3` on paper
+/// scenarios 1 and 2 x male50 and female50 (objective 3.08 -> 1.03; README "Tuned baselines").
 struct SmcParams {
-  double alpha1{5.0};          ///< [1/s]
-  Vector5 k1{Vector5::Constant(1.0)};  ///< [N·m]
+  double alpha1{2.15};         ///< [1/s]
+  Vector5 k1{Vector5::Constant(5.41)};  ///< [N·m]
   double boundaryLayer{0.5};   ///< phi [N·m]; 0 = pure sign()
   double kappa{0.0};           ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
   double accelCutoffHz{20.0};  ///< [Hz]
   static const std::vector<FieldBinding<SmcParams>>& table();
 };
 
+/// Defaults tuned by `exozero tune --controller itsmc --evaluations 50 --duration 3` on paper
+/// scenarios 1 and 2 x male50 and female50 (objective 2.19 -> 1.28; K3 sits at its safety bound
+/// k3_max = 3; README "Tuned baselines").
 struct ItsmcParams {
-  double alpha1{5.0};          ///< [1/s]
-  double alpha2{2.0};          ///< [N·m^(1-gamma)/s]
-  double gamma{0.6};           ///< 0 < gamma < 2
+  double alpha1{1.02};         ///< [1/s]
+  double alpha2{2.12};         ///< [N·m^(1-gamma)/s]
+  double gamma{0.548};         ///< 0 < gamma < 2
   double s0{1.0};              ///< [N·m], scale of the K3 exponent
-  Vector5 k1{Vector5::Constant(0.2)};  ///< K1 [N·m] (fixed gains / aitsmc fallback)
-  Vector5 k2{Vector5::Constant(0.5)};  ///< K2 [N·m^0.5]
-  Vector5 k3{Vector5::Constant(1.5)};  ///< K3 [-], > 1
+  Vector5 k1{Vector5::Constant(0.163)};  ///< K1 [N·m] (fixed gains / aitsmc fallback)
+  Vector5 k2{Vector5::Constant(1.05)};   ///< K2 [N·m^0.5]
+  Vector5 k3{Vector5::Constant(3.0)};    ///< K3 [-], > 1
   double boundaryLayer{0.5};   ///< phi [N·m] on the K1 sign term; 0 = pure sign()
   double kappa{0.0};
   double accelCutoffHz{20.0};

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "control/sliding_mode.h"
 #include "scenarios/metrics.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -41,11 +42,15 @@ struct Dim {
 
 std::vector<Dim> dimsFor(const std::string& controller) {
   using M = Dim::Map;
+  const control::ItsmcParams d;  // the search starts from the registry defaults
+  const control::SmcParams s;
   if (controller == "itsmc")
-    return {{"alpha1", M::kLog, 0.05, 200, 5.0}, {"alpha2", M::kLog, 0.01, 200, 2.0},
-            {"gamma", M::kLogitTwo, 0.05, 1.95, 0.6}, {"k1", M::kLog, 1e-3, 20, 0.2},
-            {"k2", M::kLog, 1e-3, 20, 0.5}, {"k3", M::kLogMinusOne, 1.001, 5, 1.5}};
-  if (controller == "smc") return {{"alpha1", M::kLog, 0.05, 200, 5.0}, {"k1", M::kLog, 1e-3, 20, 1.0}};
+    // K3 stays within the controller's safety bound k3_max = 3 (the fixed gains are clamped to it).
+    return {{"alpha1", M::kLog, 0.05, 200, d.alpha1}, {"alpha2", M::kLog, 0.01, 200, d.alpha2},
+            {"gamma", M::kLogitTwo, 0.05, 1.95, d.gamma}, {"k1", M::kLog, 1e-3, 20, d.k1[0]},
+            {"k2", M::kLog, 1e-3, 20, d.k2[0]}, {"k3", M::kLogMinusOne, 1.001, d.k3Max, std::min(d.k3[0], 0.5 * (1.0 + d.k3Max))}};
+  if (controller == "smc")
+    return {{"alpha1", M::kLog, 0.05, 200, s.alpha1}, {"k1", M::kLog, 1e-3, 20, s.k1[0]}};
   EXO_THROW("tune: controller must be itsmc or smc, got '{}'", controller);
 }
 

@@ -5,7 +5,8 @@
 /// Objective (minimised): J = sum over runs of ISE(E) + w_CE CE + w_ch chattering, plus 1e6 for a
 /// run that does not complete (diverged, non-finite, integrator failure) or trips the safety stop.
 /// Search: Nelder-Mead on transformed coordinates (log for positive gains, log(K3 - 1) for K3,
-/// a logit for gamma in (0, 2)), starting from the registry defaults with 0.5-wide steps.
+/// a logit for gamma in (0, 2)), starting from the registry defaults with 0.5-wide steps (K3
+/// starts inside its range when its default sits on the k3_max safety bound).
 /// Every evaluated point is saved atomically to OUT/tune_state.json; a rerun with the same options
 /// replays the (deterministic) search from that cache without re-simulating, so an interrupted
 /// tune resumes where it stopped.
