@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iostream>
 #include <mutex>
 #include <ostream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "core/simbody.h"
 #include "core/version.h"
 #include "scenarios/metrics.h"
+#include "scenarios/plots.h"
 
 namespace exo::scenarios {
 
@@ -266,6 +268,19 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     for (const auto& [k, row] : sc.paperTable)
       paper["rows"][k] = {{"label", row.label}, {"ISE", row.ise}, {"ITSE", row.itse}, {"CE", row.ce}, {"ACM", row.acm}};
     summary["paper"] = paper;
+  }
+
+  if (dir) {
+    PlotReport plots;
+    if (opt.plots) {
+      std::vector<const RunResult*> runs;
+      for (std::size_t i = 1; i < results.size(); ++i) runs.push_back(&results[i]);
+      plots = writeComparisonPlots(dir->path(), sc.name, runs);
+      if (!plots.rendered) (progress ? *progress : std::cerr) << "plots not rendered: " << plots.reason << '\n';
+    } else {
+      plots.reason = "disabled (CompareOptions.plots = false)";
+    }
+    summary["plots"] = plots.toJson();
   }
 
   CompareReport rep;

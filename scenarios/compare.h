@@ -20,6 +20,7 @@ struct CompareOptions {
   std::filesystem::path out;             ///< output directory; empty: write nothing
   std::optional<double> duration;        ///< [s], overrides the scenario's
   int threads{1};                        ///< runs in parallel (one world each)
+  bool plots{true};                      ///< with `out`: figures in out/plots (scenarios/plots.h)
 };
 
 struct CompareReport {
@@ -34,8 +35,10 @@ nlohmann::json metricDefinitions();
 /// One CSV with units in the header.
 std::string formatCsv(const RunResult& run);
 
-/// Runs everything; writes `out` atomically (a temporary directory renamed at the end) when set.
-/// `progress` (may be null) gets one line per finished run.
+/// Runs everything; writes `out` atomically (a temporary directory renamed at the end) when set,
+/// with the figures when `plots` (summary.json's "plots" says whether they were rendered).
+/// `progress` (may be null) gets one line per finished run; a figure not rendered is one line
+/// there (on stderr when null).
 CompareReport runCompare(const Scenario& s, const CompareOptions& opt, std::ostream* progress);
 
 }  // namespace exo::scenarios

@@ -97,6 +97,12 @@ RunResult run(const Scenario& s, const ControllerSpec* spec, std::optional<doubl
     if (spec) {
       obs = world.observe();
       u = stack->controller().update(obs);
+      if (spec->name == "aitsmc") {
+        const control::ControllerDiagnostics& d = stack->controller().diagnostics();
+        ser.gainK1.push_back(d.k1);
+        ser.gainK2.push_back(d.k2);
+        ser.gainK3.push_back(d.k3);
+      }
     }
     const human::MuscleVector act = world.human().getMuscleActivations(world.state());
     ser.t.push_back(t);

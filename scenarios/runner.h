@@ -27,6 +27,9 @@ struct RunSeries {
   std::vector<std::string> cuffNames;
   std::vector<std::vector<Vector3>> cuffForce;  ///< [cuff][k] force part of w_C, cuff frame [N]
   std::vector<double> activationSq;        ///< sum_m a_m^2 of the muscle activations [-]
+  /// aitsmc only (empty otherwise): reaching-law gains in use over [t_k, t_k+1), per joint;
+  /// K1 [N·m], K2 [N^0.5 m^0.5], K3 [-] (README, reaching law).
+  std::vector<Vector5> gainK1, gainK2, gainK3;
 };
 
 struct RunResult {

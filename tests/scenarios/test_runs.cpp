@@ -60,6 +60,7 @@ TEST(Compare, TwoControllersWriteACompleteSummaryAtomically) {
   o.out = out;
   o.duration = 0.5;
   o.threads = 2;
+  o.plots = false;  // figures: test_plots.cpp
   const CompareReport rep = runCompare(s, o, nullptr);
 
   EXPECT_FALSE(fs::exists(out / "stale.txt"));

@@ -1,0 +1,327 @@
+#include "scenarios/plots.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace exo::scenarios {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// One curve: column ycol against column 1 (t) of a data file relative to plots/.
+struct Curve {
+  std::string file, title, style;
+  int ycol{2};
+};
+struct Panel {
+  std::string title, ylabel;
+  std::vector<Curve> curves;
+};
+struct Figure {
+  std::string stem, title;
+  int width{1000}, height{1400};
+  std::vector<Panel> panels;
+};
+
+/// A gnuplot double-quoted string literal (backslash escapes are interpreted there).
+std::string quoteGp(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + '"';
+}
+
+/// A POSIX shell single-quoted word.
+std::string quoteSh(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string prettyJoint(int i) {
+  std::string n = kJointNames[static_cast<std::size_t>(i)];
+  std::replace(n.begin(), n.end(), '_', ' ');
+  return n;
+}
+
+std::string formatScript(const Figure& f) {
+  std::ostringstream o;
+  o << "# exozero: " << f.title << "\n"
+    << "# Re-render from this directory: gnuplot " << f.stem << ".gp  (writes " << f.stem << ".png and "
+    << f.stem << ".svg)\n"
+    << "# Data: data/*.dat, whitespace-separated, columns named in each file's header.\n"
+    << "set encoding utf8\n"
+    << "do for [ext in \"png svg\"] {\n"
+    << "  if (ext eq \"png\") {\n"
+    << "    if (strstrt(GPVAL_TERMINALS, \"pngcairo\") > 0) {\n"
+    << "      set terminal pngcairo size " << f.width << "," << f.height << " noenhanced font \"sans,10\"\n"
+    << "    } else {\n"
+    << "      set terminal png size " << f.width << "," << f.height << " noenhanced\n"
+    << "    }\n"
+    << "  } else {\n"
+    << "    set terminal svg size " << f.width << "," << f.height
+    << " noenhanced font \"sans,10\" background \"white\"\n"
+    << "  }\n"
+    << "  set output \"" << f.stem << ".\".ext\n"
+    << "  set grid\n"
+    << "  set offsets 0, 0, graph 0.05, graph 0.05  # curves on the y range ends stay visible\n"
+    << "  set key outside right top vertical\n"
+    << "  set multiplot layout " << f.panels.size() << ",1 title " << quoteGp(f.title) << "\n";
+  for (std::size_t p = 0; p < f.panels.size(); ++p) {
+    const Panel& pn = f.panels[p];
+    o << "  set title " << quoteGp(pn.title) << "\n"
+      << "  set ylabel " << quoteGp(pn.ylabel) << "\n"
+      << (p + 1 == f.panels.size() ? "  set xlabel \"t [s]\"\n" : "  unset xlabel\n")
+      << "  plot ";
+    for (std::size_t c = 0; c < pn.curves.size(); ++c) {
+      const Curve& cv = pn.curves[c];
+      o << (c ? ", \\\n       " : "") << quoteGp(cv.file) << " using 1:" << cv.ycol << " with lines "
+        << cv.style << " title " << quoteGp(cv.title);
+    }
+    o << "\n";
+  }
+  o << "  unset multiplot\n"
+    << "  set output\n"
+    << "}\n";
+  return o.str();
+}
+
+/// Column layout of a controller's data file (1-based, gnuplot's numbering).
+struct Columns {
+  static constexpr int kQ = 2, kU = 7, kE = 12, kCuff = 17;
+  int gains{0};  ///< first K1 column, 0 when the file has no gains
+};
+
+/// `rows` gives the values of row k; the header names them.
+std::string formatData(const std::vector<std::string>& header, std::size_t n,
+                       const std::function<void(std::size_t, std::string&)>& row) {
+  std::string out = "#";
+  for (std::size_t i = 0; i < header.size(); ++i) out += fmt::format(" {}:{}", i + 1, header[i]);
+  out += '\n';
+  for (std::size_t k : calcDecimation(n, kMaxPlotPoints)) {
+    row(k, out);
+    out += '\n';
+  }
+  return out;
+}
+
+void appendVec(std::string& out, const Vector5& v) {
+  for (int i = 0; i < kNumJoints; ++i) out += fmt::format(" {:.7g}", v[i]);
+}
+
+std::vector<std::string> jointHeader(const std::string& prefix, const std::string& unit) {
+  std::vector<std::string> h;
+  for (const char* j : kJointNames) h.push_back(fmt::format("{}_{}[{}]", prefix, j, unit));
+  return h;
+}
+
+std::string formatRunData(const RunResult& r, Columns& cols) {
+  const RunSeries& s = r.series;
+  std::vector<std::string> h = {"t[s]"};
+  for (const auto& part : {jointHeader("exo_q", "rad"), jointHeader("u_applied", "N_m"),
+                           jointHeader("E", "N_m")})
+    h.insert(h.end(), part.begin(), part.end());
+  for (const auto& c : s.cuffNames) h.push_back(fmt::format("cuff_{}_|f|[N]", c));
+  const bool gains = !s.gainK1.empty() && s.gainK1.size() == s.t.size();
+  cols.gains = gains ? static_cast<int>(h.size()) + 1 : 0;
+  if (gains)
+    for (const auto& part : {jointHeader("K1", "N_m"), jointHeader("K2", "N^0.5_m^0.5"), jointHeader("K3", "-")})
+      h.insert(h.end(), part.begin(), part.end());
+  return formatData(h, s.t.size(), [&](std::size_t k, std::string& out) {
+    out += fmt::format("{:.6f}", s.t[k]);
+    appendVec(out, s.exoQ[k]);
+    appendVec(out, s.uApplied[k]);
+    appendVec(out, s.tauTrue[k]);
+    for (const auto& f : s.cuffForce) out += fmt::format(" {:.7g}", f[k].norm());
+    if (gains) {
+      appendVec(out, s.gainK1[k]);
+      appendVec(out, s.gainK2[k]);
+      appendVec(out, s.gainK3[k]);
+    }
+  });
+}
+
+std::string controllerStyle(std::size_t index) { return fmt::format("lw 1.5 lc {}", index + 1); }
+
+/// Runs gnuplot on one script inside `plotsDir`; empty on success, else one line saying why.
+std::string renderFigure(const fs::path& gnuplot, const fs::path& plotsDir, const std::string& stem) {
+  const fs::path log = plotsDir / (stem + ".log");
+  const std::string cmd = fmt::format("cd {} && {} {} > {} 2>&1", quoteSh(plotsDir.string()),
+                                      quoteSh(gnuplot.string()), quoteSh(stem + ".gp"),
+                                      quoteSh(log.filename().string()));
+  const int status = std::system(cmd.c_str());
+  const int rc = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::string err;
+  if (std::error_code existsEc; fs::exists(log, existsEc)) {
+    std::istringstream lines(readFile(log));
+    // gnuplot's first non-empty line that says what went wrong.
+    for (std::string line; std::getline(lines, line);)
+      if (line.find_first_not_of(" \t^") != std::string::npos && err.empty() &&
+          (rc != 0 || line.find("rror") != std::string::npos))
+        err = line;
+  }
+  bool complete = rc == 0;
+  for (const char* ext : {".png", ".svg"}) {
+    std::error_code sizeEc;
+    if (fs::file_size(plotsDir / (stem + ext), sizeEc) == 0 || sizeEc) complete = false;
+  }
+  std::error_code ec;
+  if (complete && err.empty()) {
+    fs::remove(log, ec);
+    return {};
+  }
+  // No half-rendered figure: remove its images, keep the log beside the script.
+  for (const char* ext : {".png", ".svg"}) fs::remove(plotsDir / (stem + ext), ec);
+  return fmt::format("gnuplot failed on plots/{}.gp (exit status {}): {} (see plots/{}.log)", stem, rc,
+                     err.empty() ? "no image written" : err, stem);
+}
+
+}  // namespace
+
+json PlotReport::toJson() const {
+  return {{"rendered", rendered},
+          {"reason", reason.empty() ? json(nullptr) : json(reason)},
+          {"directory", "plots"},
+          {"figures", figures},
+          {"skipped", skipped},
+          {"formats", json::array({"png", "svg"})},
+          {"max_points_per_curve", kMaxPlotPoints}};
+}
+
+fs::path findOnPath(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (!path) return {};
+  std::istringstream dirs(path);
+  for (std::string d; std::getline(dirs, d, ':');) {
+    if (d.empty()) continue;
+    const fs::path p = fs::path(d) / program;
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0) return p;
+  }
+  return {};
+}
+
+std::vector<std::size_t> calcDecimation(std::size_t n, std::size_t maxPoints) {
+  EXO_THROW_UNLESS(maxPoints >= 2, "plots: at least 2 points per curve, got {}", maxPoints);
+  std::vector<std::size_t> idx;
+  if (n == 0) return idx;
+  const std::size_t stride = n <= maxPoints ? 1 : (n - 1 + maxPoints - 3) / (maxPoints - 2);
+  for (std::size_t k = 0; k < n; k += stride) idx.push_back(k);
+  if (idx.back() != n - 1) idx.push_back(n - 1);
+  return idx;
+}
+
+PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scenarioName,
+                                const std::vector<const RunResult*>& allRuns) {
+  PlotReport rep;
+  const fs::path plotsDir = runDir / "plots";
+  std::vector<const RunResult*> runs;
+  for (const RunResult* r : allRuns)
+    if (!r->series.t.empty()) runs.push_back(r);
+  if (runs.empty()) {
+    rep.reason = "no run has any samples";
+    return rep;
+  }
+
+  // Data: one file per controller; the human's intended posture from the longest run (the
+  // intended motion is the same function of t in every run).
+  std::vector<Columns> cols(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    writeFileAtomically(plotsDir / "data" / (runs[i]->controller + ".dat"), formatRunData(*runs[i], cols[i]));
+  const RunResult* longest = *std::max_element(runs.begin(), runs.end(), [](const RunResult* a, const RunResult* b) {
+    return a->series.t.size() < b->series.t.size();
+  });
+  std::vector<std::string> ih = {"t[s]"};
+  for (const auto& h : jointHeader("intended_q", "rad")) ih.push_back(h);
+  writeFileAtomically(plotsDir / "data" / "intended.dat",
+                      formatData(ih, longest->series.t.size(), [&](std::size_t k, std::string& out) {
+                        out += fmt::format("{:.6f}", longest->series.t[k]);
+                        appendVec(out, longest->series.desiredQ[k]);
+                      }));
+  auto dataFile = [](const RunResult* r) { return "data/" + r->controller + ".dat"; };
+
+  std::vector<Figure> figs;
+  auto perJoint = [&](const std::string& stem, const std::string& what, const std::string& symbol,
+                      const std::string& unit, int firstCol, bool intended) {
+    Figure f{stem, fmt::format("{}: {}", scenarioName, what), 1000, 1400, {}};
+    for (int j = 0; j < kNumJoints; ++j) {
+      Panel p{prettyJoint(j), fmt::format("{} [{}]", symbol, unit), {}};
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), firstCol + j});
+      if (intended) p.curves.push_back({"data/intended.dat", "human intended", "lw 1.5 dt 2 lc rgb \"black\"", 2 + j});
+      f.panels.push_back(p);
+    }
+    figs.push_back(f);
+  };
+  perJoint("joint_angles", "exo joint angles q per controller (dashed: the human's intended posture)",
+           "q", "rad", Columns::kQ, true);
+  perJoint("exo_torques", "joint torque applied by the exo u (after the actuator model)", "u", "N·m",
+           Columns::kU, false);
+  perJoint("interaction_torque", "true interaction torque E = tau_int = sum_c J_c' w_c (from the straps)",
+           "E", "N·m", Columns::kE, false);
+
+  const std::vector<std::string>& cuffs = runs.front()->series.cuffNames;
+  Figure cf{"cuff_forces", fmt::format("{}: cuff force magnitude |f| (force part of the cuff wrench)", scenarioName),
+            1000, std::max(500, 280 * static_cast<int>(cuffs.size())), {}};
+  for (std::size_t c = 0; c < cuffs.size(); ++c) {
+    Panel p{fmt::format("cuff {}", cuffs[c]), "|f| [N]", {}};
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      if (runs[i]->series.cuffNames == cuffs)
+        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), Columns::kCuff + static_cast<int>(c)});
+    cf.panels.push_back(p);
+  }
+  if (cuffs.empty()) rep.skipped.push_back("cuff_forces: no cuffs recorded");
+  else figs.push_back(cf);
+
+  const auto gainRun = std::find_if(runs.begin(), runs.end(), [](const RunResult* r) { return r->controller == "aitsmc"; });
+  const std::size_t gi = static_cast<std::size_t>(gainRun - runs.begin());
+  if (gainRun == runs.end()) {
+    rep.skipped.push_back("gains: no aitsmc run in this comparison");
+  } else if (cols[gi].gains == 0) {
+    rep.skipped.push_back("gains: aitsmc recorded no gains");
+  } else {
+    const std::string source = (*gainRun)->gainSource.empty() ? "" : " - " + (*gainRun)->gainSource;
+    Figure gf{"gains", fmt::format("{}: aitsmc reaching-law gains per joint{}", scenarioName, source), 1000, 900, {}};
+    const std::vector<std::pair<std::string, std::string>> gains = {
+        {"K1", "K1 [N·m]"}, {"K2", "K2 [N^0.5 m^0.5]"}, {"K3", "K3 [-]"}};
+    for (std::size_t g = 0; g < gains.size(); ++g) {
+      Panel p{gains[g].first, gains[g].second, {}};
+      for (int j = 0; j < kNumJoints; ++j)
+        p.curves.push_back({dataFile(*gainRun), prettyJoint(j), fmt::format("lw 1.5 lc {}", j + 1),
+                            cols[gi].gains + static_cast<int>(g) * kNumJoints + j});
+      gf.panels.push_back(p);
+    }
+    figs.push_back(gf);
+  }
+
+  for (const Figure& f : figs) {
+    writeFileAtomically(plotsDir / (f.stem + ".gp"), formatScript(f));
+    rep.figures.push_back(f.stem);
+  }
+
+  const fs::path gnuplot = findOnPath("gnuplot");
+  if (gnuplot.empty()) {
+    rep.reason = "gnuplot not found on PATH (scripts and data written; render with: cd plots && gnuplot FIGURE.gp)";
+    return rep;
+  }
+  for (const Figure& f : figs) {
+    const std::string err = renderFigure(gnuplot, plotsDir, f.stem);
+    if (!err.empty() && rep.reason.empty()) rep.reason = err;
+  }
+  rep.rendered = rep.reason.empty();
+  return rep;
+}
+
+}  // namespace exo::scenarios

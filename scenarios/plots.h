@@ -1,0 +1,45 @@
+#pragma once
+/// Figures of a comparison, shaped like the reference paper's Figs. 2-3, drawn by gnuplot into
+/// a run directory:
+///   plots/data/<controller>.dat, plots/data/intended.dat   whitespace-separated, columns named
+///                                                         in each file's '#' header
+///   plots/<figure>.gp                                     one gnuplot script per figure, kept
+///                                                         (re-render: cd plots && gnuplot F.gp)
+///   plots/<figure>.png, plots/<figure>.svg                rendered when gnuplot is on PATH
+/// Figures: joint_angles, exo_torques, cuff_forces, interaction_torque, gains (aitsmc only).
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scenarios/runner.h"
+
+namespace exo::scenarios {
+
+/// Longer series are decimated by a constant stride to at most this many samples per curve
+/// (the first and last samples are always kept).
+inline constexpr std::size_t kMaxPlotPoints = 2000;
+
+struct PlotReport {
+  bool rendered{false};              ///< every written figure rendered as PNG and SVG
+  std::string reason;                ///< why not (empty when rendered)
+  std::vector<std::string> figures;  ///< figure stems whose data and script were written
+  std::vector<std::string> skipped;  ///< "stem: why" for figures not written
+  nlohmann::json toJson() const;     ///< summary.json's "plots"
+};
+
+/// The executable `program` in one of PATH's directories, or empty when there is none.
+std::filesystem::path findOnPath(const std::string& program);
+
+/// Indices 0 = k_0 < k_1 < ... = n-1 with a constant stride, at most maxPoints of them.
+std::vector<std::size_t> calcDecimation(std::size_t n, std::size_t maxPoints);
+
+/// Writes the data and scripts into `runDir/plots` and renders them with gnuplot when it is on
+/// PATH. `runs` are the controllers' runs in compare order (not the human-only baseline). A
+/// missing or failing gnuplot is reported, never thrown; unwritable files throw exo::Error.
+PlotReport writeComparisonPlots(const std::filesystem::path& runDir, const std::string& scenarioName,
+                                const std::vector<const RunResult*>& runs);
+
+}  // namespace exo::scenarios
