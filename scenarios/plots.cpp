@@ -26,6 +26,7 @@ struct Curve {
 struct Panel {
   std::string title, ylabel;
   std::vector<Curve> curves;
+  std::string yrange{"[*:*]"};  ///< gnuplot range; a magnitude starts at 0
 };
 struct Figure {
   std::string stem, title;
@@ -76,6 +77,7 @@ std::string formatScript(const Figure& f) {
     << "  }\n"
     << "  set output \"" << f.stem << ".\".ext\n"
     << "  set grid\n"
+    << "  set lmargin 10  # panels aligned whatever their tick labels\n"
     << "  set offsets 0, 0, graph 0.05, graph 0.05  # curves on the y range ends stay visible\n"
     << "  set key outside right top vertical\n"
     << "  set multiplot layout " << f.panels.size() << ",1 title " << quoteGp(f.title) << "\n";
@@ -83,6 +85,7 @@ std::string formatScript(const Figure& f) {
     const Panel& pn = f.panels[p];
     o << "  set title " << quoteGp(pn.title) << "\n"
       << "  set ylabel " << quoteGp(pn.ylabel) << "\n"
+      << "  set yrange " << pn.yrange << "\n"
       << (p + 1 == f.panels.size() ? "  set xlabel \"t [s]\"\n" : "  unset xlabel\n")
       << "  plot ";
     for (std::size_t c = 0; c < pn.curves.size(); ++c) {
@@ -257,7 +260,7 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
                       const std::string& unit, int firstCol, bool intended) {
     Figure f{stem, fmt::format("{}: {}", scenarioName, what), 1000, 1400, {}};
     for (int j = 0; j < kNumJoints; ++j) {
-      Panel p{prettyJoint(j), fmt::format("{} [{}]", symbol, unit), {}};
+      Panel p{prettyJoint(j), fmt::format("{} [{}]", symbol, unit), {}, "[*:*]"};
       for (std::size_t i = 0; i < runs.size(); ++i)
         p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), firstCol + j});
       if (intended) p.curves.push_back({"data/intended.dat", "human intended", "lw 1.5 dt 2 lc rgb \"black\"", 2 + j});
@@ -276,7 +279,7 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
   Figure cf{"cuff_forces", fmt::format("{}: cuff force magnitude |f| (force part of the cuff wrench)", scenarioName),
             1000, std::max(500, 280 * static_cast<int>(cuffs.size())), {}};
   for (std::size_t c = 0; c < cuffs.size(); ++c) {
-    Panel p{fmt::format("cuff {}", cuffs[c]), "|f| [N]", {}};
+    Panel p{fmt::format("cuff {}", cuffs[c]), "|f| [N]", {}, "[0:*]"};
     for (std::size_t i = 0; i < runs.size(); ++i)
       if (runs[i]->series.cuffNames == cuffs)
         p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), Columns::kCuff + static_cast<int>(c)});
@@ -297,7 +300,7 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
     const std::vector<std::pair<std::string, std::string>> gains = {
         {"K1", "K1 [N·m]"}, {"K2", "K2 [N^0.5 m^0.5]"}, {"K3", "K3 [-]"}};
     for (std::size_t g = 0; g < gains.size(); ++g) {
-      Panel p{gains[g].first, gains[g].second, {}};
+      Panel p{gains[g].first, gains[g].second, {}, "[*:*]"};
       for (int j = 0; j < kNumJoints; ++j)
         p.curves.push_back({dataFile(*gainRun), prettyJoint(j), fmt::format("lw 1.5 lc {}", j + 1),
                             cols[gi].gains + static_cast<int>(g) * kNumJoints + j});
