@@ -207,12 +207,14 @@ struct CompareArgs {
   double duration{0};
   int threads{1};
   bool json{false};
+  bool noPlots{false};
 };
 
 /// Shared by `compare` and `run` (one controller).
 void runCompareCommand(const CompareArgs& a, bool durationSet) {
   const exo::scenarios::Scenario sc = exo::scenarios::loadScenario(a.file);
   exo::scenarios::CompareOptions o;
+  o.plots = !a.noPlots;
   o.controllers = splitList(a.controllers);
   o.out = a.out;
   o.threads = a.threads;
@@ -224,7 +226,9 @@ void runCompareCommand(const CompareArgs& a, bool durationSet) {
   const auto rep = exo::scenarios::runCompare(sc, o, a.json ? nullptr : &std::cerr);
   if (a.json) std::cout << rep.summary.dump(2) << '\n';
   else std::cout << rep.table;
-  if (!a.out.empty() && !a.json) std::cout << "wrote " << a.out << "/summary.json and one CSV per controller\n";
+  if (!a.out.empty() && !a.json)
+    std::cout << "wrote " << a.out << "/summary.json, one CSV per controller"
+              << (a.noPlots ? "" : " and plots/ (PNG, SVG, gnuplot scripts)") << "\n";
 }
 
 /// `exozero compare SCENARIO.yaml [--controllers LIST] [--out DIR] [--duration S] [--threads N] [--json]`
@@ -239,6 +243,7 @@ void addCompareCommand(CLI::App& app) {
   cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
   cmd->add_option("--threads", a->threads, "runs in parallel (default 1)");
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
+  cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   cmd->callback([a, cmd] { runCompareCommand(*a, cmd->count("--duration") > 0); });
 }
 
@@ -252,6 +257,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output directory (written atomically)");
   cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
+  cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   cmd->callback([a, name, cmd] {
     CompareArgs b = *a;
     b.controllers = name->empty() ? exo::scenarios::loadScenario(a->file).controllers.front().name : *name;
