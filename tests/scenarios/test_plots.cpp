@@ -157,7 +157,7 @@ TEST(Plots, TwoControllerCompareWritesEveryFigureAsPngAndSvg) {
   ASSERT_EQ(rows.back().size(), 1u + 15u + 3u + 15u);
   EXPECT_NEAR(rows.back()[0], csvRow[0], 1e-9);
   EXPECT_NEAR(rows.back()[1 + 3], csvRow[1 + 3], 1e-6);  // exo q elbow flexion [rad]
-  const control::ItsmcParams fixedGains;  // aitsmc without a policy runs these
+  const exo::control::ItsmcParams fixedGains;  // aitsmc without a policy runs these
   for (const auto& r : rows)
     for (int j = 0; j < 5; ++j) {
       ASSERT_DOUBLE_EQ(r[19 + j], fixedGains.k1[j]);
