@@ -23,6 +23,27 @@ inline Vector5 randomVector(Rng& rng, double scale) {
   return v;
 }
 
+/// Central differences (h = 1e-6) of a point that `pointAt(state)` reads off the exo at q:
+/// truncation O(h^2) ~ 1e-12, rounding ~ 1e-16 / h = 1e-10.
+template <class PointAt>
+Matrix35 centralDifferenceJacobian(const ExoSystem& sys, SimTK::State& s, const Vector5& q,
+                                   PointAt&& pointAt) {
+  const double h = 1e-6;
+  Matrix35 J;
+  for (int i = 0; i < kNumJoints; ++i) {
+    Vector5 qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    sys.exo().setQ(s, qp);
+    sys.system().realize(s, SimTK::Stage::Position);
+    const Vector3 a = pointAt(s);
+    sys.exo().setQ(s, qm);
+    sys.system().realize(s, SimTK::Stage::Position);
+    J.col(i) = (a - pointAt(s)) / (2 * h);
+  }
+  return J;
+}
+
 inline Matrix3 toMatrix3(const SimTK::Rotation& R) {
   Matrix3 m;
   for (int r = 0; r < 3; ++r)

@@ -41,21 +41,8 @@ ExoParams idealParams(KinematicPreset preset) {
 
 /// Finite-difference Jacobian of the end effector, independent of Simbody's Jacobian code.
 Matrix35 fdEndEffectorJacobian(const ExoSystem& sys, SimTK::State& s, const Vector5& q) {
-  const double h = 1e-6;
-  Matrix35 J;
-  for (int i = 0; i < kNumJoints; ++i) {
-    Vector5 qp = q, qm = q;
-    qp[i] += h;
-    qm[i] -= h;
-    sys.exo().setQ(s, qp);
-    sys.system().realize(s, SimTK::Stage::Position);
-    const Vector3 a = sys.exo().findFrameOrigin(s, "end_effector");
-    sys.exo().setQ(s, qm);
-    sys.system().realize(s, SimTK::Stage::Position);
-    const Vector3 b = sys.exo().findFrameOrigin(s, "end_effector");
-    J.col(i) = (a - b) / (2 * h);
-  }
-  return J;
+  return test::centralDifferenceJacobian(
+      sys, s, q, [&](const SimTK::State& st) { return sys.exo().findFrameOrigin(st, "end_effector"); });
 }
 
 void checkVirtualWork(KinematicPreset preset, std::uint64_t seed) {

@@ -131,25 +131,10 @@ TEST(ExoKinematics, ZeroPostureHangsTheArmAndPositiveAnglesFollowTheConvention) 
   EXPECT_LT(wrist(q).z(), -0.05);  // internal rotation with a flexed elbow: hand toward the belly
 }
 
-/// Central differences of a point's position, h = 1e-6: truncation error O(h^2) ~ 1e-12,
-/// rounding ~ 1e-16 / h = 1e-10.
 Matrix35 numericStationJacobian(const ExoSystem& sys, SimTK::State& s, const Vector5& q, int link,
                                 const Vector3& p_L) {
-  const double h = 1e-6;
-  Matrix35 J;
-  for (int i = 0; i < kNumJoints; ++i) {
-    Vector5 qp = q, qm = q;
-    qp[i] += h;
-    qm[i] -= h;
-    sys.exo().setQ(s, qp);
-    sys.system().realize(s, SimTK::Stage::Position);
-    const Vector3 pp = sys.exo().findStationInGround(s, link, p_L);
-    sys.exo().setQ(s, qm);
-    sys.system().realize(s, SimTK::Stage::Position);
-    const Vector3 pm = sys.exo().findStationInGround(s, link, p_L);
-    J.col(i) = (pp - pm) / (2 * h);
-  }
-  return J;
+  return test::centralDifferenceJacobian(
+      sys, s, q, [&](const SimTK::State& st) { return sys.exo().findStationInGround(st, link, p_L); });
 }
 
 void checkJacobians(const ExoParams& params, std::uint64_t seed) {
