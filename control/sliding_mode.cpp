@@ -126,23 +126,36 @@ void ItsmcController::reset() {
   if (m_policy) m_policy->reset();
 }
 
+void ItsmcController::integrate(const Observation& obs, Vector5& intE, Vector5& intPow) const {
+  const Vector5& E = obs.tauInt;
+  const Vector5& lim = m_core.setup().torqueLimit;
+  const double dt = m_core.setup().controlPeriod;
+  const Vector5 prevU = m_diag.uEq + m_diag.uSw;
+  for (int i = 0; i < 5; ++i) {
+    intE[i] = integrateWithAntiWindup(intE[i], E[i], dt, prevU[i], lim[i]);
+    intPow[i] = integrateWithAntiWindup(intPow[i], signedPower(E[i], m_p.gamma), dt, prevU[i], lim[i]);
+    // Clamp the integral part of u_eq to the torque limit.
+    const double integral = m_p.alpha1 * intE[i] + m_p.alpha2 * intPow[i];
+    if (std::abs(integral) > lim[i]) {
+      const double f = lim[i] / std::abs(integral);
+      intE[i] *= f;
+      intPow[i] *= f;
+    }
+  }
+}
+
+PolicyFrame ItsmcController::previewFrame(const Observation& obs) const {
+  Vector5 intE = m_intE, intPow = m_intPow;
+  integrate(obs, intE, intPow);
+  return PolicyFrame{obs.t, obs.tauInt, obs.tauInt + m_p.alpha1 * intE + m_p.alpha2 * intPow, obs.q,
+                     obs.qdot};
+}
+
 Vector5 ItsmcController::update(const Observation& obs) {
   const Vector5 E = obs.tauInt;
   const Vector5& lim = m_core.setup().torqueLimit;
-  const double dt = m_core.setup().controlPeriod;
   const Vector5 model = m_core.modelTerm(obs);
-  const Vector5 prevU = m_diag.uEq + m_diag.uSw;
-  for (int i = 0; i < 5; ++i) {
-    m_intE[i] = integrateWithAntiWindup(m_intE[i], E[i], dt, prevU[i], lim[i]);
-    m_intPow[i] = integrateWithAntiWindup(m_intPow[i], signedPower(E[i], m_p.gamma), dt, prevU[i], lim[i]);
-    // Clamp the integral part of u_eq to the torque limit.
-    const double integral = m_p.alpha1 * m_intE[i] + m_p.alpha2 * m_intPow[i];
-    if (std::abs(integral) > lim[i]) {
-      const double f = lim[i] / std::abs(integral);
-      m_intE[i] *= f;
-      m_intPow[i] *= f;
-    }
-  }
+  integrate(obs, m_intE, m_intPow);
   const Vector5 integral = m_p.alpha1 * m_intE + m_p.alpha2 * m_intPow;
   const Vector5 s = E + integral;  // eq. 14
   if (m_policy && m_step % m_policyEvery == 0)

@@ -90,8 +90,14 @@ class ItsmcController final : public Controller {
   const ItsmcParams& params() const { return m_p; }
   /// Steps between policy decisions (policy period / control period, at least 1).
   int policyEvery() const { return m_policyEvery; }
+  /// True when the next update() asks the policy for gains.
+  bool decisionDue() const { return m_step % m_policyEvery == 0; }
+  /// The frame the next update(obs) would hand to the policy, without changing any state (for
+  /// callers that choose the gains themselves, e.g. the training environment).
+  PolicyFrame previewFrame(const Observation& obs) const;
 
  private:
+  void integrate(const Observation& obs, Vector5& intE, Vector5& intPow) const;
   ItsmcParams m_p;
   SlidingModeCore m_core;
   std::shared_ptr<GainPolicy> m_policy;

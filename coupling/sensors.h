@@ -10,14 +10,10 @@
 
 #include "core/observation.h"
 #include "core/rng.h"
+#include "coupling/coupling_params.h"
 #include "exo_model/nominal_model.h"
 
 namespace exo::coupling {
-
-struct SensorParams {
-  EncoderParams encoder;
-  LoadCellParams loadCell;
-};
 
 class SensorModel {
  public:

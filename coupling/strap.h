@@ -17,25 +17,9 @@
 
 #include "core/simbody.h"
 #include "core/types.h"
+#include "coupling/coupling_params.h"
 
 namespace exo::coupling {
-
-enum class StrapModel { kLinear, kExponential };
-
-struct StrapParams {
-  std::string name{"forearm"};        ///< cuff name
-  std::string exoFrame{"forearm"};    ///< exo frame (ExoParams::frames) the cuff is mounted on
-  std::string humanSegment{"forearm"};///< upper_arm | forearm | hand
-  StrapModel model{StrapModel::kLinear};
-  Vector3 stiffness{Vector3::Constant(3000.0)};  ///< k_i, cuff axes [N/m] (measured 2-4.5 kN/m)
-  Vector3 damping{Vector3::Constant(30.0)};       ///< c_i [N s/m]
-  double rotationalStiffness{5.0};    ///< k_r [N m/rad]
-  double rotationalDamping{0.05};     ///< c_r [N m s/rad]
-  double exponentialScale{0.01};      ///< x0 [m] of the exponential model
-  double freePlay{0.0};               ///< dead zone per axis [m]
-};
-
-void validate(const StrapParams& p);
 
 /// The wrench the human applies to the exo through one cuff, about the exo cuff origin.
 struct CuffWrench {

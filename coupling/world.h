@@ -31,9 +31,6 @@ struct IntegratorParams {
 enum class StepStatus { kOk, kNonFinite, kDiverged, kIntegratorFailed };
 const char* toString(StepStatus s);
 
-/// The three default cuffs: upper arm, forearm, hand handle.
-std::vector<StrapParams> defaultStraps();
-
 struct WorldParams {
   ExoParams exo;                      ///< the plant exo
   human::HumanParams human;

@@ -238,6 +238,10 @@ InitialState resolveInitialState(const Scenario& s) {
   return out;
 }
 
+human::HumanParams resolveSubject(const Scenario& s) {
+  return s.subjectParams ? *s.subjectParams : human::makeSubject(s.subject);
+}
+
 ControllerSpec findControllerSpec(const Scenario& s, const std::string& name) {
   for (const auto& c : s.controllers)
     if (c.name == name) return c;
@@ -252,7 +256,7 @@ nlohmann::json toJson(const Scenario& s) {
     for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = v[i];
     return out;
   };
-  const human::HumanParams subject = human::makeSubject(s.subject);
+  const human::HumanParams subject = resolveSubject(s);
   const InitialState init = resolveInitialState(s);
   json j;
   j["file"] = s.file;

@@ -13,6 +13,8 @@
 
 #include "control/param_table.h"
 #include "core/types.h"
+#include "coupling/coupling_params.h"
+#include "human_model/human_params.h"
 
 namespace exo::scenarios {
 
@@ -56,7 +58,12 @@ struct Scenario {
   std::uint64_t seed{1};         ///< sensor noise stream
   std::string integrator{"rk-merson"};
   double accuracy{1e-5};
-  std::string subject{"male50"};  ///< human_model preset
+  std::string subject{"male50"};  ///< human_model preset (its name, or where the subject came from)
+  /// The subject itself when it is not a preset (sampled from a population, read from a file,
+  /// or randomised by training); resolveSubject() prefers it over the preset.
+  std::optional<human::HumanParams> subjectParams;
+  std::vector<coupling::StrapParams> straps{coupling::defaultStraps()};  ///< the cuffs
+  coupling::SensorParams sensors;  ///< encoders and load cells
   /// Exo (always the anatomical preset in the co-simulation). Link lengths default to the
   /// subject's segment lengths (aligned exo).
   std::optional<double> exoUpperArmLength, exoForearmLength;  ///< [m]
@@ -91,6 +98,9 @@ struct InitialState {
   std::array<bool, kNumJoints> clipped{};
 };
 InitialState resolveInitialState(const Scenario& s);
+
+/// The human of the scenario: subjectParams when set, else the preset.
+human::HumanParams resolveSubject(const Scenario& s);
 
 /// The settings as resolved (defaults filled in), for summary.json.
 nlohmann::json toJson(const Scenario& s);

@@ -1,0 +1,170 @@
+#include "scenarios/episode.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "exo_model/nominal_model.h"
+
+namespace exo::scenarios {
+
+namespace {
+
+human::IntendedMotion makeMotion(const Scenario& s, const Vector5& q0, double duration) {
+  human::IntendedMotion m(q0);
+  for (const TaskSegment& seg : s.task) {
+    if (seg.kind == TaskSegment::Kind::kHold) m.hold(seg.duration);
+    else if (seg.kind == TaskSegment::Kind::kReach) m.reach(seg.target, seg.duration);
+    else m.sinusoid(seg.joint, seg.amplitude, seg.frequency, seg.duration);
+  }
+  if (s.task.empty()) m.hold(duration);  // after the last segment the final posture is held
+  return m;
+}
+
+}  // namespace
+
+human::MuscleVector holdingActivations(const human::HumanParams& subject, human::MotorController& mc,
+                                       const Vector5& q0) {
+  human::HumanOnlySystem arm(subject);
+  SimTK::State st = arm.makeState();
+  arm.handles().setJointAngles(st, q0);
+  arm.system().realize(st, SimTK::Stage::Velocity);
+  const Vector5 tau = arm.handles().calcInverseDynamics(st, Vector5::Zero());
+  return mc.solveForTorque(q0, Vector5::Zero(), tau).muscle_activation;
+}
+
+Episode::Episode(const Scenario& s, EpisodeOptions options)
+    : m_s(s), m_opt(std::move(options)), m_wall0(std::chrono::steady_clock::now()) {
+  const double duration = m_opt.duration.value_or(s.duration);
+  EXO_THROW_UNLESS(duration > 0 && std::isfinite(duration), "duration must be > 0 s, got {}", duration);
+  m_subject = resolveSubject(s);
+  const InitialState init = resolveInitialState(s);
+  const bool withExo = m_opt.controller.has_value();
+
+  coupling::WorldParams wp;
+  wp.exo = makeExoParams(KinematicPreset::kAnatomical,
+                         s.exoUpperArmLength.value_or(m_subject.upper_arm.length),
+                         s.exoForearmLength.value_or(m_subject.forearm.length));
+  wp.human = m_subject;
+  wp.withExo = withExo;
+  wp.straps = s.straps;
+  wp.sensors = s.sensors;
+  wp.strapPosture = init.q;
+  wp.exoShoulderOffset = s.exoShoulderOffset;
+  wp.integrator.kind = coupling::parseIntegratorKind(s.integrator);
+  wp.integrator.accuracy = s.accuracy;
+  wp.controlPeriod = s.controlPeriod;
+  wp.seed = s.seed;
+  m_world = std::make_unique<coupling::World>(wp);
+
+  for (const DisturbanceSpec& d : s.disturbances) {
+    m_sites.push_back(m_world->addLoadSite({d.body, d.point}));
+    m_forces.push_back({TimeFunction(d.force[0]), TimeFunction(d.force[1]), TimeFunction(d.force[2])});
+  }
+
+  human::MotorControlParams mcp;
+  mcp.control_period = s.controlPeriod;
+  m_human = std::make_unique<human::MotorController>(m_subject, makeMotion(s, init.q, duration), mcp);
+  const human::MuscleVector a0 = holdingActivations(m_subject, *m_human, init.q);
+
+  if (withExo) {
+    const ControllerSpec& spec = *m_opt.controller;
+    m_result.controller = spec.name;
+    const ExoParams belief =
+        perturbParams(wp.exo, NominalModelErrors{s.massError, s.comError, {1, 1, 1, 1, 1}});
+    m_stack = control::buildController({spec.name, spec.params, spec.safety}, belief, s.controlPeriod,
+                                       s.policyPeriod, m_opt.policy);
+    m_stack->controller().reset();
+    if (spec.name == "aitsmc")
+      m_result.gainSource = !m_opt.gainSource.empty() ? m_opt.gainSource
+                            : m_opt.policy ? m_opt.policy->name()
+                                           : "fixed gains k1, k2, k3 (FixedGainPolicy): no policy given";
+  } else {
+    m_result.controller = "human_only";
+  }
+  m_world->reset(init.q, init.qdot, std::nullopt, std::nullopt, a0);
+
+  RunSeries& ser = m_result.series;
+  if (withExo)
+    for (const auto& st : wp.straps) ser.cuffNames.push_back(st.name);
+  ser.cuffForce.resize(ser.cuffNames.size());
+  m_steps = std::lround(duration / s.controlPeriod);
+}
+
+Episode::~Episode() = default;
+
+const Observation& Episode::observe() {
+  if (!m_obs) m_obs = m_stack ? m_world->observe() : Observation{};
+  return *m_obs;
+}
+
+void Episode::record(double t, const Vector5& u, const Observation& obs) {
+  RunSeries& ser = m_result.series;
+  const bool withExo = m_stack != nullptr;
+  if (withExo && m_result.controller == "aitsmc") {
+    const control::ControllerDiagnostics& d = m_stack->controller().diagnostics();
+    ser.gainK1.push_back(d.k1);
+    ser.gainK2.push_back(d.k2);
+    ser.gainK3.push_back(d.k3);
+  }
+  ser.t.push_back(t);
+  ser.exoQ.push_back(withExo ? m_world->exoQ() : Vector5::Zero());  // human-only: no exo (zeros)
+  ser.humanQ.push_back(m_world->humanQ());
+  ser.desiredQ.push_back(m_human->motion().evaluate(t).q);
+  ser.uCommand.push_back(u);
+  ser.tauTrue.push_back(withExo ? m_world->trueInteractionTorque() : Vector5::Zero());
+  ser.tauMeasured.push_back(obs.tauInt);
+  if (withExo) {
+    const auto w = m_world->cuffWrenches();
+    for (std::size_t c = 0; c < w.size(); ++c) ser.cuffForce[c].push_back(w[c].w_C.tail<3>());
+  }
+  ser.activationSq.push_back(m_world->human().getMuscleActivations(m_world->state()).squaredNorm());
+}
+
+void Episode::advance() {
+  EXO_DEMAND(!m_finished, "Episode::advance after the end of the run");
+  const Observation obs = observe();
+  m_obs.reset();
+  const double t = m_world->time();
+  Vector5 u = Vector5::Zero();
+  if (m_stack) u = m_stack->controller().update(obs);
+  m_lastCommand = u;
+  if (m_opt.record) record(t, u, obs);
+  RunSeries& ser = m_result.series;
+  if (m_k == m_steps) {
+    if (m_opt.record) ser.uApplied.push_back(m_stack ? m_world->appliedExoTorque() : Vector5::Zero());
+    m_finished = true;
+    return;
+  }
+  if (m_stack) m_world->setExoCommand(u);
+  const human::MuscleVector act = m_world->human().getMuscleActivations(m_world->state());
+  m_world->setHumanControls(m_human->update(human::ArmSensing{
+      t, m_world->humanQ(), m_world->humanQDot(), act,
+      m_world->human().getTorqueActivations(m_world->state())}));
+  for (std::size_t i = 0; i < m_sites.size(); ++i)
+    m_world->setExternalForce(m_sites[i],
+                              Vector3(m_forces[i][0](t), m_forces[i][1](t), m_forces[i][2](t)));
+  const coupling::StepStatus status = m_world->step();
+  ++m_k;
+  if (m_opt.record) ser.uApplied.push_back(m_stack ? m_world->appliedExoTorque() : Vector5::Zero());
+  if (status != coupling::StepStatus::kOk) {
+    m_result.status = coupling::toString(status);
+    m_result.message = m_world->statusMessage();
+    m_finished = true;
+  }
+}
+
+RunResult Episode::takeResult() {
+  if (m_stack && m_stack->safety().stop()) {
+    m_result.stop = m_stack->safety().stop();
+    if (m_result.status == "ok") {
+      m_result.status = "safety_stop";
+      m_result.message =
+          fmt::format("protective stop at t = {:.3f} s: {}", m_result.stop->t, m_result.stop->cause);
+    }
+  }
+  m_result.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - m_wall0).count();
+  return std::move(m_result);
+}
+
+}  // namespace exo::scenarios
