@@ -31,6 +31,16 @@ int runExoSim(const ExoSimOptions& opt);
 /// `exozero bench world`: the world's speed per configuration (see commands_bench.cpp).
 int runBenchWorld(bool json);
 
+struct TrainArgs {
+  std::string config;
+  std::string out;     ///< default runs/train_<config stem>
+  bool resume{false};
+  int updates{0};      ///< > 0 overrides the config's
+  int workers{0};      ///< > 0 overrides the config's
+};
+/// `exozero train`: returns 130 when interrupted (checkpoint saved), else 0.
+int runTrain(const TrainArgs& a);
+
 /// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
 Vector5 parseVector5(const std::string& text, const std::string& what);
 

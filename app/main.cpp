@@ -281,6 +281,20 @@ void addScenarioCommand(CLI::App& app) {
   });
 }
 
+/// `exozero train CONFIG.yaml [--out DIR] [--resume] [--updates N] [--workers K]`
+void addTrainCommand(CLI::App& app, int& exitCode) {
+  auto a = std::make_shared<TrainArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "train", "Train the aitsmc gain policy with PPO (mpirun -np N exozero train ... for MPI ranks)");
+  cmd->add_option("CONFIG", a->config, "training configuration YAML (e.g. policies/aitsmc_default.train.yaml)")
+      ->required();
+  cmd->add_option("--out", a->out, "output directory (default runs/train_<config name>)");
+  cmd->add_flag("--resume", a->resume, "continue from OUT/checkpoint.ckpt");
+  cmd->add_option("--updates", a->updates, "PPO updates in all (default: the config's)");
+  cmd->add_option("--workers", a->workers, "rollout worker threads per process (default: the config's)");
+  cmd->callback([a, &exitCode] { exitCode = runTrain(*a); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -299,11 +313,13 @@ int main(int argc, char** argv) {
   addCompareCommand(app);
   addRunCommand(app);
   addScenarioCommand(app);
+  int exitCode = 0;
+  addTrainCommand(app, exitCode);
   try {
     CLI11_PARSE(app, argc, argv);
   } catch (const std::exception& e) {  // only main catches: one line, non-zero exit
     std::cerr << "exozero: error: " << e.what() << '\n';
     return 1;
   }
-  return 0;
+  return exitCode;
 }

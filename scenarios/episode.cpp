@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "exo_model/nominal_model.h"
+#include "scenarios/learned_policy.h"
+#include "scenarios/training_env.h"
 
 namespace exo::scenarios {
 
@@ -44,6 +46,9 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
   wp.exo = makeExoParams(KinematicPreset::kAnatomical,
                          s.exoUpperArmLength.value_or(m_subject.upper_arm.length),
                          s.exoForearmLength.value_or(m_subject.forearm.length));
+  if (s.upperArmCuffDistance) wp.exo.upperArmCuffDistance = *s.upperArmCuffDistance;
+  if (s.forearmCuffDistance) wp.exo.forearmCuffDistance = *s.forearmCuffDistance;
+  if (s.upperArmCuffDistance || s.forearmCuffDistance) applyDefaultGeometry(wp.exo);
   wp.human = m_subject;
   wp.withExo = withExo;
   wp.straps = s.straps;
@@ -71,13 +76,14 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
     m_result.controller = spec.name;
     const ExoParams belief =
         perturbParams(wp.exo, NominalModelErrors{s.massError, s.comError, {1, 1, 1, 1, 1}});
+    if (spec.name == "aitsmc" && !m_opt.policy) resolvePolicy(spec);
     m_stack = control::buildController({spec.name, spec.params, spec.safety}, belief, s.controlPeriod,
                                        s.policyPeriod, m_opt.policy);
     m_stack->controller().reset();
     if (spec.name == "aitsmc")
       m_result.gainSource = !m_opt.gainSource.empty() ? m_opt.gainSource
                             : m_opt.policy ? m_opt.policy->name()
-                                           : "fixed gains k1, k2, k3 (FixedGainPolicy): no policy given";
+                                           : "fixed gains k1, k2, k3 (policy: fixed)";
   } else {
     m_result.controller = "human_only";
   }
@@ -91,6 +97,27 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
 }
 
 Episode::~Episode() = default;
+
+void Episode::resolvePolicy(const ControllerSpec& spec) {
+  if (spec.policy == "fixed") return;
+  const control::ItsmcParams p = itsmcParams(spec);
+  if (!spec.policy.empty()) {
+    m_opt.policy = std::make_shared<LearnedGainPolicy>(
+        loadGainPolicy(spec.policy, p, m_s.controlPeriod, m_s.policyPeriod), "PPO policy " + spec.policy);
+    return;
+  }
+  const std::filesystem::path def = defaultPolicyPath();
+  if (!std::filesystem::exists(def)) {
+    m_opt.gainSource = fmt::format("fixed gains k1, k2, k3: no policy file {}", def.string());
+    return;
+  }
+  try {
+    m_opt.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(def, p, m_s.controlPeriod, m_s.policyPeriod),
+                                                       "PPO policy " + def.filename().string());
+  } catch (const Error& e) {  // the default only applies where its pins match
+    m_opt.gainSource = fmt::format("fixed gains k1, k2, k3: the default policy does not fit ({})", e.what());
+  }
+}
 
 const Observation& Episode::observe() {
   if (!m_obs) m_obs = m_stack ? m_world->observe() : Observation{};

@@ -23,7 +23,7 @@ namespace exo::scenarios {
 
 struct EpisodeOptions {
   std::optional<ControllerSpec> controller;  ///< empty: the human alone (no exo)
-  /// aitsmc's gain source (null: its fixed gains k1, k2, k3).
+  /// aitsmc's gain source; null: ControllerSpec::policy decides (see there).
   std::shared_ptr<control::GainPolicy> policy;
   std::string gainSource;                    ///< aitsmc: recorded in RunResult::gainSource
   std::optional<double> duration;            ///< [s]; default the scenario's
@@ -59,6 +59,7 @@ class Episode {
 
  private:
   void record(double t, const Vector5& u, const Observation& obs);
+  void resolvePolicy(const ControllerSpec& spec);
 
   Scenario m_s;
   EpisodeOptions m_opt;

@@ -158,7 +158,8 @@ std::string formatRunData(const RunResult& r, Columns& cols) {
 
 std::string controllerStyle(std::size_t index) { return fmt::format("lw 1.5 lc {}", index + 1); }
 
-/// Runs gnuplot on one script inside `plotsDir`; empty on success, else one line saying why.
+}  // namespace
+
 std::string renderFigure(const fs::path& gnuplot, const fs::path& plotsDir, const std::string& stem) {
   const fs::path log = plotsDir / (stem + ".log");
   const std::string cmd = fmt::format("cd {} && {} {} > {} 2>&1", quoteSh(plotsDir.string()),
@@ -191,7 +192,6 @@ std::string renderFigure(const fs::path& gnuplot, const fs::path& plotsDir, cons
                      err.empty() ? "no image written" : err, stem);
 }
 
-}  // namespace
 
 json PlotReport::toJson() const {
   return {{"rendered", rendered},

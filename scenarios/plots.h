@@ -33,6 +33,11 @@ struct PlotReport {
 /// The executable `program` in one of PATH's directories, or empty when there is none.
 std::filesystem::path findOnPath(const std::string& program);
 
+/// Runs `gnuplot` on plotsDir/STEM.gp inside plotsDir, which must write STEM.png and STEM.svg;
+/// empty on success, else one line saying why (the images are removed, the log is kept).
+std::string renderFigure(const std::filesystem::path& gnuplot, const std::filesystem::path& plotsDir,
+                         const std::string& stem);
+
 /// Indices 0 = k_0 < k_1 < ... = n-1 with a constant stride, at most maxPoints of them.
 std::vector<std::size_t> calcDecimation(std::size_t n, std::size_t maxPoints);
 

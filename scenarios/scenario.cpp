@@ -47,12 +47,14 @@ control::ParamValues readParams(const YamlView& v, const std::vector<control::Fi
   return out;
 }
 
-ControllerSpec readController(const YamlView& v) {
+}  // namespace
+
+ControllerSpec readControllerSpec(const YamlView& v) {
   ControllerSpec spec;
   if (v.isScalar()) {
     spec.name = v.asString();
   } else {
-    v.requireKnownKeys({"name", "params", "safety"});
+    v.requireKnownKeys({"name", "params", "safety", "policy"});
     spec.name = v.at("name").asString();
   }
   const YamlView nameView = v.isScalar() ? v : v.at("name");
@@ -67,9 +69,20 @@ ControllerSpec readController(const YamlView& v) {
   if (!v.isScalar()) {
     if (auto p = v.find("params")) spec.params = readParams(*p, control::findControllerInfo(spec.name).fields);
     if (auto p = v.find("safety")) spec.safety = readParams(*p, control::safetyFields());
+    if (auto p = v.find("policy")) {
+      if (spec.name != "aitsmc") p->fail("only aitsmc takes a gain policy");
+      spec.policy = p->asString();
+      if (spec.policy != "fixed") {
+        const std::filesystem::path file = std::filesystem::path(v.file()).parent_path() / spec.policy;
+        if (!std::filesystem::exists(file)) p->fail(fmt::format("policy file '{}' does not exist", file.string()));
+        spec.policy = file.lexically_normal().string();
+      }
+    }
   }
   return spec;
 }
+
+namespace {
 
 TaskSegment readSegment(const YamlView& v) {
   v.requireKnownKeys({"hold", "reach", "sinusoid"});
@@ -189,7 +202,7 @@ Scenario readScenario(const YamlView& root) {
   if (auto v = root.find("controllers")) {
     v->requireSequence();
     for (std::size_t i = 0; i < v->size(); ++i) {
-      ControllerSpec c = readController(v->at(i));
+      ControllerSpec c = readControllerSpec(v->at(i));
       for (const auto& other : s.controllers)
         if (other.name == c.name) v->at(i).fail(fmt::format("controller '{}' listed twice", c.name));
       s.controllers.push_back(std::move(c));
@@ -211,7 +224,7 @@ Scenario readScenario(const YamlView& root) {
   }
   if (s.controllers.empty())
     for (const char* n : {"none", "gravity", "smc", "itsmc", "passivity", "aitsmc"})
-      s.controllers.push_back(ControllerSpec{n, {}, {}});
+      s.controllers.push_back(ControllerSpec{n, {}, {}, {}});
   return s;
 }
 
@@ -246,7 +259,7 @@ ControllerSpec findControllerSpec(const Scenario& s, const std::string& name) {
   for (const auto& c : s.controllers)
     if (c.name == name) return c;
   control::findControllerInfo(name);  // unknown names fail with the list
-  return ControllerSpec{name, {}, {}};
+  return ControllerSpec{name, {}, {}, {}};
 }
 
 nlohmann::json toJson(const Scenario& s) {
@@ -298,7 +311,11 @@ nlohmann::json toJson(const Scenario& s) {
                     {"force", std::vector<std::string>(d.force.begin(), d.force.end())}});
   j["disturbances"] = dist;
   json ctrl = json::array();
-  for (const auto& c : s.controllers) ctrl.push_back({{"name", c.name}, {"params", c.params}, {"safety", c.safety}});
+  for (const auto& c : s.controllers) {
+    json cj = {{"name", c.name}, {"params", c.params}, {"safety", c.safety}};
+    if (!c.policy.empty()) cj["policy"] = c.policy;
+    ctrl.push_back(cj);
+  }
   j["controllers"] = ctrl;
   return j;
 }

@@ -16,6 +16,10 @@
 #include "coupling/coupling_params.h"
 #include "human_model/human_params.h"
 
+namespace exo {
+class YamlView;
+}  // namespace exo
+
 namespace exo::scenarios {
 
 /// One segment of the human's intended motion (human_model IntendedMotion).
@@ -40,6 +44,10 @@ struct ControllerSpec {
   std::string name;
   control::ParamValues params;   ///< controller parameters (registry defaults for the rest)
   control::ParamValues safety;   ///< safety-layer parameters
+  /// aitsmc only: the gain policy file (relative paths are relative to the scenario file);
+  /// "" = policies/aitsmc_default.policy when it exists and its pins match, else the fixed
+  /// gains; "fixed" = the fixed gains k1, k2, k3.
+  std::string policy;
 };
 
 /// The paper's numbers for one controller (Tables 1-2), for relative comparisons only.
@@ -68,6 +76,9 @@ struct Scenario {
   /// subject's segment lengths (aligned exo).
   std::optional<double> exoUpperArmLength, exoForearmLength;  ///< [m]
   Vector3 exoShoulderOffset{Vector3::Zero()};  ///< misalignment of the exo shoulder centre [m]
+  /// Cuff placement: the cuff centres' distance below the shoulder / the elbow (default: the
+  /// exo preset's, 0.14 m and 0.16 m) [m].
+  std::optional<double> upperArmCuffDistance, forearmCuffDistance;
   double massError{0.0};         ///< controller's nominal mass = (1 + e) true
   double comError{0.0};          ///< controller's nominal COM = (1 + e) true
   /// Initial state: q(0) = clip(neutral + q_offset, exo joint ranges), q'(0) = scale * qdot.
@@ -90,6 +101,10 @@ struct Scenario {
 /// bad expressions, unknown controllers or parameters).
 Scenario loadScenario(const std::filesystem::path& path);
 Scenario loadScenarioString(const std::string& text, const std::string& sourceName);
+
+/// One `controllers:` entry: a name, or {name, params, safety, policy} checked against the
+/// registry (also used by the training configuration).
+ControllerSpec readControllerSpec(const YamlView& v);
 
 /// The initial exo posture q(0) [rad] after clipping into the exo joint ranges, and which
 /// joints were clipped.

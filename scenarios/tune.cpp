@@ -103,7 +103,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
     std::vector<double> cost(runs.size(), 0.0);
     auto work = [&](std::size_t begin) {
       for (std::size_t r = begin; r < runs.size(); r += static_cast<std::size_t>(std::max(1, o.threads))) {
-        const RunResult rr = runController(runs[r], ControllerSpec{o.controller, v, {}}, o.duration);
+        const RunResult rr = runController(runs[r], ControllerSpec{o.controller, v, {}, {}}, o.duration);
         if (rr.status != "ok") {
           cost[r] = 1e6;
           per[r] = {{"status", rr.status}};

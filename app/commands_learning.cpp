@@ -1,0 +1,75 @@
+// `exozero train` and `exozero evaluate`: the aitsmc gain policy (scenarios/training.h).
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "core/error.h"
+#include "scenarios/training.h"
+#ifdef EXOZERO_WITH_MPI
+#include "learning/mpi_communicator.h"
+#endif
+
+namespace exo::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onStopSignal(int) { g_stop.store(true); }
+
+/// True when started by mpirun/mpiexec (Open MPI or PMIx environment).
+bool underMpiLauncher() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr;
+}
+
+}  // namespace
+
+int runTrain(const TrainArgs& a) {
+  const scenarios::TrainingConfig cfg = scenarios::loadTrainingConfig(a.config);
+  scenarios::TrainingOptions o;
+  o.out = a.out.empty() ? std::filesystem::path("runs") / ("train_" + std::filesystem::path(a.config).stem().string())
+                        : std::filesystem::path(a.out);
+  o.resume = a.resume;
+  if (a.updates > 0) o.updates = a.updates;
+  if (a.workers > 0) o.workers = a.workers;
+  std::unique_ptr<learning::Communicator> comm;
+  if (underMpiLauncher()) {
+#ifdef EXOZERO_WITH_MPI
+    comm = std::make_unique<learning::MpiCommunicator>(nullptr, nullptr);
+    o.comm = comm.get();
+#else
+    EXO_THROW("started under mpirun, but this exozero was built without MPI (install libopenmpi-dev and rebuild)");
+#endif
+  }
+  const bool rank0 = !o.comm || o.comm->rank() == 0;
+  o.progress = rank0 ? &std::cerr : nullptr;
+  o.progressIsTty = isatty(STDERR_FILENO) != 0;
+  g_stop = false;
+  o.stop = &g_stop;
+  std::signal(SIGINT, onStopSignal);
+  std::signal(SIGTERM, onStopSignal);
+  if (rank0)
+    std::cerr << "exozero train: " << a.config << " -> " << o.out.string() << " ("
+              << o.workers.value_or(cfg.ppo.numWorkers) << " worker threads"
+              << (o.comm ? fmt::format(" x {} MPI ranks", o.comm->size()) : std::string()) << ", "
+              << o.updates.value_or(cfg.ppo.totalUpdates) << " updates)\n";
+  const scenarios::TrainingOutcome r = scenarios::runTraining(cfg, o);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (rank0) {
+    std::cout << fmt::format(
+        "{} after {} updates in {:.1f} s; validation J: policy {:.6g} (best {:.6g}), fixed-gain itsmc {:.6g}{}\n"
+        "wrote {}/policy.policy, best.policy, checkpoint.ckpt, ppo.csv, progress.csv, plots/\n",
+        r.interrupted ? "interrupted (checkpoint saved; continue with --resume)" : "done", r.updatesDone,
+        r.wallSeconds, r.lastValidationJ, r.bestValidationJ, r.baselineValidationJ,
+        r.secondsToBaseline >= 0 ? fmt::format("; below itsmc after {:.1f} s", r.secondsToBaseline) : "",
+        o.out.string());
+  }
+  return r.interrupted ? 130 : 0;
+}
+
+}  // namespace exo::app

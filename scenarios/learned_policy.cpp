@@ -1,0 +1,122 @@
+#include "scenarios/learned_policy.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace exo::scenarios {
+
+GainLayout parseGainLayout(const std::string& name) {
+  if (name == "shared") return GainLayout::kShared;
+  if (name == "per_joint") return GainLayout::kPerJoint;
+  EXO_THROW("unknown gain layout '{}'; expected shared or per_joint", name);
+}
+
+const char* toString(GainLayout layout) {
+  return layout == GainLayout::kShared ? "shared" : "per_joint";
+}
+
+int actionDim(GainLayout layout) { return layout == GainLayout::kShared ? 3 : 15; }
+
+void writeFrame(const control::PolicyFrame& f, Eigen::Ref<Eigen::VectorXd> out) {
+  EXO_DEMAND(out.size() == kPolicyFrameDim, "frame size {}", out.size());
+  out.segment<5>(0) = f.E;
+  out.segment<5>(5) = f.s;
+  out.segment<5>(10) = f.q;
+  out.segment<5>(15) = f.qdot;
+}
+
+Eigen::VectorXd frameVector(const control::PolicyFrame& f) {
+  Eigen::VectorXd v(kPolicyFrameDim);
+  writeFrame(f, v);
+  return v;
+}
+
+std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& p, GainLayout layout) {
+  using learning::ActionBound;
+  using learning::BoundKind;
+  const int n = layout == GainLayout::kShared ? 1 : kNumJoints;
+  std::vector<ActionBound> b;
+  auto centre = [&](const Vector5& v, int j) { return layout == GainLayout::kShared ? v.mean() : v[j]; };
+  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 0.0, 2.0 * centre(p.k1, j)});
+  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 0.0, 2.0 * centre(p.k2, j)});
+  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 1.0, 2.0 * centre(p.k3, j) - 1.0});
+  for (const ActionBound& x : b)
+    EXO_THROW_UNLESS(x.hi > x.lo, "aitsmc fixed gains must be K1, K2 > 0 and K3 > 1 to centre the policy's action bounds");
+  return b;
+}
+
+control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout) {
+  control::Gains g;
+  if (layout == GainLayout::kShared) {
+    EXO_DEMAND(a.size() == 3, "action size {}", a.size());
+    g.k1.setConstant(a[0]);
+    g.k2.setConstant(a[1]);
+    g.k3.setConstant(a[2]);
+  } else {
+    EXO_DEMAND(a.size() == 15, "action size {}", a.size());
+    g.k1 = a.segment<5>(0);
+    g.k2 = a.segment<5>(5);
+    g.k3 = a.segment<5>(10);
+  }
+  return g;
+}
+
+learning::Pins gainPolicyPins(const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
+                              GainLayout layout) {
+  auto num = [](double x) { return fmt::format("{:.17g}", x); };
+  return {{"controller", "aitsmc"},
+          {"alpha1", num(p.alpha1)},
+          {"alpha2", num(p.alpha2)},
+          {"gamma", num(p.gamma)},
+          {"s0", num(p.s0)},
+          {"boundary_layer", num(p.boundaryLayer)},
+          {"control_period", num(controlPeriod)},
+          {"policy_period", num(policyPeriod)},
+          {"observation", "E,s,q,qdot"},
+          {"action_layout", toString(layout)}};
+}
+
+GainLayout policyLayout(const learning::Policy& policy) {
+  const auto it = policy.pins().find("action_layout");
+  EXO_THROW_UNLESS(it != policy.pins().end(), "the policy has no action_layout pin: not an aitsmc gain policy");
+  return parseGainLayout(it->second);
+}
+
+LearnedGainPolicy::LearnedGainPolicy(std::shared_ptr<const learning::Policy> policy, std::string source)
+    : m_policy(std::move(policy)), m_source(std::move(source)), m_layout(policyLayout(*m_policy)),
+      m_window(m_policy->inputDim(), m_policy->window()), m_frame(kPolicyFrameDim),
+      m_action(m_policy->actionDim()) {
+  EXO_THROW_UNLESS(m_policy->inputDim() == kPolicyFrameDim && m_policy->actionDim() == actionDim(m_layout),
+                   "policy has input {} / action {}, expected {} / {} for the {} layout", m_policy->inputDim(),
+                   m_policy->actionDim(), kPolicyFrameDim, actionDim(m_layout), toString(m_layout));
+}
+
+void LearnedGainPolicy::reset() { m_window.reset(); }
+
+control::Gains LearnedGainPolicy::decide(const control::PolicyFrame& frame) {
+  writeFrame(frame, m_frame);
+  m_window.push(m_frame);
+  m_policy->act(m_window, m_ws, m_action);
+  return actionToGains(m_action, m_layout);
+}
+
+std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,
+                                                       const control::ItsmcParams& p,
+                                                       double controlPeriod, double policyPeriod) {
+  auto policy = std::make_shared<const learning::Policy>(learning::Policy::load(path));
+  try {
+    const GainLayout layout = policyLayout(*policy);
+    policy->requirePins(gainPolicyPins(p, controlPeriod, policyPeriod, layout), "this aitsmc controller");
+  } catch (const Error& e) {
+    EXO_THROW("{}: {}", path.string(), e.what());
+  }
+  return policy;
+}
+
+std::filesystem::path defaultPolicyPath() {
+  if (const char* env = std::getenv("EXOZERO_POLICY")) return env;
+  return std::filesystem::path(EXOZERO_POLICY_DIR) / "aitsmc_default.policy";
+}
+
+}  // namespace exo::scenarios
