@@ -1,7 +1,9 @@
 #pragma once
 /// The work behind each `exozero` subcommand. CLI11 lives only in main.cpp; these take parsed
 /// options, print to stdout and return the exit code. They throw exo::Error on bad input.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 
@@ -40,6 +42,21 @@ struct TrainArgs {
 };
 /// `exozero train`: returns 130 when interrupted (checkpoint saved), else 0.
 int runTrain(const TrainArgs& a);
+
+struct EvaluateArgs {
+  std::string policy;                  ///< default policies/aitsmc_default.policy
+  std::vector<std::string> scenarios;  ///< comma-separated on the command line
+  int subjects{8};
+  std::uint64_t seed{9000};
+  bool noPresets{false};
+  std::string controllers;             ///< comma-separated; default all six
+  double duration{0};                  ///< > 0 overrides the scenarios'
+  int threads{1};
+  std::string out;
+  bool json{false};
+};
+/// `exozero evaluate`.
+int runEvaluateCommand(const EvaluateArgs& a);
 
 /// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
 Vector5 parseVector5(const std::string& text, const std::string& what);

@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "scenarios/evaluate.h"
 #include "scenarios/training.h"
 #ifdef EXOZERO_WITH_MPI
 #include "learning/mpi_communicator.h"
@@ -66,10 +68,32 @@ int runTrain(const TrainArgs& a) {
         "wrote {}/policy.policy, best.policy, checkpoint.ckpt, ppo.csv, progress.csv, plots/\n",
         r.interrupted ? "interrupted (checkpoint saved; continue with --resume)" : "done", r.updatesDone,
         r.wallSeconds, r.lastValidationJ, r.bestValidationJ, r.baselineValidationJ,
-        r.secondsToBaseline >= 0 ? fmt::format("; below itsmc after {:.1f} s", r.secondsToBaseline) : "",
+        r.secondsToBaseline >= 0 ? fmt::format("; validation ISE below itsmc's after {:.1f} s", r.secondsToBaseline) : "",
         o.out.string());
   }
   return r.interrupted ? 130 : 0;
+}
+
+int runEvaluateCommand(const EvaluateArgs& a) {
+  scenarios::EvaluateOptions o;
+  o.policy = a.policy;
+  for (const auto& s : a.scenarios) o.scenarios.emplace_back(s);
+  o.sampledSubjects = a.subjects;
+  o.seed = a.seed;
+  o.presets = !a.noPresets;
+  if (!a.controllers.empty()) {
+    o.controllers.clear();
+    std::stringstream ss(a.controllers);
+    for (std::string c; std::getline(ss, c, ',');) o.controllers.push_back(c);
+  }
+  if (a.duration > 0) o.duration = a.duration;
+  o.threads = a.threads;
+  o.out = a.out;
+  const scenarios::EvaluateReport r = scenarios::runEvaluate(o, a.json ? nullptr : &std::cerr);
+  if (a.json) std::cout << r.summary.dump(2) << '\n';
+  else std::cout << r.table;
+  if (!a.out.empty() && !a.json) std::cout << "wrote " << a.out << "/summary.json\n";
+  return 0;
 }
 
 }  // namespace exo::app

@@ -295,6 +295,24 @@ void addTrainCommand(CLI::App& app, int& exitCode) {
   cmd->callback([a, &exitCode] { exitCode = runTrain(*a); });
 }
 
+/// `exozero evaluate --policy FILE --scenarios A,B --subjects N [--seed S] ...`
+void addEvaluateCommand(CLI::App& app) {
+  auto a = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate", "Every controller on held-out subjects: metric distributions, paired differences, wins");
+  cmd->add_option("--policy", a->policy, "aitsmc gain policy (default policies/aitsmc_default.policy)");
+  cmd->add_option("--scenarios", a->scenarios, "scenario files")->delimiter(',')->required();
+  cmd->add_option("--subjects", a->subjects, "subjects sampled from the population with --seed (default 8)");
+  cmd->add_option("--seed", a->seed, "population seed of the held-out subjects (default 9000; training uses 1000)");
+  cmd->add_flag("--no-presets", a->noPresets, "without the four preset subjects");
+  cmd->add_option("--controllers", a->controllers, "comma-separated (default none,gravity,smc,itsmc,passivity,aitsmc)");
+  cmd->add_option("--duration", a->duration, "simulated time per run [s] (default: each scenario's)");
+  cmd->add_option("--threads", a->threads, "parallel runs (default 1)");
+  cmd->add_option("--out", a->out, "output directory: summary.json, jobs/ (an interrupted run resumes)");
+  cmd->add_flag("--json", a->json, "print summary.json instead of the table");
+  cmd->callback([a] { runEvaluateCommand(*a); });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -315,6 +333,7 @@ int main(int argc, char** argv) {
   addScenarioCommand(app);
   int exitCode = 0;
   addTrainCommand(app, exitCode);
+  addEvaluateCommand(app);
   try {
     CLI11_PARSE(app, argc, argv);
   } catch (const std::exception& e) {  // only main catches: one line, non-zero exit

@@ -28,12 +28,14 @@ randomization:
   load_cell_delay_max: 0.002    # [s]
   disturbance_force_max: 4.0    # [N] extra sinusoidal hand force per axis
   disturbance_frequency_max: 1.0  # [Hz]
-reward: {ce_weight: 1.0e-3, chattering_weight: 1.0e-3, failure_penalty: 1.0}
+# w_ch is 5x lower than exozero tune's 1e-3: with 1e-3 the first training run traded ISE (+25%) for
+# chattering (-91%) on paper scenario 1; the target is a lower ISE at no more chattering.
+reward: {ce_weight: 1.0e-3, chattering_weight: 2.0e-4, failure_penalty: 1.0}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
   workers: 2
   steps_per_worker: 300         # = one 3 s episode per worker per update
-  updates: 300
+  updates: 700
   epochs: 5
   minibatch: 100
   learning_rate: 3.0e-4

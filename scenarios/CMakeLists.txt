@@ -2,7 +2,7 @@
 # world) + metrics + the controller comparison behind `exozero compare`.
 find_package(muparser REQUIRED CONFIG)
 add_library(exozero_scenarios time_function.cpp scenario.cpp metrics.cpp episode.cpp runner.cpp compare.cpp
-            export_gltf.cpp plots.cpp tune.cpp learned_policy.cpp training_env.cpp training.cpp)
+            export_gltf.cpp plots.cpp tune.cpp learned_policy.cpp training_env.cpp training.cpp evaluate.cpp)
 target_include_directories(exozero_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(exozero_scenarios PUBLIC exozero_coupling exozero_control exozero_meshes exozero_learning muparser::muparser
                       nlohmann_json::nlohmann_json)

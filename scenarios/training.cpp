@@ -140,19 +140,19 @@ struct ProgressRow {
   long steps{0};
   int episodes{0}, failures{0};
   double meanReturn{0}, meanJ{0}, tauRms{0}, cuffRms{0};
-  double validationJ{NAN}, baselineJ{NAN};
+  double validationJ{NAN}, baselineJ{NAN}, validationIse{NAN}, baselineIse{NAN};
   double wallSeconds{0};
 };
 
 std::string progressHeader() {
   return "update,env_steps,episodes,failures,mean_return,mean_episode_J,tau_int_rms_Nm,cuff_force_rms_N,"
-         "validation_J,validation_J_itsmc,wall_s\n";
+         "validation_J,validation_J_itsmc,validation_ISE,validation_ISE_itsmc,wall_s\n";
 }
 
 std::string formatRow(const ProgressRow& r) {
-  return fmt::format("{},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.3f}\n", r.update, r.steps,
-                     r.episodes, r.failures, r.meanReturn, r.meanJ, r.tauRms, r.cuffRms, r.validationJ,
-                     r.baselineJ, r.wallSeconds);
+  return fmt::format("{},{},{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.3f}\n", r.update,
+                     r.steps, r.episodes, r.failures, r.meanReturn, r.meanJ, r.tauRms, r.cuffRms, r.validationJ,
+                     r.baselineJ, r.validationIse, r.baselineIse, r.wallSeconds);
 }
 
 /// Rows of an existing progress.csv up to `lastUpdate` (a resumed run continues after them).
@@ -170,7 +170,9 @@ std::string keptProgress(const fs::path& file, long lastUpdate) {
 void writeLearningCurves(const fs::path& out, const std::string& progressCsv) {
   const fs::path plots = out / "plots";
   fs::create_directories(plots);
-  std::string data = "# 1:update 2:mean_return 3:mean_episode_J 4:validation_J 5:validation_J_itsmc 6:tau_int_rms\n";
+  std::string data =
+      "# 1:update 2:mean_return 3:mean_episode_J 4:validation_J 5:validation_J_itsmc 6:tau_int_rms "
+      "7:validation_ISE 8:validation_ISE_itsmc\n";
   std::istringstream in(progressCsv);
   std::string line;
   std::getline(in, line);
@@ -178,18 +180,18 @@ void writeLearningCurves(const fs::path& out, const std::string& progressCsv) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x == "nan" ? "NaN" : x);
-    if (f.size() < 11) continue;
-    data += fmt::format("{} {} {} {} {} {}\n", f[0], f[4], f[5], f[8], f[9], f[6]);
+    if (f.size() < 13) continue;
+    data += fmt::format("{} {} {} {} {} {} {} {}\n", f[0], f[4], f[5], f[8], f[9], f[6], f[10], f[11]);
   }
   writeFileAtomically(plots / "learning_curves.dat", data);
   const std::string script = R"GP(# exozero train: learning curves. Re-render here: gnuplot learning_curves.gp
 set datafile missing "NaN"
 do for [ext in "png svg"] {
-  if (ext eq "png") { set terminal pngcairo size 1000,900 noenhanced font "sans,10" } else { set terminal svg size 1000,900 noenhanced font "sans,10" background "white" }
+  if (ext eq "png") { set terminal pngcairo size 1000,1200 noenhanced font "sans,10" } else { set terminal svg size 1000,1200 noenhanced font "sans,10" background "white" }
   set output "learning_curves.".ext
   set grid
   set key outside right top vertical
-  set multiplot layout 3,1 title "aitsmc+PPO training"
+  set multiplot layout 4,1 title "aitsmc+PPO training"
   set title "training episode return (env reward, before the eq. 37 cost)"
   set ylabel "return"
   unset xlabel
@@ -197,6 +199,9 @@ do for [ext in "png svg"] {
   set title "objective J = ISE + w_CE CE + w_ch chattering on the validation episodes (lower is better)"
   set ylabel "J"
   plot "learning_curves.dat" using 1:4 with linespoints lw 1.5 title "policy", "" using 1:5 with lines lw 1.5 dt 2 title "fixed-gain itsmc"
+  set title "ISE of the interaction torque on the validation episodes"
+  set ylabel "N^2 m^2 s"
+  plot "learning_curves.dat" using 1:7 with linespoints lw 1.5 title "policy", "" using 1:8 with lines lw 1.5 dt 2 title "fixed-gain itsmc"
   set title "RMS interaction torque of the training episodes"
   set ylabel "N m"
   set xlabel "PPO update"
@@ -382,6 +387,11 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
     for (const auto& e : v) s += e.J;
     return v.empty() ? NAN : s / static_cast<double>(v.size());
   };
+  auto meanIse = [](const std::vector<EpisodeStats>& v) {
+    double s = 0;
+    for (const auto& e : v) s += e.ise;
+    return v.empty() ? NAN : s / static_cast<double>(v.size());
+  };
 
   TrainingOutcome outcome;
   std::string progress;
@@ -393,9 +403,11 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
     if (fs::exists(opt.out / "best.json"))
       bestJ = json::parse(readFile(opt.out / "best.json")).at("validation_J").get<double>();
   }
-  double baselineJ = NAN;
+  double baselineJ = NAN, baselineIse = NAN;
   if (rank == 0 && !valSeeds.empty()) {
-    baselineJ = meanJ(validatePolicy(valEnv, nullptr, valSeeds, workers));
+    const std::vector<EpisodeStats> base = validatePolicy(valEnv, nullptr, valSeeds, workers);
+    baselineJ = meanJ(base);
+    baselineIse = meanIse(base);
     outcome.baselineValidationJ = baselineJ;
   }
 
@@ -423,10 +435,13 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
     if (rank == 0 && !valSeeds.empty() && cfg.validateEvery > 0 &&
         (st.update % cfg.validateEvery == 0 || last || stopNow)) {
       const learning::Policy policy = trainer.policy(pins);
-      row.validationJ = meanJ(validatePolicy(valEnv, &policy, valSeeds, workers));
+      const std::vector<EpisodeStats> val = validatePolicy(valEnv, &policy, valSeeds, workers);
+      row.validationJ = meanJ(val);
+      row.validationIse = meanIse(val);
       row.baselineJ = baselineJ;
+      row.baselineIse = baselineIse;
       outcome.lastValidationJ = row.validationJ;
-      if (row.validationJ < baselineJ && outcome.secondsToBaseline < 0) outcome.secondsToBaseline = elapsed();
+      if (row.validationIse < baselineIse && outcome.secondsToBaseline < 0) outcome.secondsToBaseline = elapsed();
       if (row.validationJ < bestJ) {
         bestJ = row.validationJ;
         policy.save(opt.out / "best.policy");

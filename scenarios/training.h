@@ -7,7 +7,8 @@
 ///   config.yaml           the configuration as given; training.json the resolved settings
 ///   ppo.csv               every PPO diagnostic per update (learning::UpdateStats)
 ///   progress.csv          per update: episodes, mean J, interaction-torque RMS, cuff-force RMS,
-///                         failures, validation J of the policy and of the fixed-gain itsmc, wall time
+///                         failures, validation J and ISE of the policy and of the fixed-gain itsmc,
+///                         wall time
 ///   checkpoint.ckpt       every checkpoint_every updates and on SIGINT/SIGTERM (resume: --resume)
 ///   policy.policy         the last policy; best.policy the best on the validation episodes
 ///   plots/learning_curves.{png,svg} (+ .gp script) when gnuplot is available
@@ -57,7 +58,7 @@ struct TrainingOutcome {
   bool interrupted{false};
   double wallSeconds{0};
   double lastValidationJ{0}, bestValidationJ{0}, baselineValidationJ{0};
-  /// Wall seconds (this run) until the validation J first went below the fixed-gain itsmc's; < 0: never.
+  /// Wall seconds (this run) until the validation ISE first went below the fixed-gain itsmc's; < 0: never.
   double secondsToBaseline{-1};
 };
 

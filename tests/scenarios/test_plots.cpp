@@ -57,7 +57,9 @@ class ScopedPath {
 };
 
 CompareReport runShortCompare(const fs::path& out, std::vector<std::string> controllers, double duration) {
-  const Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  for (auto& c : s.controllers)
+    if (c.name == "aitsmc") c.policy = "fixed";  // the figures are checked against the fixed gains
   CompareOptions o;
   o.controllers = std::move(controllers);
   o.out = out;
@@ -157,7 +159,7 @@ TEST(Plots, TwoControllerCompareWritesEveryFigureAsPngAndSvg) {
   ASSERT_EQ(rows.back().size(), 1u + 15u + 3u + 15u);
   EXPECT_NEAR(rows.back()[0], csvRow[0], 1e-9);
   EXPECT_NEAR(rows.back()[1 + 3], csvRow[1 + 3], 1e-6);  // exo q elbow flexion [rad]
-  const exo::control::ItsmcParams fixedGains;  // aitsmc without a policy runs these
+  const exo::control::ItsmcParams fixedGains;  // aitsmc with policy: fixed runs these
   for (const auto& r : rows)
     for (int j = 0; j < 5; ++j) {
       ASSERT_DOUBLE_EQ(r[19 + j], fixedGains.k1[j]);

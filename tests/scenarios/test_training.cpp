@@ -9,7 +9,10 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "human_model/population.h"
+#include "scenarios/evaluate.h"
 #include "scenarios/learned_policy.h"
+#include "scenarios/metrics.h"
 #include "scenarios/runner.h"
 #include "scenarios/training.h"
 #include "scenarios/training_env.h"
@@ -224,6 +227,55 @@ TEST(Training, BadConfigurationsGiveOneLineWithFileLineAndKey) {
       EXPECT_EQ(m.find('\n'), std::string::npos) << m;
     }
   }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ShippedPolicy, LoadsWithTheDefaultAitsmcPinsAndCompareUsesIt) {
+  const fs::path file = defaultPolicyPath();
+  ASSERT_TRUE(fs::exists(file)) << file;
+  const Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  const ControllerSpec spec = findControllerSpec(s, "aitsmc");
+  ASSERT_NO_THROW(loadGainPolicy(file, itsmcParams(spec), s.controlPeriod, s.policyPeriod));
+  const RunResult r = runController(s, spec, 0.2);
+  ASSERT_EQ(r.status, "ok");
+  EXPECT_NE(r.gainSource.find("PPO policy"), std::string::npos) << r.gainSource;
+  // The gains follow the policy's bounds: K1 in (0, 2 K1*), K3 in (1, 2 K3* - 1) clamped to k3_max.
+  const control::ItsmcParams p = itsmcParams(spec);
+  for (const auto& k : r.series.gainK1) EXPECT_TRUE(k[0] > 0 && k[0] < 2 * p.k1[0]);
+  for (const auto& k : r.series.gainK3) EXPECT_TRUE(k[0] >= 1 && k[0] <= p.k3Max);
+}
+
+TEST(Evaluate, PairedTableAgreesWithTheSingleRunsAndResumes) {
+  const fs::path dir = freshDir("evaluate");
+  EvaluateOptions o;
+  o.scenarios = {scenarioFile("paper_scenario1.yaml")};
+  o.sampledSubjects = 1;
+  o.presets = false;
+  o.controllers = {"itsmc", "aitsmc"};
+  o.duration = 0.3;
+  o.threads = 2;
+  o.out = dir / "eval";
+  const EvaluateReport a = runEvaluate(o, nullptr);
+  const auto& sc = a.summary["scenarios"]["paper_scenario1"];
+  // Independent: the same subject run directly.
+  Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
+  s.subjectParams = human::PopulationSampler(o.seed).sample(0);
+  const RunResult itsmc = runController(s, findControllerSpec(s, "itsmc"), 0.3);
+  const double ise = calcErrorMetrics(itsmc.series.t, itsmc.series.tauTrue).ise;
+  EXPECT_EQ(sc["controllers"]["itsmc"]["ISE"]["mean"].get<double>(), ise);
+  const double diff = sc["paired"]["itsmc"]["ISE"]["diff_mean"].get<double>();
+  EXPECT_DOUBLE_EQ(diff, sc["controllers"]["aitsmc"]["ISE"]["mean"].get<double>() - ise);
+  EXPECT_EQ(sc["wins"]["itsmc"].get<int>() + sc["wins"]["aitsmc"].get<int>(), 1);
+  // A rerun finds every job on disk and gives the same summary.
+  const EvaluateReport b = runEvaluate(o, nullptr);
+  EXPECT_EQ(a.summary["scenarios"].dump(), b.summary["scenarios"].dump());
+  // Other options into the same directory are refused.
+  o.seed = 1;
+  EXPECT_THROW(runEvaluate(o, nullptr), Error);
   fs::remove_all(dir);
 }
 

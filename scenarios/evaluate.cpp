@@ -1,0 +1,286 @@
+#include "scenarios/evaluate.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <ostream>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "human_model/population.h"
+#include "scenarios/compare.h"
+#include "scenarios/learned_policy.h"
+#include "scenarios/runner.h"
+
+namespace exo::scenarios {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<std::string>& evaluateMetrics() {
+  static const std::vector<std::string> m = {"ISE", "ITSE", "ACM", "CE", "chattering", "cuff_rms",
+                                             "cuff_peak", "effort_ratio", "tracking_ratio"};
+  return m;
+}
+
+namespace {
+
+struct Subject {
+  human::HumanParams params;
+  std::string source;
+};
+
+double numberOr(const json& j, double fallback) { return j.is_number() ? j.get<double>() : fallback; }
+
+/// The report's metrics of one run (null when the run did not complete).
+json reduceRun(const json& run) {
+  json m;
+  for (const char* k : {"ISE", "ITSE", "ACM", "CE", "chattering", "effort_ratio", "tracking_ratio"}) m[k] = run[k];
+  double rms = 0, peak = 0;
+  bool ok = !run["cuffs"].empty();
+  for (const auto& [name, c] : run["cuffs"].items()) {
+    ok = ok && c["rms"].is_number() && c["peak"].is_number();
+    rms += numberOr(c["rms"], 0) / static_cast<double>(run["cuffs"].size());
+    peak = std::max(peak, numberOr(c["peak"], 0));
+  }
+  m["cuff_rms"] = ok ? json(rms) : json(nullptr);
+  m["cuff_peak"] = ok ? json(peak) : json(nullptr);
+  m["status"] = run["status"];
+  return m;
+}
+
+struct Stats {
+  double mean{NAN}, sd{NAN}, min{NAN}, max{NAN};
+  int n{0};
+};
+Stats calcStats(const std::vector<double>& v) {
+  Stats s;
+  std::vector<double> x;
+  for (double a : v)
+    if (std::isfinite(a)) x.push_back(a);
+  s.n = static_cast<int>(x.size());
+  if (x.empty()) return s;
+  s.mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+  double ss = 0;
+  for (double a : x) ss += (a - s.mean) * (a - s.mean);
+  s.sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
+  s.min = *std::min_element(x.begin(), x.end());
+  s.max = *std::max_element(x.begin(), x.end());
+  return s;
+}
+json toJson(const Stats& s) {
+  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return {{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"min", num(s.min)}, {"max", num(s.max)}, {"n", s.n}};
+}
+std::vector<double> column(const std::vector<json>& jobs, const std::string& ctrl, const std::string& metric) {
+  std::vector<double> v;
+  for (const json& j : jobs) v.push_back(numberOr(j["metrics"][ctrl][metric], NAN));
+  return v;
+}
+
+}  // namespace
+
+EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
+  EXO_THROW_UNLESS(!o.scenarios.empty(), "evaluate needs at least one scenario (--scenarios)");
+  EXO_THROW_UNLESS(!o.controllers.empty(), "evaluate needs at least one controller");
+  const fs::path policy = o.policy.empty() ? defaultPolicyPath() : o.policy;
+  const bool withAitsmc = std::find(o.controllers.begin(), o.controllers.end(), "aitsmc") != o.controllers.end();
+  if (withAitsmc) EXO_THROW_UNLESS(fs::exists(policy), "policy file '{}' does not exist", policy.string());
+
+  std::vector<Scenario> scenarios;
+  for (const auto& p : o.scenarios) scenarios.push_back(loadScenario(p));
+  std::vector<Subject> subjects;
+  const human::PopulationSampler sampler(o.seed);
+  for (int i = 0; i < o.sampledSubjects; ++i) {
+    human::HumanParams h = sampler.sample(static_cast<std::uint64_t>(i));
+    subjects.push_back({h, h.name});
+  }
+  if (o.presets)
+    for (const char* p : human::subjectPresetNames()) subjects.push_back({human::makeSubject(p), std::string("preset ") + p});
+  for (const auto& h : o.extraSubjects) subjects.push_back({h, h.name});
+  EXO_THROW_UNLESS(!subjects.empty(), "evaluate needs at least one subject");
+
+  json optionsJson = {{"policy", withAitsmc ? fs::absolute(policy).lexically_normal().string() : ""},
+                      {"policy_bytes", withAitsmc ? readFile(policy).size() : 0},
+                      {"scenarios", json::array()}, {"sampled_subjects", o.sampledSubjects},
+                      {"seed", o.seed}, {"presets", o.presets}, {"controllers", o.controllers},
+                      {"duration", o.duration ? json(*o.duration) : json(nullptr)}};
+  for (const auto& p : o.scenarios) optionsJson["scenarios"].push_back(fs::absolute(p).lexically_normal().string());
+  for (const auto& s : subjects) optionsJson["subjects"].push_back(s.source);
+  const fs::path jobsDir = o.out / "jobs";
+  if (!o.out.empty()) {
+    fs::create_directories(jobsDir);
+    const fs::path optFile = o.out / "evaluate_options.json";
+    if (fs::exists(optFile)) {
+      EXO_THROW_UNLESS(json::parse(readFile(optFile)) == optionsJson,
+                       "{} holds an evaluation with other options (evaluate_options.json); use another --out",
+                       o.out.string());
+    } else {
+      writeFileAtomically(optFile, optionsJson.dump(2) + "\n");
+    }
+  }
+
+  const std::size_t nJobs = scenarios.size() * subjects.size();
+  std::vector<json> jobs(nJobs);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex printMutex;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(std::max(1, o.threads)));
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto work = [&](std::size_t w) {
+    try {
+      for (std::size_t k; (k = next++) < nJobs;) {
+        const std::size_t si = k / subjects.size(), ji = k % subjects.size();
+        const fs::path jobFile = jobsDir / fmt::format("s{}_{}.json", si, ji);
+        if (!o.out.empty() && fs::exists(jobFile)) {
+          jobs[k] = json::parse(readFile(jobFile));
+        } else {
+          Scenario s = scenarios[si];
+          s.subject = subjects[ji].params.name;
+          s.subjectParams = subjects[ji].params;
+          const RunResult base = runHumanOnly(s, o.duration);
+          json metrics;
+          for (const std::string& c : o.controllers) {
+            ControllerSpec spec = findControllerSpec(s, c);
+            if (c == "aitsmc") spec.policy = policy.string();
+            const RunResult r = runController(s, spec, o.duration);
+            metrics[c] = reduceRun(calcRunSummary(r, base));
+            if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
+          }
+          jobs[k] = {{"scenario", s.name}, {"subject", subjects[ji].source}, {"metrics", metrics}};
+          if (!o.out.empty()) writeFileAtomically(jobFile, jobs[k].dump() + "\n");
+        }
+        const std::size_t n = ++done;
+        if (progress) {
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+          std::lock_guard<std::mutex> lock(printMutex);
+          *progress << fmt::format("[{}/{}] {} / {}  ({:.0f} s, ETA {:.0f} s)\n", n, nJobs, scenarios[si].name,
+                                   subjects[ji].source, el, el / static_cast<double>(n) * static_cast<double>(nJobs - n));
+        }
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < errors.size(); ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  // Aggregation.
+  EvaluateReport rep;
+  json& sum = rep.summary;
+  sum["options"] = optionsJson;
+  sum["metric_definitions"] = metricDefinitions();
+  std::string& t = rep.table;
+  for (std::size_t si = 0; si < scenarios.size(); ++si) {
+    const Scenario& sc = scenarios[si];
+    std::vector<json> js(jobs.begin() + static_cast<long>(si * subjects.size()),
+                         jobs.begin() + static_cast<long>((si + 1) * subjects.size()));
+    json sj;
+    std::map<std::string, int> wins;
+    for (const json& j : js) {
+      std::string best;
+      double bestIse = INFINITY;
+      for (const auto& c : o.controllers) {
+        const double v = numberOr(j["metrics"][c]["ISE"], INFINITY);
+        if (v < bestIse) bestIse = v, best = c;
+      }
+      if (!best.empty()) ++wins[best];
+    }
+    t += fmt::format("\n{} ({} subjects: {} sampled with seed {}{}; {} s each)\n", sc.name, subjects.size(),
+                     o.sampledSubjects, o.seed, o.presets ? " + the 4 presets" : "",
+                     o.duration.value_or(sc.duration));
+    t += fmt::format("{:<10} {:>21} {:>21} {:>10} {:>10} {:>9} {:>9} {:>8} {:>8} {:>5}\n", "controller",
+                     "ISE mean (sd)", "ITSE mean (sd)", "CE", "chatter", "cuff rms", "cuff pk", "effort", "track",
+                     "wins");
+    for (const auto& c : o.controllers) {
+      json cj;
+      for (const auto& m : evaluateMetrics()) {
+        const std::vector<double> v = column(js, c, m);
+        cj[m] = toJson(calcStats(v));
+        json values = json::array();
+        for (double x : v) values.push_back(std::isfinite(x) ? json(x) : json(nullptr));
+        cj[m]["values"] = values;
+      }
+      int failed = 0;
+      for (const json& j : js) failed += j["metrics"][c]["status"] != "ok";
+      cj["runs_not_ok"] = failed;
+      sj["controllers"][c] = cj;
+      sj["wins"][c] = wins[c];
+      auto mean = [&](const char* m) { return cj[m]["mean"].is_number() ? cj[m]["mean"].get<double>() : NAN; };
+      auto sd = [&](const char* m) { return cj[m]["sd"].is_number() ? cj[m]["sd"].get<double>() : NAN; };
+      t += fmt::format("{:<10} {:>21} {:>21} {:>10.4g} {:>10.4g} {:>9.4g} {:>9.4g} {:>8.4g} {:>8.4g} {:>5}{}\n", c,
+                       fmt::format("{:.4g} ({:.2g})", mean("ISE"), sd("ISE")),
+                       fmt::format("{:.4g} ({:.2g})", mean("ITSE"), sd("ITSE")), mean("CE"), mean("chattering"),
+                       mean("cuff_rms"), mean("cuff_peak"), mean("effort_ratio"), mean("tracking_ratio"), wins[c],
+                       failed ? fmt::format("  ({} runs not ok)", failed) : "");
+    }
+    if (withAitsmc) {
+      t += "paired vs aitsmc (aitsmc - other; negative = aitsmc lower):\n";
+      for (const auto& c : o.controllers) {
+        if (c == "aitsmc") continue;
+        json pj;
+        for (const char* m : {"ISE", "CE", "chattering", "cuff_rms"}) {
+          const std::vector<double> a = column(js, "aitsmc", m), b = column(js, c, m);
+          std::vector<double> d;
+          int better = 0;
+          for (std::size_t i = 0; i < a.size(); ++i) {
+            d.push_back(a[i] - b[i]);
+            better += a[i] < b[i];
+          }
+          const Stats st = calcStats(d);
+          pj[m] = {{"diff_mean", std::isfinite(st.mean) ? json(st.mean) : json(nullptr)},
+                   {"diff_sd", std::isfinite(st.sd) ? json(st.sd) : json(nullptr)},
+                   {"aitsmc_lower", better}, {"n", st.n}};
+        }
+        sj["paired"][c] = pj;
+        auto f = [&](const char* m) {
+          return fmt::format("{:+.3g} ({:.2g}) lower on {}/{}", pj[m]["diff_mean"].is_number() ? pj[m]["diff_mean"].get<double>() : NAN,
+                             pj[m]["diff_sd"].is_number() ? pj[m]["diff_sd"].get<double>() : NAN,
+                             pj[m]["aitsmc_lower"].get<int>(), js.size());
+        };
+        t += fmt::format("  vs {:<10} ISE {}  CE {}  chattering {}\n", c, f("ISE"), f("CE"), f("chattering"));
+      }
+    }
+    // The paper's reductions, as ratios only (absolute values are not comparable, DESIGN.md item 8).
+    auto meanIse = [&](const std::string& c) {
+      return sj["controllers"].contains(c) && sj["controllers"][c]["ISE"]["mean"].is_number()
+                 ? sj["controllers"][c]["ISE"]["mean"].get<double>() : NAN;
+    };
+    if (withAitsmc && !sc.paperTable.empty()) {
+      json pj = {{"table", sc.paperTableName}, {"note", "relative ISE reductions 1 - ISE(aitsmc)/ISE(other); the "
+                                                        "paper's absolute values are not comparable (DESIGN.md item 8)"}};
+      for (const char* other : {"smc", "passivity", "itsmc"}) {
+        const auto pa = sc.paperTable.find("aitsmc"), po = sc.paperTable.find(other);
+        const double paper = pa != sc.paperTable.end() && po != sc.paperTable.end() ? 1.0 - pa->second.ise / po->second.ise : NAN;
+        const double ours = 1.0 - meanIse("aitsmc") / meanIse(other);
+        pj[other] = {{"ours", std::isfinite(ours) ? json(ours) : json(nullptr)},
+                     {"paper", std::isfinite(paper) ? json(paper) : json(nullptr)}};
+        if (std::isfinite(ours) || std::isfinite(paper))
+          t += fmt::format("  ISE reduction of aitsmc vs {:<9}: ours {:+.1f}%, paper ({}) {:+.1f}%\n", other,
+                           100 * ours, sc.paperTableName, 100 * paper);
+      }
+      sj["paper"] = pj;
+    }
+    sj["subjects"] = optionsJson["subjects"];
+    sum["scenarios"][sc.name] = sj;
+  }
+  for (const auto& c : o.controllers)
+    for (const auto& m : evaluateMetrics()) {
+      const Stats st = calcStats(column(jobs, c, m));
+      sum["controllers"][c][m] = {{"mean", std::isfinite(st.mean) ? json(st.mean) : json(nullptr)},
+                                  {"sd", std::isfinite(st.sd) ? json(st.sd) : json(nullptr)}, {"n", st.n}};
+    }
+  sum["subjects"] = json::array();
+  for (const auto& s : subjects) sum["subjects"].push_back({{"name", s.params.name}, {"source", s.source},
+                                                            {"mass", s.params.body_mass}, {"height", s.params.height}});
+  if (!o.out.empty()) writeFileAtomically(o.out / "summary.json", sum.dump(2) + "\n");
+  return rep;
+}
+
+}  // namespace exo::scenarios

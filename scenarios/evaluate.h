@@ -1,0 +1,54 @@
+#pragma once
+/// `exozero evaluate`: every controller on held-out subjects (sampled with a seed the policy
+/// never saw, plus the four presets) and a list of scenarios; per-controller distributions of
+/// the metrics, paired differences against aitsmc and the number of subjects each controller
+/// wins. The honest test of the trained gain policy (issue #9).
+///
+/// summary.json (and --json):
+///   scenarios.<scenario>.controllers.<name>.<metric>.{mean, sd, min, max, values[]}
+///   scenarios.<scenario>.paired.<name>.{ISE_diff_mean, ISE_diff_sd, aitsmc_better}  (aitsmc - name)
+///   scenarios.<scenario>.wins.<name>    subjects on which <name> has the lowest ISE
+///   scenarios.<scenario>.paper          the paper's ISE reductions beside ours (ratios only)
+///   controllers.<name>.<metric>.{mean, sd} over every (scenario, subject) pair
+///   subjects[]                          who was evaluated (name, source)
+/// Metrics: ISE, ITSE, ACM, CE, chattering (scenarios/compare.h definitions), cuff_rms (mean
+/// over cuffs of the RMS cuff force) [N], cuff_peak (max over cuffs) [N], effort_ratio and
+/// tracking_ratio (transparency: with exo / the same human alone).
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "human_model/human_params.h"
+
+namespace exo::scenarios {
+
+struct EvaluateOptions {
+  std::filesystem::path policy;                     ///< empty: policies/aitsmc_default.policy
+  std::vector<std::filesystem::path> scenarios;
+  int sampledSubjects{8};                           ///< from PopulationSampler(seed)
+  std::uint64_t seed{9000};                         ///< held out: training uses 1000, validation 5000
+  bool presets{true};                               ///< also male50, female50, female05, male95
+  std::vector<human::HumanParams> extraSubjects;    ///< e.g. from a subjects file
+  std::vector<std::string> controllers{"none", "gravity", "smc", "itsmc", "passivity", "aitsmc"};
+  std::optional<double> duration;                   ///< [s]; default each scenario's
+  int threads{1};
+  /// Output directory: summary.json and, per finished (scenario, subject), jobs/*.json written
+  /// atomically, so an interrupted evaluation resumes where it stopped. Empty: nothing written.
+  std::filesystem::path out;
+};
+
+struct EvaluateReport {
+  nlohmann::json summary;
+  std::string table;
+};
+
+EvaluateReport runEvaluate(const EvaluateOptions& options, std::ostream* progress);
+
+/// The metric names of the report, in table order.
+const std::vector<std::string>& evaluateMetrics();
+
+}  // namespace exo::scenarios
