@@ -1,0 +1,108 @@
+// Where the time of one control period of the full default world goes (docs/performance.md):
+// one dynamics evaluation (realize to Acceleration) with and without the muscles and the
+// armature, the sensors, the controller, the human's motor control, and the whole 1 ms period.
+#include <benchmark/benchmark.h>
+
+#include "control/registry.h"
+#include "coupling/world.h"
+#include "human_model/motor_control.h"
+
+using namespace exo;
+
+namespace {
+
+Vector5 neutral() {
+  Vector5 q;
+  q << 0.5, 0.3, 0.0, 1.57, 0.0;
+  return q;
+}
+
+coupling::WorldParams worldParams(bool human, bool armature) {
+  coupling::WorldParams p;
+  p.human = human::makeSubject("male50");
+  p.exo = makeExoParams(KinematicPreset::kAnatomical, p.human.upper_arm.length, p.human.forearm.length);
+  p.exo.reflectedInertia = armature;
+  p.withHuman = human;
+  p.strapPosture = neutral();
+  return p;
+}
+
+/// One dynamics evaluation: positions perturbed so every stage recomputes.
+void BM_WorldRealizeAcceleration(benchmark::State& st) {
+  coupling::World w(worldParams(st.range(0) != 0, st.range(1) != 0));
+  w.reset(neutral(), Vector5::Constant(0.1));
+  SimTK::State s = w.state();
+  const auto& sys = w.exo().matter().getMultibodySystem();
+  double d = 0;
+  for (auto _ : st) {
+    d = -d + 1e-9;
+    s.updQ()[0] += d;  // invalidates Position and above
+    sys.realize(s, SimTK::Stage::Acceleration);
+    benchmark::DoNotOptimize(s.getUDot()[0]);
+  }
+}
+BENCHMARK(BM_WorldRealizeAcceleration)->ArgNames({"human", "armature"})
+    ->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
+
+void BM_WorldObserve(benchmark::State& st) {
+  coupling::World w(worldParams(true, true));
+  w.reset(neutral(), Vector5::Zero());
+  for (auto _ : st) benchmark::DoNotOptimize(w.observe().tauInt[0]);
+}
+BENCHMARK(BM_WorldObserve);
+
+void BM_ItsmcUpdate(benchmark::State& st) {
+  coupling::World w(worldParams(true, true));
+  w.reset(neutral(), Vector5::Zero());
+  auto ctrl = control::buildController({"itsmc", {}, {}}, w.params().exo, 0.001, 0.01);
+  Observation o = w.observe();
+  for (auto _ : st) {
+    o.t += 0.001;
+    o.q[0] += 1e-6;  // a new configuration each period, as in a run
+    benchmark::DoNotOptimize(ctrl->controller().update(o)[0]);
+  }
+}
+BENCHMARK(BM_ItsmcUpdate);
+
+void BM_MotorControlUpdate(benchmark::State& st) {
+  const auto p = human::makeSubject("male50");
+  human::MotorController mc(p, human::IntendedMotion(neutral()).sinusoid(3, 0.3, 0.5, 1e6));
+  double t = 0;
+  for (auto _ : st) {
+    t += 0.001;
+    benchmark::DoNotOptimize(mc.update({t, neutral(), Vector5::Zero(), human::MuscleVector::Constant(0.1),
+                                        human::TorqueActuatorVector::Zero()}).muscle_excitation[0]);
+  }
+}
+BENCHMARK(BM_MotorControlUpdate);
+
+/// One control period of the full default world: sensors, itsmc, motor control, 1 ms RK-Merson.
+void BM_FullWorldControlPeriod(benchmark::State& st) {
+  const auto p = worldParams(true, true);
+  coupling::World w(p);
+  auto ctrl = control::buildController({"itsmc", {}, {}}, p.exo, p.controlPeriod, 0.01);
+  human::MotorController hm(p.human, human::IntendedMotion(neutral()).sinusoid(3, 0.3, 0.5, 1e6));
+  w.reset(neutral(), Vector5::Zero());
+  for (auto _ : st) {
+    w.setExoCommand(ctrl->controller().update(w.observe()));
+    w.setHumanControls(hm.update({w.time(), w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
+                                  w.human().getTorqueActivations(w.state())}));
+    if (w.step() != coupling::StepStatus::kOk) st.SkipWithError("world diverged");
+  }
+  st.counters["steps_per_period"] = benchmark::Counter(static_cast<double>(w.integratorSteps()) /
+                                                       static_cast<double>(st.iterations()));
+}
+BENCHMARK(BM_FullWorldControlPeriod);
+
+/// The bare integrator part of a period: the same world with its inputs held.
+void BM_FullWorldStepOnly(benchmark::State& st) {
+  coupling::World w(worldParams(true, true));
+  w.reset(neutral(), Vector5::Zero());
+  for (auto _ : st)
+    if (w.step() != coupling::StepStatus::kOk) st.SkipWithError("world diverged");
+}
+BENCHMARK(BM_FullWorldStepOnly);
+
+}  // namespace
+
+BENCHMARK_MAIN();
