@@ -65,6 +65,7 @@ class World {
   World& operator=(const World&) = delete;
 
   const WorldParams& params() const { return m_p; }
+  const SimTK::MultibodySystem& system() const { return m_system; }
   bool hasExo() const { return m_exo.has_value(); }
   bool hasHuman() const { return m_human.has_value(); }
   const ExoBuilder& exo() const { return *m_exo; }

@@ -1,6 +1,7 @@
 #include "exo_model/exo_builder.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include "core/error.h"
 
@@ -81,45 +82,110 @@ class JointFriction : public SimTK::Force::Custom::Implementation {
   std::array<ActuatorParams, kNumJoints> m_act;
 };
 
+/// What the mass matrix and the Jacobians need of the chain: the link mobilized bodies, each
+/// Pin's M frame in its link (the joint axis is z_M, through the M origin) and the link mass
+/// properties (about the COM, link axes), all fixed at build time.
+struct ExoChain {
+  std::array<SimTK::MobilizedBodyIndex, kNumJoints> links;
+  std::array<Transform, kNumJoints> X_BM;
+  std::array<LinkInertia, kNumJoints> inertia;
+
+  using Links = std::array<SimTK::MobilizedBodyIndex, kNumJoints>;
+  using Frames = std::array<Transform, kNumJoints>;
+  using Inertias = std::array<LinkInertia, kNumJoints>;
+
+  /// Joint axes a_i (unit) and points p_i on them, in ground. Stage::Position.
+  static void calcAxes(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                       const Links& links, const Frames& X_BM, std::array<Vec3, kNumJoints>& a,
+                       std::array<Vec3, kNumJoints>& p, Frames* X_GB = nullptr) {
+    for (std::size_t i = 0; i < kNumJoints; ++i) {
+      const Transform& X = matter.getMobilizedBody(links[i]).getBodyTransform(s);
+      const Transform X_GM = X * X_BM[i];
+      a[i] = X_GM.z().asVec3();
+      p[i] = X_GM.p();
+      if (X_GB) (*X_GB)[i] = X;
+    }
+  }
+
+  /// Composite rigid-body algorithm about the ground origin (see calcLinkMassMatrix).
+  static Matrix5 calcMassMatrix(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                                const Links& links, const Frames& X_BM, const Inertias& inertia) {
+    std::array<Vec3, kNumJoints> a, p;
+    Frames X;
+    calcAxes(matter, s, links, X_BM, a, p, &X);
+    // Composite spatial inertia of links k..4 about the ground origin, ground axes, kept as
+    // (mass m, first moment h = m c, rotational inertia about the origin J): spatial momentum
+    // [J w + h x v; m v - h x w] for the spatial velocity [w; v] of the point at the origin.
+    double m = 0;
+    Vector3 h = Vector3::Zero();
+    Matrix3 J = Matrix3::Zero();
+    Matrix5 M;
+    std::array<Vector3, kNumJoints> ae, ve;
+    for (std::size_t i = 0; i < kNumJoints; ++i) {
+      ae[i] = toVector3(a[i]);
+      ve[i] = toVector3(p[i]).cross(ae[i]);  // H_i = [a_i; p_i x a_i]
+    }
+    for (int k = kNumJoints - 1; k >= 0; --k) {
+      const std::size_t uk = static_cast<std::size_t>(k);
+      const LinkInertia& L = inertia[uk];
+      Matrix3 R;
+      for (int r = 0; r < 3; ++r)
+        for (int q = 0; q < 3; ++q) R(r, q) = X[uk].R().asMat33()(r, q);
+      const Vector3 c = toVector3(X[uk].p()) + R * L.com;
+      J += R * L.inertiaCom * R.transpose() + L.mass * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());
+      h += L.mass * c;
+      m += L.mass;
+      // Column k against every inboard joint i <= k: M_ik = H_i^T K_k H_k.
+      const Vector3 hw = J * ae[uk] + h.cross(ve[uk]);  // angular part of K_k H_k
+      const Vector3 hv = m * ve[uk] - h.cross(ae[uk]);  // linear part
+      for (int i = 0; i <= k; ++i) {
+        const std::size_t ui = static_cast<std::size_t>(i);
+        M(i, k) = M(k, i) = ae[ui].dot(hw) + ve[ui].dot(hv);
+      }
+    }
+    return M;
+  }
+};
+
 /// Reflected rotor inertia D = diag(J_r N^2) added exactly to the exo's diagonal of M, with no
 /// extra bodies or constraints. Created after every other force element of the system, so the
 /// force arrays it receives already hold all other applied forces f. The exo's rows of the
 /// dynamics are then M_e q'' = b with b = f_e - c_e (Simbody's residual at q'' = 0; M is block
 /// diagonal between the exo and the human, who share no bodies). With the armature the true
 /// accelerations solve (M_e + D) x = b, so this element applies -D x and Simbody's forward
-/// dynamics returns exactly x.
+/// dynamics returns exactly x. M_e comes from the composite rigid-body algorithm on the five
+/// links (ExoChain), not from n products M e_c; the residual's buffers are kept between calls.
 class ArmatureForce : public SimTK::Force::Custom::Implementation {
  public:
-  ArmatureForce(const SimTK::SimbodyMatterSubsystem& matter,
-                std::array<SimTK::MobilizedBodyIndex, kNumJoints> links, Vector5 armature)
-      : m_matter(matter), m_links(links), m_D(std::move(armature)) {}
+  ArmatureForce(const SimTK::SimbodyMatterSubsystem& matter, ExoChain chain, Vector5 armature)
+      : m_matter(matter), m_chain(std::move(chain)), m_D(std::move(armature)) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<Vec3>&, SimTK::Vector& mobilityForces) const override {
     std::array<int, kNumJoints> idx{};
-    for (int i = 0; i < kNumJoints; ++i)
-      idx[static_cast<std::size_t>(i)] = m_matter.getMobilizedBody(m_links[static_cast<std::size_t>(i)]).getFirstUIndex(s);
-    SimTK::Vector zero(m_matter.getNumMobilities(), 0.0), residual;
-    m_matter.calcResidualForceIgnoringConstraints(s, mobilityForces, bodyForces, zero, residual);
-    Vector5 b;
-    Matrix5 Me;
-    SimTK::Vector e(m_matter.getNumMobilities(), 0.0), Mcol;
-    for (int c = 0; c < kNumJoints; ++c) {
-      b[c] = -residual[idx[static_cast<std::size_t>(c)]];
-      e[idx[static_cast<std::size_t>(c)]] = 1.0;
-      m_matter.multiplyByM(s, e, Mcol);
-      e[idx[static_cast<std::size_t>(c)]] = 0.0;
-      for (int r = 0; r < kNumJoints; ++r) Me(r, c) = Mcol[idx[static_cast<std::size_t>(r)]];
+    for (std::size_t i = 0; i < kNumJoints; ++i)
+      idx[i] = m_matter.getMobilizedBody(m_chain.links[i]).getFirstUIndex(s);
+    const int nu = m_matter.getNumMobilities();
+    if (m_zeroUDot.size() != nu) {
+      m_zeroUDot.resize(nu);
+      m_zeroUDot.setToZero();
     }
+    m_matter.calcResidualForceIgnoringConstraints(s, mobilityForces, bodyForces, m_zeroUDot, m_residual);
+    Vector5 b;
+    for (std::size_t c = 0; c < kNumJoints; ++c) b[static_cast<int>(c)] = -m_residual[idx[c]];
+    Matrix5 Me = ExoChain::calcMassMatrix(m_matter, s, m_chain.links, m_chain.X_BM, m_chain.inertia);
     Me.diagonal() += m_D;
     const Vector5 x = Me.ldlt().solve(b);
-    for (int i = 0; i < kNumJoints; ++i) mobilityForces[idx[static_cast<std::size_t>(i)]] -= m_D[i] * x[i];
+    for (std::size_t i = 0; i < kNumJoints; ++i)
+      mobilityForces[idx[i]] -= m_D[static_cast<int>(i)] * x[static_cast<int>(i)];
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
 
  private:
   const SimTK::SimbodyMatterSubsystem& m_matter;
-  std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
+  ExoChain m_chain;
   Vector5 m_D;
+  // Scratch reused between evaluations (one system is stepped by one thread at a time).
+  mutable SimTK::Vector m_zeroUDot, m_residual;
 };
 
 }  // namespace
@@ -145,6 +211,7 @@ ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForc
     if (k == 0) X_PF = X_GB * X_PF;
     MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
     m_links[static_cast<std::size_t>(k)] = pin.getMobilizedBodyIndex();
+    m_X_BM[static_cast<std::size_t>(k)] = X_BM;
     parent = pin;
   }
 
@@ -204,7 +271,7 @@ void ExoBuilder::addArmature(SimTK::GeneralForceSubsystem& forces) const {
   Vector5 D;
   for (int i = 0; i < kNumJoints; ++i) D[i] = m_params.actuators[static_cast<std::size_t>(i)].reflectedInertia();
   if (D.maxCoeff() <= 0) return;
-  SimTK::Force::Custom(forces, new ArmatureForce(m_matter, m_links, D));
+  SimTK::Force::Custom(forces, new ArmatureForce(m_matter, {m_links, m_X_BM, m_params.links}, D));
 }
 
 double ExoBuilder::calcRotorKineticEnergy(const SimTK::State& s) const {
@@ -250,23 +317,25 @@ std::array<int, kNumJoints> ExoBuilder::uIndices(const SimTK::State& s) const {
 }
 
 Matrix35 ExoBuilder::calcStationJacobian(const SimTK::State& s, int l, const Vector3& p_L) const {
-  SimTK::Matrix JS;
-  m_matter.calcStationJacobian(s, link(l).getMobilizedBodyIndex(), toVec3(p_L), JS);
-  const auto idx = uIndices(s);
-  Matrix35 J;
-  for (int c = 0; c < kNumJoints; ++c)
-    for (int r = 0; r < 3; ++r) J(r, c) = JS(r, idx[static_cast<std::size_t>(c)]);
-  return J;
+  return calcFrameJacobian(s, l, p_L).bottomRows<3>();
 }
 
 Matrix65 ExoBuilder::calcFrameJacobian(const SimTK::State& s, int l, const Vector3& p_L) const {
-  SimTK::Matrix JF;
-  m_matter.calcFrameJacobian(s, link(l).getMobilizedBodyIndex(), toVec3(p_L), JF);
-  const auto idx = uIndices(s);
-  Matrix65 J;
-  for (int c = 0; c < kNumJoints; ++c)
-    for (int r = 0; r < 6; ++r) J(r, c) = JF(r, idx[static_cast<std::size_t>(c)]);
+  EXO_DEMAND(l >= 0 && l < kNumJoints, "link index {}", l);
+  std::array<Vec3, kNumJoints> a, p;
+  ExoChain::calcAxes(m_matter, s, m_links, m_X_BM, a, p);
+  const Vec3 pt = link(l).getBodyTransform(s) * toVec3(p_L);
+  Matrix65 J = Matrix65::Zero();
+  for (int c = 0; c <= l; ++c) {
+    const std::size_t uc = static_cast<std::size_t>(c);
+    const Vec3 v = a[uc] % (pt - p[uc]);
+    J.col(c) << a[uc][0], a[uc][1], a[uc][2], v[0], v[1], v[2];
+  }
   return J;
+}
+
+Matrix5 ExoBuilder::calcLinkMassMatrix(const SimTK::State& s) const {
+  return ExoChain::calcMassMatrix(m_matter, s, m_links, m_X_BM, m_params.links);
 }
 
 ExoSystem::ExoSystem(const ExoParams& params) : m_matter(m_system), m_forces(m_system) {

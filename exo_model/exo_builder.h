@@ -49,10 +49,18 @@ class ExoBuilder {
   Vector3 findStationInGround(const SimTK::State& s, int link, const Vector3& p_L) const;
   /// Position in ground of a named frame (params().frames).
   Vector3 findFrameOrigin(const SimTK::State& s, const std::string& frame) const;
-  /// Translational Jacobian d p_G / d q of a point fixed on a link (3x5, exo joint order).
+  /// Translational Jacobian d p_G / d q of a point fixed on a link (3x5, exo joint order): the
+  /// lower rows of calcFrameJacobian.
   Matrix35 calcStationJacobian(const SimTK::State& s, int link, const Vector3& p_L) const;
-  /// Spatial Jacobian [omega; v] of a frame fixed on a link, about that point (6x5).
+  /// Spatial Jacobian [omega; v] of a frame fixed on a link, about that point (6x5). Computed
+  /// from the joint axes in ground (column i <= link: [a_i; a_i x (p - p_i)]), no system-sized
+  /// matrices; Stage::Position.
   Matrix65 calcFrameJacobian(const SimTK::State& s, int link, const Vector3& p_L) const;
+  /// Joint-space mass matrix of the rigid links alone (no reflected inertia), 5x5 [kg m^2]:
+  /// M_ij = H_i^T K_max(i,j) H_j with H_i joint i's spatial axis in ground and K_k the composite
+  /// spatial inertia of links k..4 about the ground origin (composite rigid-body algorithm).
+  /// It is the exo's block of the system's M (the exo shares no bodies). Stage::Position.
+  Matrix5 calcLinkMassMatrix(const SimTK::State& s) const;
 
   /// Adds the armature element; call once, after every other force element of the system.
   void addArmature(SimTK::GeneralForceSubsystem& forces) const;
@@ -66,6 +74,7 @@ class ExoBuilder {
   SimTK::SimbodyMatterSubsystem& m_matter;
   ExoParams m_params;
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
+  std::array<SimTK::Transform, kNumJoints> m_X_BM;  ///< each Pin's M frame in its link (axis z_M)
   mutable bool m_armatureAdded{false};
   SimTK::Force::DiscreteForces m_actuation;
 };

@@ -1,3 +1,6 @@
 add_executable(bench_world bench_world.cpp)
 target_link_libraries(bench_world PRIVATE exozero_coupling exozero_control benchmark::benchmark)
 target_precompile_headers(bench_world REUSE_FROM exozero_exo_model)
+add_executable(profile_world profile_world.cpp)
+target_link_libraries(profile_world PRIVATE exozero_coupling exozero_control)
+target_precompile_headers(profile_world REUSE_FROM exozero_exo_model)

@@ -32,7 +32,7 @@ void BM_WorldRealizeAcceleration(benchmark::State& st) {
   coupling::World w(worldParams(st.range(0) != 0, st.range(1) != 0));
   w.reset(neutral(), Vector5::Constant(0.1));
   SimTK::State s = w.state();
-  const auto& sys = w.exo().matter().getMultibodySystem();
+  const auto& sys = w.system();
   double d = 0;
   for (auto _ : st) {
     d = -d + 1e-9;

@@ -230,3 +230,55 @@ TEST(ExoDynamics, NominalModelWithMassErrorScalesGravity) {
 
 }  // namespace
 }  // namespace exo
+
+namespace exo {
+namespace {
+
+/// The composite-rigid-body mass matrix and the axis-based frame Jacobian of ExoBuilder against
+/// Simbody's own calcM and calcFrameJacobian (independent code paths), with the exo sharing its
+/// system with another chain so the exo's mobilities are not the first ones.
+void checkMassMatrixAndJacobians(KinematicPreset preset, std::uint64_t seed) {
+  const ExoParams p = makeExoParams(preset);
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter(system);
+  SimTK::GeneralForceSubsystem forces(system);
+  SimTK::MobilizedBody::Pin other(matter.Ground(), SimTK::Transform(), SimTK::Body::Rigid(
+      SimTK::MassProperties(2.0, SimTK::Vec3(0, -0.1, 0), SimTK::Inertia(0.05))), SimTK::Transform());
+  const ExoBuilder exo(matter, forces, p, SimTK::Transform(SimTK::Rotation(0.3, SimTK::YAxis), SimTK::Vec3(0.02, -0.01, 0.03)));
+  system.realizeTopology();
+  SimTK::State s = system.getDefaultState();
+  Rng rng = makeRng(seed);
+  for (int n = 0; n < 20; ++n) {
+    exo.setQ(s, test::randomQ(p, rng));
+    other.setOneQ(s, 0, sampleUniform(rng, -1, 1));
+    system.realize(s, SimTK::Stage::Position);
+    const auto idx = exo.uIndices(s);
+    EXPECT_NE(idx[0], 0);
+    SimTK::Matrix Mfull;
+    matter.calcM(s, Mfull);
+    const Matrix5 M = exo.calcLinkMassMatrix(s);
+    for (int r = 0; r < kNumJoints; ++r)
+      for (int c = 0; c < kNumJoints; ++c)
+        EXPECT_NEAR(M(r, c), Mfull(idx[static_cast<std::size_t>(r)], idx[static_cast<std::size_t>(c)]), 1e-13)
+            << "sample " << n << " M(" << r << "," << c << ")";
+    for (const ExoFrameSpec& f : p.frames) {
+      SimTK::Matrix JF;
+      matter.calcFrameJacobian(s, exo.link(f.link).getMobilizedBodyIndex(), toVec3(f.p_L), JF);
+      const Matrix65 J = exo.calcFrameJacobian(s, f.link, f.p_L);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < kNumJoints; ++c)
+          EXPECT_NEAR(J(r, c), JF(r, idx[static_cast<std::size_t>(c)]), 1e-14) << f.name << " sample " << n;
+    }
+  }
+}
+
+TEST(ExoDynamics, CompositeBodyMassMatrixAndAxisJacobiansEqualSimbodys_Anatomical) {
+  checkMassMatrixAndJacobians(KinematicPreset::kAnatomical, 71);
+}
+
+TEST(ExoDynamics, CompositeBodyMassMatrixAndAxisJacobiansEqualSimbodys_SeedDh) {
+  checkMassMatrixAndJacobians(KinematicPreset::kSeedDh, 72);
+}
+
+}  // namespace
+}  // namespace exo
