@@ -86,13 +86,14 @@ class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
     // Muscles: each path computed once per evaluation.
     const BodyPoses X = m_h.getBodyPoses(s);
     const auto V = m_h.getBodyVelocities(s);
+    PathGeometry& path = m_path;  // scratch: no allocation per evaluation
     for (int i = 0; i < kNumMuscles; ++i) {
-      const PathGeometry path = m.geometry.calcPath(i, X);
+      m.geometry.calcPath(i, X, path);
       const MuscleKinematics k = human::calcMuscleKinematics(
           m.params.muscles[static_cast<std::size_t>(i)], m.params.curves, m.max_force[i],
           path.length, calcPathLengtheningSpeed(path, X, V));
       const double a = std::clamp(z(s, i), 0.0, 1.0);
-      m_h.addPathForces(s, path, a * k.active_factor + k.passive_force, bodyForces);
+      m_h.addPathForces(s, X, path, a * k.active_factor + k.passive_force, bodyForces);
     }
     // Joint torques: torque actuators, reserves, passive joints (convention order).
     Vector5 tau = m_h.calcPassiveJointTorques(s);
@@ -141,6 +142,7 @@ class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
   HumanHandles m_h;
   mutable SimTK::ZIndex m_z0;
   mutable SimTK::DiscreteVariableIndex m_dv;
+  mutable PathGeometry m_path;  ///< scratch of calcForce (one system, one thread at a time)
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -279,9 +281,13 @@ MuscleVector HumanHandles::calcMuscleLengtheningSpeeds(const State& s) const {
 
 void HumanHandles::addPathForces(const State& s, const PathGeometry& path, double T,
                                  SimTK::Vector_<SpatialVec>& F) const {
+  addPathForces(s, getBodyPoses(s), path, T, F);
+}
+
+void HumanHandles::addPathForces(const State& s, const BodyPoses& X, const PathGeometry& path,
+                                 double T, SimTK::Vector_<SpatialVec>& F) const {
   const std::array<SimTK::MobilizedBodyIndex, kNumPathBodies> mob = {
       SimTK::GroundIndex, upper_arm, forearm};
-  const BodyPoses X = getBodyPoses(s);
   for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
     const PathNode& a = path.nodes[i];
     const PathNode& b = path.nodes[i + 1];
@@ -329,6 +335,23 @@ std::array<MuscleKinematics, kNumMuscles> HumanHandles::calcMuscleKinematics(con
         params().muscles[static_cast<std::size_t>(i)], params().curves, m_model->max_force[i], L[i],
         v[i]);
   return k;
+}
+
+void HumanHandles::calcMomentArmsAndKinematics(const State& s, MomentArmMatrix& r,
+                                               std::array<MuscleKinematics, kNumMuscles>& k) const {
+  const BodyPoses X = getBodyPoses(s);
+  const auto V = getBodyVelocities(s);
+  PathGeometry path;
+  SimTK::Vector_<SpatialVec> F(m_matter->getNumBodies());
+  for (int i = 0; i < kNumMuscles; ++i) {
+    m_model->geometry.calcPath(i, X, path);
+    F.setToZero();
+    addPathForces(s, X, path, 1.0, F);
+    r.row(i) = toJointForces(s, F).transpose();
+    k[static_cast<std::size_t>(i)] = human::calcMuscleKinematics(
+        params().muscles[static_cast<std::size_t>(i)], params().curves, m_model->max_force[i],
+        path.length, calcPathLengtheningSpeed(path, X, V));
+  }
 }
 
 MuscleVector HumanHandles::calcMuscleForces(const State& s) const {

@@ -85,6 +85,9 @@ class HumanHandles {
   MomentArmMatrix calcMomentArms(const SimTK::State& s) const;
   /// Fibre state and force factors of each muscle (Stage::Velocity).
   std::array<MuscleKinematics, kNumMuscles> calcMuscleKinematics(const SimTK::State& s) const;
+  /// calcMomentArms and calcMuscleKinematics together, each path computed once (Stage::Velocity).
+  void calcMomentArmsAndKinematics(const SimTK::State& s, MomentArmMatrix& r,
+                                   std::array<MuscleKinematics, kNumMuscles>& k) const;
   /// Tendon forces at the state's activations [N] (Stage::Velocity).
   MuscleVector calcMuscleForces(const SimTK::State& s) const;
   /// Passive joint torques (stiffness, damping, limits), convention order (Stage::Velocity).
@@ -104,6 +107,8 @@ class HumanHandles {
   Vector5 toJointForces(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& F) const;
   void addPathForces(const SimTK::State& s, const PathGeometry& path, double tension,
                      SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
+  void addPathForces(const SimTK::State& s, const BodyPoses& X, const PathGeometry& path,
+                     double tension, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
   friend class HumanArmForceImpl;
 };
 

@@ -164,10 +164,15 @@ StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const
   h.setJointAngles(m_state, q);
   h.setJointSpeeds(m_state, qd);
   m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-  const MomentArmMatrix r = h.calcMomentArms(m_state);
-  const auto kin = h.calcMuscleKinematics(m_state);
+  return solveAtCurrentState(tau);
+}
+
+StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau) {
+  const HumanHandles& h = m_internal->handles();
   StaticOptimizationInput in;
-  in.moment_arms = r;
+  std::array<MuscleKinematics, kNumMuscles> kin;
+  h.calcMomentArmsAndKinematics(m_state, in.moment_arms, kin);
+  const MomentArmMatrix& r = in.moment_arms;
   MuscleVector passive;
   for (int i = 0; i < kNumMuscles; ++i) {
     in.active_factor[i] = kin[static_cast<std::size_t>(i)].active_factor;
@@ -198,12 +203,8 @@ HumanControls MotorController::update(const ArmSensing& s) {
 
   const HumanHandles& h = m_internal->handles();
   const DesiredMotion d = m_motion.evaluate(s.time);
-  // Feed-forward: inverse dynamics of its own arm along the intended motion.
-  h.setJointAngles(m_state, d.q);
-  h.setJointSpeeds(m_state, d.qd);
-  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-  const Vector5 tauFF = h.calcInverseDynamics(m_state, d.qdd);
-  // Delayed PD feedback.
+  // Delayed PD feedback (first, so that the internal state is left at the intended one, where
+  // the feed-forward and the static optimisation are evaluated: one realize fewer).
   const Sample fb = delayed(s.time, m_subject.sensory_delay);
   const Vector5 w = 2 * kPi * m_params.natural_frequency;
   const Vector5 accFB = w.cwiseProduct(w).cwiseProduct(d.q - fb.q) +
@@ -212,11 +213,16 @@ HumanControls MotorController::update(const ArmSensing& s) {
   h.setJointSpeeds(m_state, fb.qd);
   m_internal->system().realize(m_state, SimTK::Stage::Velocity);
   const Vector5 tauFB = h.calcInverseDynamics(m_state, accFB) - h.calcInverseDynamics(m_state, Vector5::Zero());  // M(q_s) accFB
+  // Feed-forward: inverse dynamics of its own arm along the intended motion.
+  h.setJointAngles(m_state, d.q);
+  h.setJointSpeeds(m_state, d.qd);
+  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
+  const Vector5 tauFF = h.calcInverseDynamics(m_state, d.qdd);
   m_lastTremor = nextTremor();
   m_lastTorque = tauFF + tauFB + m_lastTremor;
   // Muscle geometry, force-length-velocity and passive torques are planned at the intended
   // state (the sensed one is a delay old and would lag the plan during motion).
-  m_lastSolution = solveForTorque(d.q, d.qd, m_lastTorque);
+  m_lastSolution = solveAtCurrentState(m_lastTorque);
 
   HumanControls c;
   const double dt = m_params.control_period;

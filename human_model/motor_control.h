@@ -98,6 +98,8 @@ class MotorController {
     Vector5 q, qd;
   };
   Sample delayed(double t, double delay) const;
+  /// solveForTorque at the internal state as it is (set and realised to Velocity).
+  StaticOptimizationResult solveAtCurrentState(const Vector5& tau);
   Vector5 nextTremor();
 
   HumanParams m_subject;

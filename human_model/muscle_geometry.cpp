@@ -145,9 +145,17 @@ double wrapAngle(double a) {  // to [0, 2 pi)
 }  // namespace
 
 PathGeometry MuscleGeometry::calcPath(int muscle, const BodyPoses& X_GB) const {
+  PathGeometry out;
+  calcPath(muscle, X_GB, out);
+  return out;
+}
+
+void MuscleGeometry::calcPath(int muscle, const BodyPoses& X_GB, PathGeometry& out) const {
   EXO_DEMAND(muscle >= 0 && muscle < kNumMuscles, "muscle index {}", muscle);
   const MusclePathSpec& spec = m_paths[static_cast<std::size_t>(muscle)];
-  PathGeometry out;
+  out.length = 0;
+  out.nodes.clear();
+  out.wrapping = false;
   const std::size_t n = spec.points.size();
   for (std::size_t i = 0; i < n; ++i) {
     const PathPoint& pt = spec.points[i];
@@ -192,7 +200,6 @@ PathGeometry MuscleGeometry::calcPath(int muscle, const BodyPoses& X_GB) const {
   }
   for (std::size_t i = 0; i + 1 < out.nodes.size(); ++i)
     if (out.nodes[i].straightToNext) out.length += (out.nodes[i + 1].p_G - out.nodes[i].p_G).norm();
-  return out;
 }
 
 double calcPathLengtheningSpeed(const PathGeometry& path, const BodyPoses& X_GB,

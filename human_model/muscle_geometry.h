@@ -71,6 +71,8 @@ class MuscleGeometry {
 
   /// Path at the given body poses.
   PathGeometry calcPath(int muscle, const BodyPoses& X_GB) const;
+  /// The same into `out`, reusing its node storage (no allocation once it has grown).
+  void calcPath(int muscle, const BodyPoses& X_GB, PathGeometry& out) const;
   /// Musculotendon length at the zero posture (arm hanging, elbow extended) [m].
   double lengthAtZeroPosture(int muscle) const;
   /// Body poses of a planar test configuration: shoulder flexion q0 about G's z, elbow flexion

@@ -12,13 +12,18 @@ namespace exo::human {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, const VectorXd& lo,
-                       const VectorXd& hi, const VectorXd& x0, int maxIterations) {
+namespace {
+// Working storage of the active-set QP on the stack: up to kMaxQp variables + equality rows
+// (static optimisation has 10 + 5), so no iteration allocates; larger problems use the heap.
+constexpr int kMaxQp = 16;
+using KktMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxQp, kMaxQp>;
+using KktVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxQp, 1>;
+
+template <class Mat, class Vec>
+BoxQpResult solveBoxQpImpl(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, const VectorXd& lo,
+                           const VectorXd& hi, const VectorXd& x0, int maxIterations) {
   const int n = static_cast<int>(x0.size());
   const int m = static_cast<int>(A.rows());
-  EXO_DEMAND(H.rows() == n && H.cols() == n && c.size() == n && lo.size() == n && hi.size() == n &&
-                 (m == 0 || A.cols() == n),
-             "box QP dimensions");
   BoxQpResult r;
   r.x = x0.cwiseMax(lo).cwiseMin(hi);
   // Working set: -1 at lower bound, +1 at upper, 0 free. Start with the variables that sit on
@@ -29,15 +34,21 @@ BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, 
     else if (r.x[i] >= hi[i]) ws[static_cast<std::size_t>(i)] = +1;
   }
   const double scale = 1.0 + H.cwiseAbs().maxCoeff();
+  std::vector<int> freeIdx;
+  freeIdx.reserve(static_cast<std::size_t>(n));
+  Vec g(n), p(n), lambda(m), mu(n), rhs;
+  Mat K;
+  Eigen::CompleteOrthogonalDecomposition<Mat> cod;
   for (r.iterations = 0; r.iterations < maxIterations; ++r.iterations) {
-    std::vector<int> freeIdx;
+    freeIdx.clear();
     for (int i = 0; i < n; ++i)
       if (ws[static_cast<std::size_t>(i)] == 0) freeIdx.push_back(i);
     const int nf = static_cast<int>(freeIdx.size());
-    const VectorXd g = H * r.x + c;
+    g.noalias() = H * r.x;
+    g += c;
     // Equality-constrained step on the free variables: [H_FF  A_F'; A_F 0] [p; -lambda] = [-g_F; 0].
-    MatrixXd K = MatrixXd::Zero(nf + m, nf + m);
-    VectorXd rhs = VectorXd::Zero(nf + m);
+    K.setZero(nf + m, nf + m);
+    rhs.setZero(nf + m);
     for (int a = 0; a < nf; ++a) {
       for (int b = 0; b < nf; ++b) K(a, b) = H(freeIdx[a], freeIdx[b]);
       for (int k = 0; k < m; ++k) {
@@ -46,16 +57,18 @@ BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, 
       }
       rhs[a] = -g[freeIdx[a]];
     }
-    VectorXd lambda = VectorXd::Zero(m);
-    VectorXd p = VectorXd::Zero(n);
+    lambda.setZero(m);
+    p.setZero(n);
     if (nf + m > 0) {
-      const VectorXd sol = K.completeOrthogonalDecomposition().solve(rhs);
+      cod.compute(K);
+      const Vec sol = cod.solve(rhs);
       for (int a = 0; a < nf; ++a) p[freeIdx[a]] = sol[a];
       lambda = -sol.tail(m);
     }
     if (p.cwiseAbs().maxCoeff() <= 1e-13 * (1.0 + r.x.cwiseAbs().maxCoeff())) {
       // Stationary on this working set: check the bound multipliers mu = g - A' lambda.
-      const VectorXd mu = m > 0 ? VectorXd(g - A.transpose() * lambda) : g;
+      mu = g;
+      if (m > 0) mu.noalias() -= A.transpose() * lambda;
       int worst = -1;
       double worstVal = -1e-11 * scale;
       for (int i = 0; i < n; ++i) {
@@ -93,6 +106,19 @@ BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, 
     }
   }
   return r;
+}
+
+}  // namespace
+
+BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, const VectorXd& lo,
+                       const VectorXd& hi, const VectorXd& x0, int maxIterations) {
+  const int n = static_cast<int>(x0.size());
+  const int m = static_cast<int>(A.rows());
+  EXO_DEMAND(H.rows() == n && H.cols() == n && c.size() == n && lo.size() == n && hi.size() == n &&
+                 (m == 0 || A.cols() == n),
+             "box QP dimensions");
+  if (n + m <= kMaxQp) return solveBoxQpImpl<KktMatrix, KktVector>(H, c, A, lo, hi, x0, maxIterations);
+  return solveBoxQpImpl<MatrixXd, VectorXd>(H, c, A, lo, hi, x0, maxIterations);
 }
 
 StaticOptimizationResult solveStaticOptimization(const StaticOptimizationInput& in,

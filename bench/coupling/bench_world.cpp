@@ -67,12 +67,14 @@ BENCHMARK(BM_ItsmcUpdate);
 void BM_MotorControlUpdate(benchmark::State& st) {
   const auto p = human::makeSubject("male50");
   human::MotorController mc(p, human::IntendedMotion(neutral()).sinusoid(3, 0.3, 0.5, 1e6));
-  double t = 0;
+  double t = 0, iterations = 0;
   for (auto _ : st) {
     t += 0.001;
     benchmark::DoNotOptimize(mc.update({t, neutral(), Vector5::Zero(), human::MuscleVector::Constant(0.1),
                                         human::TorqueActuatorVector::Zero()}).muscle_excitation[0]);
+    iterations += mc.lastSolution().iterations;
   }
+  st.counters["qp_iterations"] = iterations / static_cast<double>(st.iterations());
 }
 BENCHMARK(BM_MotorControlUpdate);
 
