@@ -29,7 +29,19 @@ struct ExoSimOptions {
 int runExoSim(const ExoSimOptions& opt);
 
 /// `exozero bench world`: the world's speed per configuration (see commands_bench.cpp).
-int runBenchWorld(bool json);
+struct BenchWorldOptions {
+  bool json{false};
+  bool quick{false};     ///< 0.5 s runs, k = 2e3 N/m only, no SUNDIALS rows
+  double duration{0};    ///< simulated seconds per run; 0 = 2 s (0.5 s with quick)
+};
+int runBenchWorld(const BenchWorldOptions& opt);
+/// `exozero bench mjcf`: the default world as a MuJoCo MJCF model on stdout (for
+/// bench/world_vs_mujoco.sh); straps, exo friction and the human's passive joints are custom
+/// numerics the timing program applies in mjcb_passive.
+struct BenchMjcfOptions {
+  double stiffness{2e3};  ///< strap translational stiffness [N/m]
+};
+int runBenchMjcf(const BenchMjcfOptions& opt);
 
 /// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
 Vector5 parseVector5(const std::string& text, const std::string& what);

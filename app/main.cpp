@@ -118,14 +118,20 @@ void addTuneCommand(CLI::App& app) {
   });
 }
 
-/// `exozero bench world [--json]`
+/// `exozero bench world [--json] [--quick] [--duration S]`
 void addBenchCommand(CLI::App& app) {
-  auto json = std::make_shared<bool>(false);
+  auto o = std::make_shared<BenchWorldOptions>();
   auto* bench = app.add_subcommand("bench", "Built-in benchmarks");
   bench->require_subcommand(1);
   auto* world = bench->add_subcommand("world", "Simulated seconds per wall second of the world, per configuration");
-  world->add_flag("--json", *json, "One JSON object (default_realtime_factor and one entry per configuration)");
-  world->callback([json] { runBenchWorld(*json); });
+  world->add_flag("--json", o->json, "One JSON object (default_realtime_factor and one entry per configuration)");
+  world->add_flag("--quick", o->quick, "0.5 s runs, k = 2e3 N/m only, no SUNDIALS rows");
+  world->add_option("--duration", o->duration, "simulated seconds per run (default 2, 0.5 with --quick)");
+  world->callback([o] { runBenchWorld(*o); });
+  auto m = std::make_shared<BenchMjcfOptions>();
+  auto* mjcf = bench->add_subcommand("mjcf", "The default world as a MuJoCo MJCF model (for bench/world_vs_mujoco.sh)");
+  mjcf->add_option("--stiffness", m->stiffness, "strap stiffness [N/m] (default 2e3)");
+  mjcf->callback([m] { runBenchMjcf(*m); });
 }
 
 /// `exozero human --subject SPEC [--json]`: the arm model of one subject.

@@ -27,7 +27,13 @@ class SimbodyStepper final : public Stepper {
     m_i->setAccuracy(accuracy);
     m_i->setAllowInterpolation(false);  // every step ends exactly on a control instant
   }
-  void initialize(const SimTK::State& s) override { m_i->initialize(s); }
+  void initialize(const SimTK::State& s) override {
+    m_stepsBefore = steps();  // counts since construction, whatever initialize() resets
+    m_evalsBefore = evaluations();
+    m_i->initialize(s);
+    m_i->resetAllStatistics();
+    m_initialized = true;
+  }
   SimTK::State& updState() override { return m_i->updAdvancedState(); }
   const SimTK::State& getState() const override { return m_i->getState(); }
   void advanceTo(double t) override {
@@ -39,10 +45,17 @@ class SimbodyStepper final : public Stepper {
                   SimTK::Integrator::getTerminationReasonString(m_i->getTerminationReason()));
     }
   }
-  std::uint64_t steps() const override { return static_cast<std::uint64_t>(m_i->getNumStepsTaken()); }
+  std::uint64_t steps() const override {
+    return m_stepsBefore + (m_initialized ? static_cast<std::uint64_t>(m_i->getNumStepsTaken()) : 0);
+  }
+  std::uint64_t evaluations() const override {
+    return m_evalsBefore + (m_initialized ? static_cast<std::uint64_t>(m_i->getNumRealizations()) : 0);
+  }
 
  private:
   std::unique_ptr<SimTK::Integrator> m_i;
+  std::uint64_t m_stepsBefore{0}, m_evalsBefore{0};  // counts of earlier initialize() calls
+  bool m_initialized{false};
 };
 
 /// What the SUNDIALS steppers share: y = [q; u; z] of the Simbody state, the right-hand side
@@ -62,10 +75,12 @@ class SundialsStepper : public Stepper {
   }
   const SimTK::State& getState() const override { return m_state; }
   std::uint64_t steps() const override { return m_steps; }
+  std::uint64_t evaluations() const override { return m_evals; }
 
  protected:
   static int rhs(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<SundialsStepper*>(user);
+    ++self->m_evals;
     try {
       SimTK::State& s = self->m_work;
       s = self->m_state;  // the inputs (discrete variables) of this period
@@ -111,7 +126,7 @@ class SundialsStepper : public Stepper {
   N_Vector m_y{nullptr};
   SimTK::State m_state, m_work;
   bool m_dirty{true};
-  std::uint64_t m_steps{0};
+  std::uint64_t m_steps{0}, m_evals{0};
 };
 
 /// CVODE: BDF with a dense Newton solver (finite-difference Jacobian) or Adams with fixed-point

@@ -20,6 +20,8 @@ class Stepper {
   /// Integrates to time t; throws exo::Error when the integrator fails.
   virtual void advanceTo(double t) = 0;
   virtual std::uint64_t steps() const = 0;
+  /// Right-hand-side evaluations (Simbody: realizations to Acceleration) since construction.
+  virtual std::uint64_t evaluations() const = 0;
 };
 
 enum class IntegratorKind { kRungeKuttaMerson, kRungeKutta3, kRungeKuttaFeldberg, kVerlet,

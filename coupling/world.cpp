@@ -280,4 +280,6 @@ std::uint64_t World::integratorSteps() const {
   return m_integ->steps();
 }
 
+std::uint64_t World::integratorEvaluations() const { return m_integ->evaluations(); }
+
 }  // namespace exo::coupling

@@ -106,6 +106,8 @@ class World {
   double calcEnergy() const;
   double calcKineticEnergy() const;
   std::uint64_t integratorSteps() const;
+  /// Dynamics evaluations (right-hand sides) the integrator has made since construction.
+  std::uint64_t integratorEvaluations() const;
 
  private:
   void applyInputs(SimTK::State& s);
