@@ -58,8 +58,15 @@ class StrapForceImpl : public SimTK::Force::Custom::Implementation {
   }
 
   CuffWrench wrench(const SimTK::State& s, bool withDamping = true) const {
-    const SimTK::Transform X_GC = m_exo.getBodyTransform(s) * m_X_EC;
-    const SimTK::Transform X_GH = m_human.getBodyTransform(s) * m_X_HC;
+    SimTK::Transform X_GC, X_GH;
+    return wrench(s, X_GC, X_GH, withDamping);
+  }
+
+  /// The wrench, and the two cuff frames in ground it was computed from.
+  CuffWrench wrench(const SimTK::State& s, SimTK::Transform& X_GC, SimTK::Transform& X_GH,
+                    bool withDamping) const {
+    X_GC = m_exo.getBodyTransform(s) * m_X_EC;
+    X_GH = m_human.getBodyTransform(s) * m_X_HC;
     const SimTK::Rotation& R_GC = X_GC.R();
     const Vec3 p = X_GC.p() - X_GH.p();
     Vector3 f_C;
@@ -92,9 +99,8 @@ class StrapForceImpl : public SimTK::Force::Custom::Implementation {
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
-    const CuffWrench w = wrench(s);
-    const SimTK::Transform X_GC = m_exo.getBodyTransform(s) * m_X_EC;
-    const SimTK::Transform X_GH = m_human.getBodyTransform(s) * m_X_HC;
+    SimTK::Transform X_GC, X_GH;
+    const CuffWrench w = wrench(s, X_GC, X_GH, true);
     const Vec3 F = toS(w.force_G), T = toS(w.torque_G);
     // Exo: force F at its cuff point plus T. Human: -F at its point; its moment is -(T + p x F).
     const Vec3 rE = X_GC.p() - m_exo.getBodyOriginLocation(s);

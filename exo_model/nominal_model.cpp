@@ -36,6 +36,9 @@ struct NominalModel::Impl {
   mutable SimTK::State state;
   SimTK::Vector_<SimTK::SpatialVec> noBodyForces;
   SimTK::Vector zeroMobility;
+  // Scratch of residual(), allocated once (a model is used by one thread at a time).
+  mutable SimTK::Vector_<SimTK::SpatialVec> gravityForces;
+  mutable SimTK::Vector udot, f;
 
   // Controllers ask for several terms at the same (q, q') each control period: only touch the
   // State (which invalidates Simbody's cache) when the configuration changes.
@@ -53,9 +56,11 @@ struct NominalModel::Impl {
   }
 
   /// Gravity as body forces at the body origins (ground frame): F = m g at the COM.
-  SimTK::Vector_<SimTK::SpatialVec> gravityBodyForces() const {
+  const SimTK::Vector_<SimTK::SpatialVec>& gravityBodyForces() const {
     const auto& matter = sys->matter();
-    SimTK::Vector_<SimTK::SpatialVec> F(matter.getNumBodies(), SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0)));
+    SimTK::Vector_<SimTK::SpatialVec>& F = gravityForces;
+    F.resize(matter.getNumBodies());
+    F.setToZero();
     const SimTK::Vec3 g = toVec3(params.gravity);
     for (int i = 0; i < kNumJoints; ++i) {
       const auto& mb = sys->exo().link(i);
@@ -67,7 +72,8 @@ struct NominalModel::Impl {
   }
 
   Vector5 residual(const Vector5& qddot, bool gravity) const {
-    SimTK::Vector udot(sys->matter().getNumMobilities(), 0.0), f;
+    udot.resize(sys->matter().getNumMobilities());
+    udot.setToZero();
     const auto idx = sys->exo().uIndices(state);
     for (int i = 0; i < kNumJoints; ++i) udot[idx[static_cast<std::size_t>(i)]] = qddot[i];
     sys->matter().calcResidualForceIgnoringConstraints(

@@ -167,9 +167,11 @@ StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const
   return solveAtCurrentState(tau);
 }
 
-StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau) {
+StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau, bool warmStart) {
   const HumanHandles& h = m_internal->handles();
   StaticOptimizationInput in;
+  if (warmStart && m_lastSolution.converged)
+    in.warm_start << m_lastSolution.muscle_activation, m_lastSolution.torque_activation;
   std::array<MuscleKinematics, kNumMuscles> kin;
   h.calcMomentArmsAndKinematics(m_state, in.moment_arms, kin);
   const MomentArmMatrix& r = in.moment_arms;
@@ -222,7 +224,7 @@ HumanControls MotorController::update(const ArmSensing& s) {
   m_lastTorque = tauFF + tauFB + m_lastTremor;
   // Muscle geometry, force-length-velocity and passive torques are planned at the intended
   // state (the sensed one is a delay old and would lag the plan during motion).
-  m_lastSolution = solveAtCurrentState(m_lastTorque);
+  m_lastSolution = solveAtCurrentState(m_lastTorque, /*warmStart=*/true);
 
   HumanControls c;
   const double dt = m_params.control_period;

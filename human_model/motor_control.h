@@ -98,8 +98,9 @@ class MotorController {
     Vector5 q, qd;
   };
   Sample delayed(double t, double delay) const;
-  /// solveForTorque at the internal state as it is (set and realised to Velocity).
-  StaticOptimizationResult solveAtCurrentState(const Vector5& tau);
+  /// solveForTorque at the internal state as it is (set and realised to Velocity); update()
+  /// warm-starts the QP from the previous period's activations.
+  StaticOptimizationResult solveAtCurrentState(const Vector5& tau, bool warmStart = false);
   Vector5 nextTremor();
 
   HumanParams m_subject;

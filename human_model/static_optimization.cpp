@@ -139,7 +139,8 @@ StaticOptimizationResult solveStaticOptimization(const StaticOptimizationInput& 
   // Phase 1: closest reachable torque (bounded least squares).
   const MatrixXd H1 = A.transpose() * A + 1e-12 * MatrixXd::Identity(n, n);
   const VectorXd c1 = -A.transpose() * tau;
-  const BoxQpResult p1 = solveBoxQp(H1, c1, MatrixXd(0, n), lo, hi, VectorXd::Zero(n));
+  const VectorXd start = in.warm_start.allFinite() ? VectorXd(in.warm_start) : VectorXd::Zero(n);
+  const BoxQpResult p1 = solveBoxQp(H1, c1, MatrixXd(0, n), lo, hi, start);
   Vector5 residual = tau - A * p1.x;
   StaticOptimizationResult out;
   out.reserves_used = residual.cwiseAbs().maxCoeff() > tol;

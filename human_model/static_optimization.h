@@ -12,6 +12,7 @@
 /// The reserves take only the remainder tau - A a, so they are exactly zero whenever the
 /// request is feasible (lexicographic priority, no tuning of reserve weights).
 #include <Eigen/Core>
+#include <limits>
 
 #include "core/types.h"
 #include "human_model/human_params.h"
@@ -34,6 +35,11 @@ struct StaticOptimizationInput {
   Eigen::Matrix<double, kNumTorqueActuators, 1> max_torque;    ///< [N m]
   double reserve_max_torque{10};                               ///< [N m]
   Vector5 torque{Vector5::Zero()};  ///< torque the actuators must add (passive parts removed) [N m]
+  /// Optional start of phase 1 (e.g. the previous control period's [muscle; torque]
+  /// activations): the same optimum (both phases are strictly convex), reached in fewer
+  /// active-set iterations when the active set has not changed. NaN = start from zero.
+  Eigen::Matrix<double, kNumMuscles + kNumTorqueActuators, 1> warm_start{
+      Eigen::Matrix<double, kNumMuscles + kNumTorqueActuators, 1>::Constant(std::numeric_limits<double>::quiet_NaN())};
 };
 
 struct StaticOptimizationResult {

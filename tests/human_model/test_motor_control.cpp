@@ -315,3 +315,43 @@ TEST(MotorController, StretchReflexExcitesMusclesThatAreStretchedFast) {
   for (int i : {0, 1, 2}) EXPECT_GT(on[i], off[i] + 0.1) << kMuscleNames[static_cast<std::size_t>(i)];
   for (int i : {3, 4, 5}) EXPECT_NEAR(on[i], off[i], 1e-12) << kMuscleNames[static_cast<std::size_t>(i)];
 }
+
+namespace exo::human {
+namespace {
+
+// A warm start changes the path of the active-set QP, not its optimum: random postures and
+// torques (feasible and not), warm-started from another request's solution, agree with the cold
+// start; the warm start from the solution itself takes fewer iterations.
+TEST(StaticOptimization, WarmStartReachesTheColdStartOptimum) {
+  const HumanParams p = makeSubject("male50");
+  Rng rng = makeRng(91);
+  int coldIterations = 0, warmIterations = 0;
+  for (int n = 0; n < 40; ++n) {
+    exo::Vector5 q, tau, other;
+    for (int j = 0; j < kNumJoints; ++j) {
+      q[j] = sampleUniform(rng, -0.3, 0.3) + (j == 3 ? 1.2 : 0.3);
+      tau[j] = sampleUniform(rng, -25, 25);
+      other[j] = sampleUniform(rng, -25, 25);
+    }
+    StaticOptimizationInput in = inputAt(p, q);
+    in.torque = other;
+    const StaticOptimizationResult prev = solveStaticOptimization(in);
+    in.torque = tau;
+    const StaticOptimizationResult cold = solveStaticOptimization(in);
+    in.warm_start << prev.muscle_activation, prev.torque_activation;
+    const StaticOptimizationResult warm = solveStaticOptimization(in);
+    ASSERT_TRUE(cold.converged && warm.converged);
+    EXPECT_LT((warm.muscle_activation - cold.muscle_activation).cwiseAbs().maxCoeff(), 1e-9) << n;
+    EXPECT_LT((warm.torque_activation - cold.torque_activation).cwiseAbs().maxCoeff(), 1e-9) << n;
+    EXPECT_LT((warm.reserve - cold.reserve).cwiseAbs().maxCoeff(), 1e-9) << n;
+    in.warm_start << cold.muscle_activation, cold.torque_activation;
+    coldIterations += cold.iterations;
+    warmIterations += solveStaticOptimization(in).iterations;
+  }
+  std::printf("QP iterations over 40 requests: cold %d, warm-started at the optimum %d\n", coldIterations,
+              warmIterations);
+  EXPECT_LT(warmIterations, coldIterations);
+}
+
+}  // namespace
+}  // namespace exo::human
