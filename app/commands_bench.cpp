@@ -42,7 +42,8 @@ struct BenchConfig {
   double stiffness{3000};
   bool armature{true};
   std::string label() const {
-    return fmt::format("{}{}, k={:.0e} N/m", describe(world), armature ? "" : " (no armature)", stiffness);
+    if (world == WorldKind::kExoAlone) return fmt::format("exo alone{}", armature ? "" : " (no armature)");
+    return fmt::format("{}, k={:.0e} N/m", describe(world), stiffness);
   }
 };
 

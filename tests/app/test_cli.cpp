@@ -101,3 +101,67 @@ TEST(Cli, ScenarioErrorsAreOneLineWithFileLineAndKey) {
 }
 
 }  // namespace
+
+namespace {
+
+// `bench world --json`: one entry per configuration with its integrator statistics, and RK-Merson
+// takes one step of 5 evaluations per 1 ms period (Merson's method has 5 stages), which the
+// bench counts from Simbody's realisations, not from its own bookkeeping.
+TEST(Cli, BenchWorldJsonReportsEveryConfigurationAndMersonsFiveStages) {
+  const Result r = run("bench world --quick --duration 0.05 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["default_realtime_factor"].get<double>(), 0.0);
+  ASSERT_GE(j["configurations"].size(), 10u);
+  bool sawDefault = false;
+  for (const auto& c : j["configurations"]) {
+    EXPECT_EQ(c["status"], "ok") << c["configuration"];
+    EXPECT_GT(c["realtime_factor"].get<double>(), 0.0);
+    EXPECT_LT(c["error_rad"].get<double>(), 1e-2) << c["configuration"];
+    if (c["world"] == "full world" && c["integrator"] == "rk-merson" && c["accuracy"] == 1e-5 &&
+        c["strap_stiffness"] == 2e3) {
+      sawDefault = true;
+      EXPECT_NEAR(c["steps_per_period"].get<double>(), 1.0, 1e-12);
+      EXPECT_NEAR(c["evaluations_per_period"].get<double>(), 5.0, 1e-12);
+    }
+  }
+  EXPECT_TRUE(sawDefault);
+  ASSERT_EQ(j["thread_scaling"].size(), 2u);
+  EXPECT_EQ(j["thread_scaling"][1]["threads"], 2);
+}
+
+// `bench mjcf`: the exo's bodies carry the parameter structs' masses and armatures, and the
+// model has the human's 5 hinges, 3 cuff site pairs and 6 muscles on 6 tendons.
+TEST(Cli, BenchMjcfCarriesTheDefaultWorldsMassesArmaturesAndMuscles) {
+  const Result r = run("bench mjcf");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t pos = r.out.find(what); pos != std::string::npos; pos = r.out.find(what, pos + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<joint name=\"exo_"), 5u);
+  EXPECT_EQ(count("<joint name=\"human_"), 5u);
+  EXPECT_EQ(count("<site name=\"exo_"), 3u);
+  EXPECT_EQ(count("<site name=\"hum_"), 3u);
+  EXPECT_EQ(count("<spatial name="), 6u);
+  EXPECT_EQ(count("<muscle name="), 6u);
+  // Exo link masses and armatures, read back from the XML, against makeExoParams.
+  const exo::ExoParams p = exo::makeExoParams(exo::KinematicPreset::kAnatomical, 0.2817, 0.2689);
+  double mass = 0, armature = 0, expectedMass = 0, expectedArmature = 0;
+  for (std::size_t pos = r.out.find("<body name=\"exo_link"); pos != std::string::npos;
+       pos = r.out.find("<body name=\"exo_link", pos + 1)) {
+    const std::size_t a = r.out.find("armature=\"", pos) + 10, m = r.out.find("mass=\"", pos) + 6;
+    armature += std::stod(r.out.substr(a));
+    mass += std::stod(r.out.substr(m));
+  }
+  for (int k = 0; k < exo::kNumJoints; ++k) {
+    expectedMass += p.links[static_cast<std::size_t>(k)].mass;
+    expectedArmature += p.actuators[static_cast<std::size_t>(k)].reflectedInertia();
+  }
+  EXPECT_NEAR(mass, expectedMass, 1e-9);
+  EXPECT_NEAR(armature, expectedArmature, 1e-9);
+  EXPECT_NE(r.out.find("</mujoco>"), std::string::npos);
+}
+
+}  // namespace
