@@ -62,6 +62,7 @@ class World {
   World& operator=(const World&) = delete;
 
   const WorldParams& params() const { return m_p; }
+  const SimTK::MultibodySystem& system() const { return m_system; }
   bool hasExo() const { return m_exo.has_value(); }
   bool hasHuman() const { return m_human.has_value(); }
   const ExoBuilder& exo() const { return *m_exo; }
@@ -102,6 +103,8 @@ class World {
   double calcEnergy() const;
   double calcKineticEnergy() const;
   std::uint64_t integratorSteps() const;
+  /// Dynamics evaluations (right-hand sides) the integrator has made since construction.
+  std::uint64_t integratorEvaluations() const;
 
  private:
   void applyInputs(SimTK::State& s);
