@@ -155,13 +155,14 @@ std::string formatRow(const ProgressRow& r) {
                      r.baselineJ, r.validationIse, r.baselineIse, r.wallSeconds);
 }
 
-/// Rows of an existing progress.csv up to `lastUpdate` (a resumed run continues after them).
-std::string keptProgress(const fs::path& file, long lastUpdate) {
-  if (!fs::exists(file)) return progressHeader();
+/// Rows of an existing CSV log (first column: the update) up to `lastUpdate`, under `header`
+/// (a resumed run continues after them).
+std::string keptRows(const fs::path& file, long lastUpdate, const std::string& header) {
+  if (!fs::exists(file)) return header;
   std::istringstream in(readFile(file));
   std::string line, out;
   std::getline(in, line);
-  out = progressHeader();
+  out = header;
   while (std::getline(in, line))
     if (!line.empty() && std::stol(line.substr(0, line.find(','))) <= lastUpdate) out += line + '\n';
   return out;
@@ -395,11 +396,13 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
 
   TrainingOutcome outcome;
   std::string progress;
+  std::string failures = "update,episode_seed,cause\n";
   double bestJ = INFINITY;
   if (rank == 0) {
     writeFileAtomically(opt.out / "config.yaml", cfg.text);
     writeFileAtomically(opt.out / "training.json", cfg.resolved.dump(2) + "\n");
-    progress = keptProgress(opt.out / "progress.csv", trainer.updatesDone());
+    progress = keptRows(opt.out / "progress.csv", trainer.updatesDone(), progressHeader());
+    failures = keptRows(opt.out / "failures.csv", trainer.updatesDone(), failures);
     if (fs::exists(opt.out / "best.json"))
       bestJ = json::parse(readFile(opt.out / "best.json")).at("validation_J").get<double>();
   }
@@ -424,6 +427,9 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
       if (e)
         for (const EpisodeStats& s : e->takeFinishedEpisodes()) eps.push_back(s);
     row.episodes = static_cast<int>(eps.size());
+    if (rank == 0)
+      for (const auto& e : eps)
+        if (e.failed) failures += fmt::format("{},{},\"{}\"\n", st.update, e.seed, e.failure);
     for (const auto& e : eps) {
       row.meanJ += e.J / static_cast<double>(eps.size());
       row.tauRms += e.tauRms / static_cast<double>(eps.size());
@@ -453,6 +459,7 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
     if (rank == 0) {
       progress += formatRow(row);
       writeFileAtomically(opt.out / "progress.csv", progress);
+      if (row.failures > 0) writeFileAtomically(opt.out / "failures.csv", failures);
       if (opt.progress) {
         const double perUpdate = elapsed() / static_cast<double>(trainer.updatesDone() - start);
         const std::string line = fmt::format(

@@ -149,7 +149,7 @@ learning::StepResult TrainingEnv::step(const Eigen::VectorXd& action, Rng&) {
     res.terminated = true;
     res.diverged = r.status != "ok" && r.status != "safety_stop";
     res.observation = res.diverged ? Eigen::VectorXd::Zero(kPolicyFrameDim) : currentFrame();
-    finishEpisode(true);
+    finishEpisode(true, fmt::format("{}: {}", r.status, r.message));
     return res;
   }
   res.observation = currentFrame();
@@ -161,7 +161,7 @@ learning::StepResult TrainingEnv::step(const Eigen::VectorXd& action, Rng&) {
   return res;
 }
 
-void TrainingEnv::finishEpisode(bool failed) {
+void TrainingEnv::finishEpisode(bool failed, std::string failure) {
   const double T = std::max(1, static_cast<int>(m_samples)) * m_scenario.controlPeriod;
   const double chattering = m_samples > 1 ? m_chatter / static_cast<double>(m_samples - 1) : 0.0;
   EpisodeStats st;
@@ -170,6 +170,8 @@ void TrainingEnv::finishEpisode(bool failed) {
   st.tauRms = std::sqrt(m_ise / T);
   st.cuffRms = std::sqrt(m_cuffSq / (T * static_cast<double>(std::max<std::size_t>(1, m_scenario.straps.size()))));
   st.failed = failed;
+  st.failure = std::move(failure);
+  st.seed = m_seed;
   m_finished.push_back(st);
 }
 

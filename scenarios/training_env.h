@@ -74,6 +74,8 @@ struct EpisodeStats {
   double tauRms{0};    ///< RMS |E| [N·m]
   double cuffRms{0};   ///< RMS over cuffs and time of the cuff force [N]
   bool failed{false};  ///< safety stop or divergence
+  std::string failure;  ///< what ended it early (the world's or the safety layer's message)
+  std::uint64_t seed{0};  ///< the episode seed (TrainingEnv::resetWithSeed replays it)
 };
 
 class TrainingEnv final : public learning::Environment {
@@ -100,7 +102,7 @@ class TrainingEnv final : public learning::Environment {
  private:
   Eigen::VectorXd startEpisode(std::uint64_t seed);
   Eigen::VectorXd currentFrame();
-  void finishEpisode(bool failed);
+  void finishEpisode(bool failed, std::string failure = {});
 
   std::shared_ptr<const TrainingEnvConfig> m_cfg;
   control::ItsmcParams m_itsmc;
