@@ -1,7 +1,10 @@
 #pragma once
 /// The work behind each `exozero` subcommand. CLI11 lives only in main.cpp; these take parsed
 /// options, print to stdout and return the exit code. They throw exo::Error on bad input.
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/types.h"
 
@@ -30,6 +33,32 @@ int runExoSim(const ExoSimOptions& opt);
 
 /// `exozero bench world`: the world's speed per configuration (see commands_bench.cpp).
 int runBenchWorld(bool json);
+
+/// `exozero sweep` (commands_scenarios.cpp).
+struct SweepCommandOptions {
+  std::string scenario;
+  std::vector<std::string> sets;         ///< --set KEY=VALUE, in order
+  std::string subjects;                  ///< a count N (sampled with `seed`) or a subject list file
+  std::uint64_t seed{1};                 ///< population seed for --subjects N
+  int threads{1};
+  std::string out;                       ///< output directory (checkpoints under out/checkpoints)
+  std::vector<std::string> controllers;  ///< empty: the scenario's
+  std::optional<double> duration;        ///< [s]
+  std::vector<double> frequencies;       ///< [Hz]: sinusoid segments at each
+  std::optional<double> threshold, cutoff;  ///< strap analysis [N], [Hz]
+  bool resume{false};                    ///< require checkpoints to resume from
+  bool json{false};
+};
+int runSweepCommand(const SweepCommandOptions& opt);
+
+/// `exozero analyze` (commands_scenarios.cpp).
+struct AnalyzeCommandOptions {
+  std::string dir;
+  std::optional<double> threshold, cutoff;  ///< [N], [Hz]
+  bool json{false};
+  bool noPlots{false};
+};
+int runAnalyzeCommand(const AnalyzeCommandOptions& opt);
 
 /// "0.4,0.4,-0.1,-0.1,0.1" -> Vector5; throws exo::Error naming `what`.
 Vector5 parseVector5(const std::string& text, const std::string& what);

@@ -1,6 +1,8 @@
 // The `exozero` command-line program. CLI11 lives only in this file: each subcommand parses its
 // options here and calls the work in commands_*.cpp or a library; only main catches.
 #include <CLI/CLI.hpp>
+#include <array>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -202,8 +204,17 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+/// `--set KEY=VALUE` (repeatable): overrides a scenario key by dotted path (scenario.h).
+void addSetOption(CLI::App* cmd, std::vector<std::string>& sets) {
+  cmd->add_option("--set", sets, "override a scenario key: KEY=VALUE, KEY a dotted path, VALUE YAML "
+                                 "(repeatable; e.g. --set duration=2 --set cuffs.forearm.stiffness=[4000,4000,4000])")
+      ->expected(1)
+      ->take_all();
+}
+
 struct CompareArgs {
   std::string file, controllers, out;
+  std::vector<std::string> sets;  ///< --set KEY=VALUE
   double duration{0};
   int threads{1};
   bool json{false};
@@ -212,7 +223,7 @@ struct CompareArgs {
 
 /// Shared by `compare` and `run` (one controller).
 void runCompareCommand(const CompareArgs& a, bool durationSet) {
-  const exo::scenarios::Scenario sc = exo::scenarios::loadScenario(a.file);
+  const exo::scenarios::Scenario sc = exo::scenarios::loadScenario(a.file, a.sets);
   exo::scenarios::CompareOptions o;
   o.plots = !a.noPlots;
   o.controllers = splitList(a.controllers);
@@ -242,6 +253,7 @@ void addCompareCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output directory (written atomically); none = print only");
   cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
   cmd->add_option("--threads", a->threads, "runs in parallel (default 1)");
+  addSetOption(cmd, a->sets);
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   cmd->callback([a, cmd] { runCompareCommand(*a, cmd->count("--duration") > 0); });
@@ -256,12 +268,80 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--controller", *name, "controller (default: the scenario's first)");
   cmd->add_option("--out", a->out, "output directory (written atomically)");
   cmd->add_option("--duration", a->duration, "simulated time [s] (default: the scenario's)");
+  addSetOption(cmd, a->sets);
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   cmd->callback([a, name, cmd] {
     CompareArgs b = *a;
-    b.controllers = name->empty() ? exo::scenarios::loadScenario(a->file).controllers.front().name : *name;
+    b.controllers = name->empty() ? exo::scenarios::loadScenario(a->file, a->sets).controllers.front().name : *name;
     runCompareCommand(b, cmd->count("--duration") > 0);
+  });
+}
+
+/// Parses "a,b,c" of numbers; throws naming `what`.
+std::vector<double> parseNumbers(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  for (const auto& item : splitList(text)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    EXO_THROW_UNLESS(end == item.c_str() + item.size() && std::isfinite(v), "{}: expected numbers separated by "
+                     "commas, got '{}'", what, item);
+    out.push_back(v);
+  }
+  EXO_THROW_UNLESS(!out.empty(), "{}: expected at least one number", what);
+  return out;
+}
+
+/// `exozero sweep SCENARIO.yaml --subjects N|FILE [--threads K] [--out DIR] ...`
+void addSweepCommand(CLI::App& app) {
+  auto o = std::make_shared<SweepCommandOptions>();
+  auto ctrl = std::make_shared<std::string>();
+  auto freqs = std::make_shared<std::string>();
+  auto num = std::make_shared<std::array<double, 3>>();  // duration, threshold, cutoff
+  CLI::App* cmd = app.add_subcommand("sweep", "One scenario over a population of subjects, in parallel; "
+                                              "metric distributions, per-subject CSV, resumable");
+  cmd->add_option("SCENARIO", o->scenario, "scenario YAML file")->required();
+  cmd->add_option("--subjects", o->subjects, "N sampled subjects (PopulationSampler, --seed) or a file listing "
+                                             "presets / sample:SEED:INDEX / subject .yaml, one per line")->required();
+  cmd->add_option("--seed", o->seed, "population seed for --subjects N (default 1)");
+  cmd->add_option("--threads", o->threads, "worker threads (default 1; the numbers do not depend on it)");
+  cmd->add_option("--out", o->out, "output directory: summary.json, subjects.csv, table.txt, checkpoints/");
+  cmd->add_option("--controllers", *ctrl, "comma-separated list (default: the scenario's)");
+  cmd->add_option("--duration", (*num)[0], "simulated time per run [s] (default: the scenario's)");
+  cmd->add_option("--frequencies", *freqs, "f1,f2,... [Hz]: every sinusoid task segment at each frequency "
+                                           "(apparent-impedance sweep)");
+  cmd->add_option("--threshold", (*num)[1], "comfort threshold on |f| for the strap analysis [N] (default 10)");
+  cmd->add_option("--cutoff", (*num)[2], "cut-off of the high-frequency power share [Hz] (default 5)");
+  addSetOption(cmd, o->sets);
+  cmd->add_flag("--resume", o->resume, "resume an interrupted sweep from DIR/checkpoints (also automatic)");
+  cmd->add_flag("--json", o->json, "print summary.json instead of the table");
+  cmd->callback([o, ctrl, freqs, num, cmd] {
+    SweepCommandOptions x = *o;
+    x.controllers = splitList(*ctrl);
+    if (!freqs->empty()) x.frequencies = parseNumbers(*freqs, "--frequencies");
+    if (cmd->count("--duration")) x.duration = (*num)[0];
+    if (cmd->count("--threshold")) x.threshold = (*num)[1];
+    if (cmd->count("--cutoff")) x.cutoff = (*num)[2];
+    runSweepCommand(x);
+  });
+}
+
+/// `exozero analyze RUN_OR_SWEEP_DIR [--threshold N] [--cutoff HZ] [--json]`
+void addAnalyzeCommand(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeCommandOptions>();
+  auto num = std::make_shared<std::array<double, 2>>();
+  CLI::App* cmd = app.add_subcommand("analyze", "Strap-force analysis of a run or sweep directory "
+                                                "(RMS, peak, time above threshold, spectrum, correlations, impedance)");
+  cmd->add_option("DIR", o->dir, "directory written by run / compare / sweep --out")->required();
+  cmd->add_option("--threshold", (*num)[0], "comfort threshold on |f| [N] (default 10)");
+  cmd->add_option("--cutoff", (*num)[1], "cut-off of the high-frequency power share [Hz] (default 5)");
+  cmd->add_flag("--json", o->json, "print analysis.json instead of the table");
+  cmd->add_flag("--no-plots", o->noPlots, "do not write analysis/plots/");
+  cmd->callback([o, num, cmd] {
+    AnalyzeCommandOptions x = *o;
+    if (cmd->count("--threshold")) x.threshold = (*num)[0];
+    if (cmd->count("--cutoff")) x.cutoff = (*num)[1];
+    runAnalyzeCommand(x);
   });
 }
 
@@ -271,12 +351,15 @@ void addScenarioCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("scenario", "Scenario files");
   cmd->require_subcommand(1);
   CLI::App* check = cmd->add_subcommand("check", "Validate scenario files without running them");
+  auto sets = std::make_shared<std::vector<std::string>>();
   check->add_option("FILE", *files, "scenario YAML files")->required();
-  check->callback([files] {
+  addSetOption(check, *sets);
+  check->callback([files, sets] {
     for (const auto& f : *files) {
-      const auto sc = exo::scenarios::loadScenario(f);
-      std::cout << f << ": ok (" << sc.name << ", " << sc.duration << " s, "
-                << sc.controllers.size() << " controllers)\n";
+      const auto sc = exo::scenarios::loadScenario(f, *sets);
+      std::cout << f << ": ok (" << sc.name << ", "
+                << (sc.mode == exo::scenarios::RunMode::kExoOnly ? "exo only, " : "") << sc.duration << " s, "
+                << sc.controllers.size() << " controllers, subject " << sc.subject << ")\n";
     }
   });
 }
@@ -299,6 +382,8 @@ int main(int argc, char** argv) {
   addCompareCommand(app);
   addRunCommand(app);
   addScenarioCommand(app);
+  addSweepCommand(app);
+  addAnalyzeCommand(app);
   try {
     CLI11_PARSE(app, argc, argv);
   } catch (const std::exception& e) {  // only main catches: one line, non-zero exit

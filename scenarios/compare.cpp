@@ -96,8 +96,9 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
   j["chattering"] = numberOrNull(ok ? calcChatteringIndex(s.t, s.uCommand) : nan);
   j["measured"] = {{"ISE", numberOrNull(em.ise)}, {"ITSE", numberOrNull(em.itse)}, {"ACM", numberOrNull(em.acm)}};
   const bool baseOk = base.completed() && base.series.t.size() >= 2;
-  const double effort = ok ? calcMuscleEffort(s.t, s.activationSq) : nan;
-  const double track = ok ? calcRmsDifference(s.t, s.humanQ, s.desiredQ) : nan;
+  const bool human = ok && r.withHuman;  // exo-only runs have no effort and no tracking error
+  const double effort = human ? calcMuscleEffort(s.t, s.activationSq) : nan;
+  const double track = human ? calcRmsDifference(s.t, s.humanQ, s.desiredQ) : nan;
   const double effort0 = baseOk ? calcMuscleEffort(base.series.t, base.series.activationSq) : nan;
   const double track0 = baseOk ? calcRmsDifference(base.series.t, base.series.humanQ, base.series.desiredQ) : nan;
   j["effort"] = numberOrNull(effort);
@@ -130,12 +131,17 @@ std::string formatCsv(const RunResult& r) {
   }
   for (const auto& c : s.cuffNames)
     for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_f{} [N]", c, a);
+  for (const auto& c : s.cuffNames)
+    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_fG{} [N]", c, a);
+  for (const auto& c : s.cuffNames)
+    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_vG{} [m/s]", c, a);
   out += ",activation_sq_sum [-]\n";
   for (std::size_t k = 0; k < s.t.size(); ++k) {
     out += fmt::format("{:.6f}", s.t[k]);
     for (const auto& col : cols)
       for (int i = 0; i < kNumJoints; ++i) out += fmt::format(",{:.9g}", (*col.first)[k][i]);
-    for (const auto& f : s.cuffForce) out += fmt::format(",{:.9g},{:.9g},{:.9g}", f[k][0], f[k][1], f[k][2]);
+    for (const auto* series : {&s.cuffForce, &s.cuffForceG, &s.cuffVelocityG})
+      for (const auto& f : *series) out += fmt::format(",{:.9g},{:.9g},{:.9g}", f[k][0], f[k][1], f[k][2]);
     out += fmt::format(",{:.9g}\n", s.activationSq[k]);
   }
   return out;
@@ -247,6 +253,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   json summary;
   summary["scenario"] = toJson(sc);
   if (opt.duration) summary["scenario"]["duration"] = *opt.duration;
+  summary["resolved"] = resolvedJson(sc);
   summary["seed"] = sc.seed;
   summary["versions"] = versions();
   summary["definitions"] = metricDefinitions();
@@ -289,7 +296,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   if (dir) {
     for (std::size_t i = 1; i < results.size(); ++i)
       writeFileAtomically(dir->path() / (results[i].controller + ".csv"), formatCsv(results[i]));
-    writeFileAtomically(dir->path() / "human_only.csv", formatCsv(results[0]));
+    if (results[0].withHuman) writeFileAtomically(dir->path() / "human_only.csv", formatCsv(results[0]));
     writeFileAtomically(dir->path() / "table.txt", rep.table);
     writeFileAtomically(dir->path() / "summary.json", summary.dump(2) + "\n");
     dir->commit();

@@ -38,14 +38,16 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
   EXO_THROW_UNLESS(duration > 0 && std::isfinite(duration), "duration must be > 0 s, got {}", duration);
   m_subject = resolveSubject(s);
   const InitialState init = resolveInitialState(s);
+  m_q0 = init.q;
   const bool withExo = m_opt.controller.has_value();
+  const bool withHuman = s.mode == RunMode::kCoSimulation;
+  EXO_THROW_UNLESS(withExo || withHuman, "scenario {}: an exo-only run needs a controller", s.name);
 
   coupling::WorldParams wp;
-  wp.exo = makeExoParams(KinematicPreset::kAnatomical,
-                         s.exoUpperArmLength.value_or(m_subject.upper_arm.length),
-                         s.exoForearmLength.value_or(m_subject.forearm.length));
+  wp.exo = resolveExoParams(s);
   wp.human = m_subject;
   wp.withExo = withExo;
+  wp.withHuman = withHuman;
   wp.straps = s.straps;
   wp.sensors = s.sensors;
   wp.strapPosture = init.q;
@@ -59,12 +61,26 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
   for (const DisturbanceSpec& d : s.disturbances) {
     m_sites.push_back(m_world->addLoadSite({d.body, d.point}));
     m_forces.push_back({TimeFunction(d.force[0]), TimeFunction(d.force[1]), TimeFunction(d.force[2])});
+    // Where each exo load acts, for exo-only mode's interaction torque (World::addLoadSite rules).
+    int link = -1;
+    Vector3 p = d.point;
+    if (d.body == "exo_handle" || d.body == "exo_end_effector") {
+      const int f = wp.exo.findFrame(d.body == "exo_handle" && wp.exo.findFrame("handle") >= 0 ? "handle" : "end_effector");
+      link = wp.exo.frames[static_cast<std::size_t>(f)].link;
+      p += wp.exo.frames[static_cast<std::size_t>(f)].p_L;
+    } else if (d.body.rfind("exo_link", 0) == 0) {
+      link = d.body.back() - '0';
+    }
+    m_siteLinks.emplace_back(link, p);
   }
 
-  human::MotorControlParams mcp;
-  mcp.control_period = s.controlPeriod;
-  m_human = std::make_unique<human::MotorController>(m_subject, makeMotion(s, init.q, duration), mcp);
-  const human::MuscleVector a0 = holdingActivations(m_subject, *m_human, init.q);
+  human::MuscleVector a0 = human::MuscleVector::Zero();
+  if (withHuman) {
+    human::MotorControlParams mcp;
+    mcp.control_period = s.controlPeriod;
+    m_human = std::make_unique<human::MotorController>(m_subject, makeMotion(s, init.q, duration), mcp);
+    a0 = holdingActivations(m_subject, *m_human, init.q);
+  }
 
   if (withExo) {
     const ControllerSpec& spec = *m_opt.controller;
@@ -81,19 +97,38 @@ Episode::Episode(const Scenario& s, EpisodeOptions options)
   } else {
     m_result.controller = "human_only";
   }
+  m_result.withHuman = withHuman;
   m_world->reset(init.q, init.qdot, std::nullopt, std::nullopt, a0);
 
   RunSeries& ser = m_result.series;
-  if (withExo)
+  if (withExo && withHuman)
     for (const auto& st : wp.straps) ser.cuffNames.push_back(st.name);
   ser.cuffForce.resize(ser.cuffNames.size());
+  ser.cuffForceG.resize(ser.cuffNames.size());
+  ser.cuffVelocityG.resize(ser.cuffNames.size());
   m_steps = std::lround(duration / s.controlPeriod);
+}
+
+Vector5 Episode::calcExoLoadTorque(double t) const {
+  Vector5 tau = Vector5::Zero();
+  m_world->cuffWrenches();  // realises the state to Velocity (no straps here: returns nothing)
+  for (std::size_t i = 0; i < m_sites.size(); ++i) {
+    if (m_siteLinks[i].first < 0) continue;
+    const Vector3 F(m_forces[i][0](t), m_forces[i][1](t), m_forces[i][2](t));
+    const Matrix65 J = m_world->exo().calcFrameJacobian(m_world->state(), m_siteLinks[i].first, m_siteLinks[i].second);
+    tau += J.bottomRows<3>().transpose() * F;  // a pure force at the point: w = [0; F]
+  }
+  return tau;
 }
 
 Episode::~Episode() = default;
 
 const Observation& Episode::observe() {
-  if (!m_obs) m_obs = m_stack ? m_world->observe() : Observation{};
+  if (!m_obs) {
+    m_obs = m_stack ? m_world->observe() : Observation{};
+    // Exo alone: no cuffs; the controller sees J^T F_e as the paper's E (DESIGN.md section 8).
+    if (m_stack && !m_human) m_obs->tauInt = calcExoLoadTorque(m_world->time());
+  }
   return *m_obs;
 }
 
@@ -108,16 +143,27 @@ void Episode::record(double t, const Vector5& u, const Observation& obs) {
   }
   ser.t.push_back(t);
   ser.exoQ.push_back(withExo ? m_world->exoQ() : Vector5::Zero());  // human-only: no exo (zeros)
-  ser.humanQ.push_back(m_world->humanQ());
-  ser.desiredQ.push_back(m_human->motion().evaluate(t).q);
-  ser.uCommand.push_back(u);
-  ser.tauTrue.push_back(withExo ? m_world->trueInteractionTorque() : Vector5::Zero());
-  ser.tauMeasured.push_back(obs.tauInt);
-  if (withExo) {
-    const auto w = m_world->cuffWrenches();
-    for (std::size_t c = 0; c < w.size(); ++c) ser.cuffForce[c].push_back(w[c].w_C.tail<3>());
+  if (m_human) {
+    ser.humanQ.push_back(m_world->humanQ());
+    ser.desiredQ.push_back(m_human->motion().evaluate(t).q);
+  } else {  // exo alone: no human (zeros), the posture q(0) stands for the intended one
+    ser.humanQ.push_back(Vector5::Zero());
+    ser.desiredQ.push_back(m_q0);
   }
-  ser.activationSq.push_back(m_world->human().getMuscleActivations(m_world->state()).squaredNorm());
+  ser.uCommand.push_back(u);
+  ser.tauTrue.push_back(!withExo ? Vector5::Zero() : m_human ? m_world->trueInteractionTorque() : calcExoLoadTorque(t));
+  ser.tauMeasured.push_back(obs.tauInt);
+  if (withExo && m_human) {
+    const auto w = m_world->cuffWrenches();
+    const auto& straps = m_world->straps();
+    for (std::size_t c = 0; c < w.size(); ++c) {
+      ser.cuffForce[c].push_back(w[c].w_C.tail<3>());
+      ser.cuffForceG[c].push_back(w[c].force_G);
+      const SimTK::Vec3 v = straps[c].exoBody().findStationVelocityInGround(m_world->state(), straps[c].exoFrame().p());
+      ser.cuffVelocityG[c].push_back(Vector3(v[0], v[1], v[2]));
+    }
+  }
+  ser.activationSq.push_back(m_human ? m_world->human().getMuscleActivations(m_world->state()).squaredNorm() : 0.0);
 }
 
 void Episode::advance() {
@@ -136,10 +182,12 @@ void Episode::advance() {
     return;
   }
   if (m_stack) m_world->setExoCommand(u);
-  const human::MuscleVector act = m_world->human().getMuscleActivations(m_world->state());
-  m_world->setHumanControls(m_human->update(human::ArmSensing{
-      t, m_world->humanQ(), m_world->humanQDot(), act,
-      m_world->human().getTorqueActivations(m_world->state())}));
+  if (m_human) {
+    const human::MuscleVector act = m_world->human().getMuscleActivations(m_world->state());
+    m_world->setHumanControls(m_human->update(human::ArmSensing{
+        t, m_world->humanQ(), m_world->humanQDot(), act,
+        m_world->human().getTorqueActivations(m_world->state())}));
+  }
   for (std::size_t i = 0; i < m_sites.size(); ++i)
     m_world->setExternalForce(m_sites[i],
                               Vector3(m_forces[i][0](t), m_forces[i][1](t), m_forces[i][2](t)));

@@ -48,6 +48,7 @@ class Episode {
   void advance();
 
   coupling::World& world() { return *m_world; }
+  /// The human's motor control (co-simulation only; exo-only scenarios have no human).
   const human::MotorController& human() const { return *m_human; }
   /// Null for the human-only baseline.
   control::ControllerStack* controller() { return m_stack.get(); }
@@ -59,6 +60,9 @@ class Episode {
 
  private:
   void record(double t, const Vector5& u, const Observation& obs);
+  /// Exo-only mode: sum_i J_i(q)^T F_i(t) of the disturbances on exo bodies [N·m], the
+  /// interaction torque an ideal end-effector force sensor gives (the paper's F_e -> E).
+  Vector5 calcExoLoadTorque(double t) const;
 
   Scenario m_s;
   EpisodeOptions m_opt;
@@ -67,6 +71,8 @@ class Episode {
   std::unique_ptr<human::MotorController> m_human;
   std::unique_ptr<control::ControllerStack> m_stack;
   std::vector<int> m_sites;
+  std::vector<std::pair<int, Vector3>> m_siteLinks;  ///< exo link and point of each load site
+  Vector5 m_q0{Vector5::Zero()};
   std::vector<std::array<TimeFunction, 3>> m_forces;
   std::optional<Observation> m_obs;
   Vector5 m_lastCommand{Vector5::Zero()};

@@ -10,48 +10,14 @@
 #include "coupling/world.h"
 #include "meshes/assets.h"
 #include "meshes/gltf_export.h"
+#include "scenarios/csv_table.h"
+#include "scenarios/scenario.h"
 
 namespace exo::scenarios {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& prefix, const fs::path& file) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i].rfind(prefix, 0) == 0) return static_cast<int>(i);
-    EXO_THROW("{}: no column '{}'", file.string(), prefix);
-  }
-};
-
-Csv readCsv(const fs::path& file) {
-  std::istringstream in(readFile(file));
-  Csv csv;
-  std::string line;
-  EXO_THROW_UNLESS(static_cast<bool>(std::getline(in, line)), "{}: empty file", file.string());
-  std::stringstream hs(line);
-  for (std::string cell; std::getline(hs, cell, ',');) csv.header.push_back(cell);
-  int lineNo = 1;
-  while (std::getline(in, line)) {
-    ++lineNo;
-    if (line.empty()) continue;
-    std::vector<double> row;
-    std::stringstream ls(line);
-    for (std::string cell; std::getline(ls, cell, ',');) {
-      char* end = nullptr;
-      row.push_back(std::strtod(cell.c_str(), &end));
-      if (end == cell.c_str()) row.back() = std::nan("");
-    }
-    EXO_THROW_UNLESS(row.size() == csv.header.size(), "{}:{}: expected {} columns, got {}",
-                     file.string(), lineNo, csv.header.size(), row.size());
-    csv.rows.push_back(std::move(row));
-  }
-  EXO_THROW_UNLESS(!csv.rows.empty(), "{}: no samples", file.string());
-  return csv;
-}
 
 meshes::Pose toPose(const SimTK::Transform& X) {
   meshes::Pose p;
@@ -84,17 +50,16 @@ std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const Glt
   }
   const fs::path csvFile = runDir / (controller + ".csv");
   EXO_THROW_UNLESS(fs::exists(csvFile), "{}: no time series for controller '{}'", csvFile.string(), controller);
-  const Csv csv = readCsv(csvFile);
+  const CsvTable csv = readCsvTable(csvFile);
 
-  // The world of the run: subject and exo as resolved in summary.json.
-  const auto& sc = summary.at("scenario");
+  // The world of the run: subject and exo as resolved in summary.json (a scenario document).
+  const Scenario sc = loadScenarioString(summary.at("scenario").dump(), (runDir / "summary.json").string());
+  EXO_THROW_UNLESS(sc.mode == RunMode::kCoSimulation, "{}: export-gltf needs a co-simulation run "
+                   "(this one is exo-only, seed-dh)", summaryFile.string());
   coupling::WorldParams wp;
-  wp.human = human::makeSubject(sc.at("subject").get<std::string>());
-  const auto& ex = sc.at("exo");
-  wp.exo = makeExoParams(KinematicPreset::kAnatomical, ex.at("upper_arm_length").get<double>(),
-                         ex.at("forearm_length").get<double>());
-  const auto off = ex.value("shoulder_offset", std::vector<double>{0, 0, 0});
-  wp.exoShoulderOffset = Vector3(off[0], off[1], off[2]);
+  wp.human = resolveSubject(sc);
+  wp.exo = resolveExoParams(sc);
+  wp.exoShoulderOffset = sc.exoShoulderOffset;
   wp.straps.clear();  // geometry only
   coupling::World world(wp);
   world.reset(Vector5::Zero(), Vector5::Zero());

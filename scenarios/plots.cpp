@@ -18,22 +18,6 @@ using nlohmann::json;
 
 namespace {
 
-/// One curve: column ycol against column 1 (t) of a data file relative to plots/.
-struct Curve {
-  std::string file, title, style;
-  int ycol{2};
-};
-struct Panel {
-  std::string title, ylabel;
-  std::vector<Curve> curves;
-  std::string yrange{"[*:*]"};  ///< gnuplot range; a magnitude starts at 0
-};
-struct Figure {
-  std::string stem, title;
-  int width{1000}, height{1400};
-  std::vector<Panel> panels;
-};
-
 /// A gnuplot double-quoted string literal (backslash escapes are interpreted there).
 std::string quoteGp(const std::string& s) {
   std::string out = "\"";
@@ -57,7 +41,7 @@ std::string prettyJoint(int i) {
   return n;
 }
 
-std::string formatScript(const Figure& f) {
+std::string formatScript(const PlotFigure& f) {
   std::ostringstream o;
   o << "# exozero: " << f.title << "\n"
     << "# Re-render from this directory: gnuplot " << f.stem << ".gp  (writes " << f.stem << ".png and "
@@ -82,16 +66,18 @@ std::string formatScript(const Figure& f) {
     << "  set key outside right top vertical\n"
     << "  set multiplot layout " << f.panels.size() << ",1 title " << quoteGp(f.title) << "\n";
   for (std::size_t p = 0; p < f.panels.size(); ++p) {
-    const Panel& pn = f.panels[p];
+    const PlotPanel& pn = f.panels[p];
     o << "  set title " << quoteGp(pn.title) << "\n"
       << "  set ylabel " << quoteGp(pn.ylabel) << "\n"
       << "  set yrange " << pn.yrange << "\n"
-      << (p + 1 == f.panels.size() ? "  set xlabel \"t [s]\"\n" : "  unset xlabel\n")
+      << (pn.xlabel.empty() ? std::string("  unset xlabel\n") : "  set xlabel " + quoteGp(pn.xlabel) + "\n")
+      << (pn.logx ? "  set logscale x\n" : "  unset logscale x\n")
+      << (pn.logy ? "  set logscale y\n" : "  unset logscale y\n")
       << "  plot ";
     for (std::size_t c = 0; c < pn.curves.size(); ++c) {
-      const Curve& cv = pn.curves[c];
-      o << (c ? ", \\\n       " : "") << quoteGp(cv.file) << " using 1:" << cv.ycol << " with lines "
-        << cv.style << " title " << quoteGp(cv.title);
+      const PlotCurve& cv = pn.curves[c];
+      o << (c ? ", \\\n       " : "") << quoteGp(cv.file) << " using " << cv.xcol << ":" << cv.ycol
+        << " with " << cv.with << " " << cv.style << " title " << quoteGp(cv.title);
     }
     o << "\n";
   }
@@ -255,15 +241,15 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
                       }));
   auto dataFile = [](const RunResult* r) { return "data/" + r->controller + ".dat"; };
 
-  std::vector<Figure> figs;
+  std::vector<PlotFigure> figs;
   auto perJoint = [&](const std::string& stem, const std::string& what, const std::string& symbol,
                       const std::string& unit, int firstCol, bool intended) {
-    Figure f{stem, fmt::format("{}: {}", scenarioName, what), 1000, 1400, {}};
+    PlotFigure f{stem, fmt::format("{}: {}", scenarioName, what), 1000, 1400, {}};
     for (int j = 0; j < kNumJoints; ++j) {
-      Panel p{prettyJoint(j), fmt::format("{} [{}]", symbol, unit), {}, "[*:*]"};
+      PlotPanel p{prettyJoint(j), j + 1 == kNumJoints ? "t [s]" : "", fmt::format("{} [{}]", symbol, unit), {}, "[*:*]", false, false};
       for (std::size_t i = 0; i < runs.size(); ++i)
-        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), firstCol + j});
-      if (intended) p.curves.push_back({"data/intended.dat", "human intended", "lw 1.5 dt 2 lc rgb \"black\"", 2 + j});
+        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), 1, firstCol + j});
+      if (intended) p.curves.push_back({"data/intended.dat", "human intended", "lw 1.5 dt 2 lc rgb \"black\"", 1, 2 + j});
       f.panels.push_back(p);
     }
     figs.push_back(f);
@@ -276,13 +262,13 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
            "E", "N·m", Columns::kE, false);
 
   const std::vector<std::string>& cuffs = runs.front()->series.cuffNames;
-  Figure cf{"cuff_forces", fmt::format("{}: cuff force magnitude |f| (force part of the cuff wrench)", scenarioName),
+  PlotFigure cf{"cuff_forces", fmt::format("{}: cuff force magnitude |f| (force part of the cuff wrench)", scenarioName),
             1000, std::max(500, 280 * static_cast<int>(cuffs.size())), {}};
   for (std::size_t c = 0; c < cuffs.size(); ++c) {
-    Panel p{fmt::format("cuff {}", cuffs[c]), "|f| [N]", {}, "[0:*]"};
+    PlotPanel p{fmt::format("cuff {}", cuffs[c]), c + 1 == cuffs.size() ? "t [s]" : "", "|f| [N]", {}, "[0:*]", false, false};
     for (std::size_t i = 0; i < runs.size(); ++i)
       if (runs[i]->series.cuffNames == cuffs)
-        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), Columns::kCuff + static_cast<int>(c)});
+        p.curves.push_back({dataFile(runs[i]), runs[i]->controller, controllerStyle(i), 1, Columns::kCuff + static_cast<int>(c)});
     cf.panels.push_back(p);
   }
   if (cuffs.empty()) rep.skipped.push_back("cuff_forces: no cuffs recorded");
@@ -296,35 +282,52 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
     rep.skipped.push_back("gains: aitsmc recorded no gains");
   } else {
     const std::string source = (*gainRun)->gainSource.empty() ? "" : " - " + (*gainRun)->gainSource;
-    Figure gf{"gains", fmt::format("{}: aitsmc reaching-law gains per joint{}", scenarioName, source), 1000, 900, {}};
+    PlotFigure gf{"gains", fmt::format("{}: aitsmc reaching-law gains per joint{}", scenarioName, source), 1000, 900, {}};
     const std::vector<std::pair<std::string, std::string>> gains = {
         {"K1", "K1 [N·m]"}, {"K2", "K2 [N^0.5 m^0.5]"}, {"K3", "K3 [-]"}};
     for (std::size_t g = 0; g < gains.size(); ++g) {
-      Panel p{gains[g].first, gains[g].second, {}, "[*:*]"};
+      PlotPanel p{gains[g].first, g + 1 == gains.size() ? "t [s]" : "", gains[g].second, {}, "[*:*]", false, false};
       for (int j = 0; j < kNumJoints; ++j)
-        p.curves.push_back({dataFile(*gainRun), prettyJoint(j), fmt::format("lw 1.5 lc {}", j + 1),
+        p.curves.push_back({dataFile(*gainRun), prettyJoint(j), fmt::format("lw 1.5 lc {}", j + 1), 1,
                             cols[gi].gains + static_cast<int>(g) * kNumJoints + j});
       gf.panels.push_back(p);
     }
     figs.push_back(gf);
   }
 
-  for (const Figure& f : figs) {
+  PlotReport drawn = writeFigures(plotsDir, figs);
+  drawn.skipped.insert(drawn.skipped.begin(), rep.skipped.begin(), rep.skipped.end());
+  return drawn;
+}
+
+PlotReport writeFigures(const fs::path& plotsDir, const std::vector<PlotFigure>& figs) {
+  PlotReport rep;
+  for (const PlotFigure& f : figs) {
     writeFileAtomically(plotsDir / (f.stem + ".gp"), formatScript(f));
     rep.figures.push_back(f.stem);
   }
-
   const fs::path gnuplot = findOnPath("gnuplot");
   if (gnuplot.empty()) {
     rep.reason = "gnuplot not found on PATH (scripts and data written; render with: cd plots && gnuplot FIGURE.gp)";
     return rep;
   }
-  for (const Figure& f : figs) {
+  for (const PlotFigure& f : figs) {
     const std::string err = renderFigure(gnuplot, plotsDir, f.stem);
     if (!err.empty() && rep.reason.empty()) rep.reason = err;
   }
   rep.rendered = rep.reason.empty();
   return rep;
+}
+
+std::string formatPlotTable(const std::vector<std::string>& header, const std::vector<std::vector<double>>& rows) {
+  std::string out = "#";
+  for (std::size_t i = 0; i < header.size(); ++i) out += fmt::format(" {}:{}", i + 1, header[i]);
+  out += '\n';
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) out += (i ? " " : "") + fmt::format("{:.9g}", r[i]);
+    out += '\n';
+  }
+  return out;
 }
 
 }  // namespace exo::scenarios

@@ -30,6 +30,33 @@ struct PlotReport {
   nlohmann::json toJson() const;     ///< summary.json's "plots"
 };
 
+/// One curve: column ycol against column xcol (1-based, gnuplot's numbering) of a data file
+/// given relative to the plots directory; `with` is gnuplot's plot style (lines, points, ...).
+struct PlotCurve {
+  std::string file, title, style;
+  int xcol{1}, ycol{2};
+  std::string with{"lines"};
+};
+struct PlotPanel {
+  std::string title, xlabel, ylabel;  ///< an empty xlabel leaves the axis unlabelled
+  std::vector<PlotCurve> curves;
+  std::string yrange{"[*:*]"};        ///< gnuplot range; a magnitude starts at 0
+  bool logx{false}, logy{false};
+};
+/// A figure of panels stacked vertically, rendered to STEM.png and STEM.svg.
+struct PlotFigure {
+  std::string stem, title;
+  int width{1000}, height{1400};
+  std::vector<PlotPanel> panels;
+};
+
+/// Writes each figure's script STEM.gp into `plotsDir` (its data files must be there already)
+/// and renders them when gnuplot is on PATH. Failures are reported, never thrown.
+PlotReport writeFigures(const std::filesystem::path& plotsDir, const std::vector<PlotFigure>& figs);
+
+/// A data file gnuplot reads: a '#' header naming the columns, one row per line.
+std::string formatPlotTable(const std::vector<std::string>& header, const std::vector<std::vector<double>>& rows);
+
 /// The executable `program` in one of PATH's directories, or empty when there is none.
 std::filesystem::path findOnPath(const std::string& program);
 

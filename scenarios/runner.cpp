@@ -23,6 +23,14 @@ RunResult runController(const Scenario& s, const ControllerSpec& controller,
 }
 
 RunResult runHumanOnly(const Scenario& s, std::optional<double> duration) {
+  if (s.mode == RunMode::kExoOnly) {
+    RunResult r;
+    r.controller = "human_only";
+    r.status = "not applicable";
+    r.message = "exo-only scenario: there is no human";
+    r.withHuman = false;
+    return r;
+  }
   EpisodeOptions opt;
   opt.duration = duration;
   return runToEnd(s, std::move(opt));

@@ -26,6 +26,10 @@ struct RunSeries {
   std::vector<Vector5> tauMeasured;        ///< tau_int the controller saw (obs.tauInt) [N·m]
   std::vector<std::string> cuffNames;
   std::vector<std::vector<Vector3>> cuffForce;  ///< [cuff][k] force part of w_C, cuff frame [N]
+  std::vector<std::vector<Vector3>> cuffForceG;     ///< [cuff][k] the same force in ground [N]
+  /// [cuff][k] velocity of the cuff origin on the exo side, in ground [m/s] (the limb at the
+  /// cuff moves with it up to the strap's deflection rate): the v of the apparent impedance.
+  std::vector<std::vector<Vector3>> cuffVelocityG;
   std::vector<double> activationSq;        ///< sum_m a_m^2 of the muscle activations [-]
   /// aitsmc only (empty otherwise): reaching-law gains in use over [t_k, t_k+1), per joint;
   /// K1 [N·m], K2 [N^0.5 m^0.5], K3 [-] (README, reaching law).
@@ -38,6 +42,7 @@ struct RunResult {
   std::string message;            ///< the world's message or the safety stop cause
   std::optional<control::SafetyStop> stop;
   std::string gainSource;         ///< aitsmc: where K1..K3 came from
+  bool withHuman{true};           ///< false in exo-only mode (no effort, no tracking error)
   double wallSeconds{0};
   RunSeries series;
   bool completed() const { return status == "ok" || status == "safety_stop"; }
@@ -46,7 +51,8 @@ struct RunResult {
 /// One controller for `duration` seconds (default: the scenario's).
 RunResult runController(const Scenario& s, const ControllerSpec& controller,
                         std::optional<double> duration = std::nullopt);
-/// The same human, task and disturbances without the exo.
+/// The same human, task and disturbances without the exo. An exo-only scenario has no human:
+/// the result is empty with status "not applicable".
 RunResult runHumanOnly(const Scenario& s, std::optional<double> duration = std::nullopt);
 
 }  // namespace exo::scenarios

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 #include "control/registry.h"
 #include "core/yaml_reader.h"
 #include "coupling/world.h"
 #include "exo_model/exo_params.h"
 #include "human_model/human_params.h"
+#include "human_model/population.h"
+#include "human_model/subject_io.h"
 #include "scenarios/time_function.h"
 
 namespace exo::scenarios {
@@ -101,7 +104,7 @@ DisturbanceSpec readDisturbance(const YamlView& v) {
   DisturbanceSpec d;
   if (auto b = v.find("body"))
     d.body = b->asEnum({"human_hand", "human_forearm", "human_upper_arm", "exo_handle",
-                        "exo_link0", "exo_link1", "exo_link2", "exo_link3", "exo_link4"});
+                        "exo_end_effector", "exo_link0", "exo_link1", "exo_link2", "exo_link3", "exo_link4"});
   v.read("point", d.point);
   if (auto f = v.find("frame")) f->asEnum({"ground"});  // the only frame so far
   const YamlView f = v.at("force");
@@ -118,6 +121,7 @@ DisturbanceSpec readDisturbance(const YamlView& v) {
   return d;
 }
 
+
 PaperRow readPaperRow(const YamlView& v) {
   v.requireKnownKeys({"label", "ISE", "ITSE", "CE", "ACM"});
   PaperRow r;
@@ -129,15 +133,109 @@ PaperRow readPaperRow(const YamlView& v) {
   return r;
 }
 
+/// A number (the same on every axis) or a list of 3, each in [lo, hi].
+Vector3 readAxes(const YamlView& v, double lo, double hi, const char* unit) {
+  if (v.isScalar()) return Vector3::Constant(v.asDouble(lo, hi, unit));
+  const Vector3 x = v.asVector3();
+  for (int i = 0; i < 3; ++i)
+    if (!(x[i] >= lo && x[i] <= hi))
+      v.at(static_cast<std::size_t>(i)).fail(fmt::format("expected a number in [{}, {}] {}, got {}", lo, hi, unit, x[i]));
+  return x;
+}
+
+/// `cuffs: {upper_arm: {...}, forearm: {...}, handle: {...}}`, any subset, any subset of keys.
+void readCuffs(const YamlView& v, std::vector<coupling::StrapParams>& straps) {
+  std::vector<std::string> names;
+  for (const auto& st : straps) names.push_back(st.name);
+  v.requireKnownKeys(names);
+  for (const std::string& key : v.keys()) {
+    const YamlView c = v.at(key);
+    c.requireKnownKeys({"stiffness", "damping", "rotational_stiffness", "rotational_damping", "model",
+                        "exponential_scale", "free_play"});
+    auto& st = *std::find_if(straps.begin(), straps.end(), [&](const auto& x) { return x.name == key; });
+    if (auto x = c.find("stiffness")) st.stiffness = readAxes(*x, 1.0, 1e7, "N/m");
+    if (auto x = c.find("damping")) st.damping = readAxes(*x, 0.0, 1e5, "N s/m");
+    c.read("rotational_stiffness", st.rotationalStiffness, 0.0, 1e4, "N m/rad");
+    c.read("rotational_damping", st.rotationalDamping, 0.0, 1e3, "N m s/rad");
+    if (auto x = c.find("model"))
+      st.model = x->asEnum({"linear", "exponential"}) == "linear" ? coupling::StrapModel::kLinear
+                                                                  : coupling::StrapModel::kExponential;
+    c.read("exponential_scale", st.exponentialScale, 1e-4, 1.0, "m");
+    c.read("free_play", st.freePlay, 0.0, 0.05, "m");
+  }
+}
+
+void readSensors(const YamlView& v, coupling::SensorParams& p) {
+  v.requireKnownKeys({"encoder", "load_cell"});
+  if (auto e = v.find("encoder")) {
+    e->requireKnownKeys({"resolution", "velocity_cutoff"});
+    e->read("resolution", p.encoder.resolution, 1e-9, 0.1, "rad");
+    e->read("velocity_cutoff", p.encoder.velocityCutoffHz, 0.1, 1e4, "Hz");
+  }
+  if (auto l = v.find("load_cell")) {
+    l->requireKnownKeys({"force_noise", "torque_noise", "bias", "bandwidth", "delay"});
+    l->read("force_noise", p.loadCell.forceNoiseSd, 0.0, 100.0, "N");
+    l->read("torque_noise", p.loadCell.torqueNoiseSd, 0.0, 10.0, "N m");
+    if (auto b = l->find("bias")) {
+      const auto x = b->asDoubles(6);
+      for (std::size_t i = 0; i < 6; ++i) {
+        if (std::abs(x[i]) > 100.0) b->at(i).fail(fmt::format("expected |bias| <= 100 (N m, N), got {}", x[i]));
+        p.loadCell.bias[static_cast<Eigen::Index>(i)] = x[i];
+      }
+    }
+    l->read("bandwidth", p.loadCell.bandwidthHz, 0.0, 1e5, "Hz");
+    l->read("delay", p.loadCell.delay, 0.0, 0.1, "s");
+  }
+}
+
+/// `subject: PRESET | {population: {...}} | {file: PATH} | {params: {...}, source: TEXT}`.
+void readSubject(const YamlView& v, Scenario& s) {
+  if (v.isScalar()) {
+    s.subject = v.asString();
+    const auto names = human::subjectPresetNames();
+    if (std::find(names.begin(), names.end(), s.subject) == names.end())
+      v.fail(fmt::format("expected a subject preset ({}), {{population: ...}}, {{file: ...}} or "
+                         "{{params: ...}}, got '{}'", fmt::join(names, ", "), s.subject));
+    return;
+  }
+  v.requireKnownKeys({"population", "file", "params", "source"});
+  const int forms = int(v.has("population")) + int(v.has("file")) + int(v.has("params"));
+  if (forms != 1) v.fail("expected exactly one of population, file, params");
+  if (auto p = v.find("population")) {
+    p->requireKnownKeys({"seed", "index", "spasticity_probability", "tremor_probability"});
+    const auto seed = static_cast<std::uint64_t>(p->at("seed").asInt(0, 1L << 62));
+    const auto index = static_cast<std::uint64_t>(p->at("index").asInt(0, 1L << 40));
+    human::PopulationParams pp;
+    p->read("spasticity_probability", pp.spasticity_probability, 0.0, 1.0);
+    p->read("tremor_probability", pp.tremor_probability, 0.0, 1.0);
+    s.subjectParams = human::PopulationSampler(seed, pp).sample(index);
+    s.subject = s.subjectParams->name;
+  } else if (auto f = v.find("file")) {
+    std::filesystem::path path = f->asString();
+    if (path.is_relative()) path = std::filesystem::path(v.file()).parent_path() / path;
+    if (!std::filesystem::exists(path)) f->fail(fmt::format("subject file '{}' not found", path.string()));
+    s.subjectParams = human::loadSubjectFile(path);
+    s.subject = path.string();
+  } else {
+    s.subjectParams = human::subjectFromYaml(v.at("params"));
+    s.subject = s.subjectParams->name;
+  }
+  v.read("source", s.subject);
+}
+
 Scenario readScenario(const YamlView& root) {
-  root.requireKnownKeys({"name", "description", "duration", "control_period", "policy_period",
-                         "seed", "integrator", "subject", "exo", "nominal_model_errors",
-                         "initial_state", "task", "disturbances", "controllers", "paper_table"});
+  root.requireKnownKeys({"name", "description", "mode", "duration", "control_period", "policy_period",
+                         "seed", "integrator", "subject", "exo", "cuffs", "sensors",
+                         "nominal_model_errors", "initial_state", "task", "disturbances",
+                         "controllers", "paper_table"});
   Scenario s;
   s.file = root.file();
   s.name = std::filesystem::path(root.file()).stem().string();
   root.read("name", s.name);
   root.read("description", s.description);
+  if (auto v = root.find("mode"))
+    s.mode = v->asEnum({"cosim", "exo_only"}) == "cosim" ? RunMode::kCoSimulation : RunMode::kExoOnly;
+  const bool exoOnly = s.mode == RunMode::kExoOnly;
   root.read("duration", s.duration, 1e-3, 3600.0, "s");
   root.read("control_period", s.controlPeriod, 1e-5, 0.1, "s");
   root.read("policy_period", s.policyPeriod, 1e-5, 10.0, "s");
@@ -150,20 +248,29 @@ Scenario readScenario(const YamlView& root) {
       s.integrator = k->asEnum({"rk-merson", "rk3", "rk-feldberg", "verlet", "semi-explicit-euler2"});
     v->read("accuracy", s.accuracy, 1e-12, 0.1);
   }
-  if (auto v = root.find("subject")) {
-    s.subject = v->asString();
-    const auto names = human::subjectPresetNames();
-    if (std::find(names.begin(), names.end(), s.subject) == names.end())
-      v->fail(fmt::format("expected a subject preset ({}), got '{}'", fmt::join(names, ", "), s.subject));
-  }
+  if (auto v = root.find("subject")) readSubject(*v, s);
   if (auto v = root.find("exo")) {
     v->requireKnownKeys({"preset", "upper_arm_length", "forearm_length", "shoulder_offset"});
-    if (auto p = v->find("preset")) p->asEnum({"anatomical"});  // the co-simulation needs it
+    if (auto p = v->find("preset")) {
+      if (p->asEnum({"anatomical", "seed-dh"}) == "seed-dh") {
+        // seed-dh has no elbow axis and cannot be worn (DESIGN.md item 2).
+        if (!exoOnly) p->fail("seed-dh cannot be worn: expected anatomical, or mode: exo_only");
+        s.exoPreset = KinematicPreset::kSeedDh;
+      }
+    }
+    const bool seed = s.exoPreset == KinematicPreset::kSeedDh;
+    for (const char* k : {"upper_arm_length", "forearm_length"})
+      if (auto p = v->find(k); p && seed) p->fail("expected no link lengths for the seed-dh preset (fixed DH lengths)");
     if (auto p = v->find("upper_arm_length")) s.exoUpperArmLength = p->asDouble(0.15, 0.45, "m");
     if (auto p = v->find("forearm_length")) s.exoForearmLength = p->asDouble(0.15, 0.40, "m");
     v->read("shoulder_offset", s.exoShoulderOffset);
     if (s.exoShoulderOffset.norm() > 0.05) v->at("shoulder_offset").fail("expected |offset| <= 0.05 m");
   }
+  if (auto v = root.find("cuffs")) {
+    if (exoOnly) v->fail("expected no cuffs in mode exo_only (no human is worn)");
+    readCuffs(*v, s.straps);
+  }
+  if (auto v = root.find("sensors")) readSensors(*v, s.sensors);
   if (auto v = root.find("nominal_model_errors")) {
     v->requireKnownKeys({"mass", "com"});
     v->read("mass", s.massError, -0.9, 2.0);
@@ -180,11 +287,16 @@ Scenario readScenario(const YamlView& root) {
   }
   if (auto v = root.find("task")) {
     v->requireSequence();
+    if (exoOnly && v->size() > 0) v->fail("expected no task in mode exo_only (no human)");
     for (std::size_t i = 0; i < v->size(); ++i) s.task.push_back(readSegment(v->at(i)));
   }
   if (auto v = root.find("disturbances")) {
     v->requireSequence();
-    for (std::size_t i = 0; i < v->size(); ++i) s.disturbances.push_back(readDisturbance(v->at(i)));
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      s.disturbances.push_back(readDisturbance(v->at(i)));
+      if (exoOnly && s.disturbances.back().body.rfind("exo_", 0) != 0)
+        v->at(i).at("body").fail("expected an exo body (exo_end_effector, exo_handle, exo_link0..4) in mode exo_only");
+    }
   }
   if (auto v = root.find("controllers")) {
     v->requireSequence();
@@ -215,18 +327,131 @@ Scenario readScenario(const YamlView& root) {
   return s;
 }
 
-}  // namespace
+/// `--set` keys as YamlView prints paths: "task.0.hold" -> "task[0].hold".
+struct Override {
+  std::string text;                     ///< KEY=VALUE as given
+  std::string path;                     ///< canonical key path
+  std::vector<std::string> parts;       ///< path components ("[0]" for list entries)
+};
 
-Scenario loadScenario(const std::filesystem::path& path) {
-  return readScenario(YamlView::loadFile(path));
+Override parseOverride(const std::string& text) {
+  Override o{text, {}, {}};
+  const auto eq = text.find('=');
+  EXO_THROW_UNLESS(eq != std::string::npos && eq > 0, "--set {}: expected KEY=VALUE", text);
+  std::string key = text.substr(0, eq), part;
+  auto flush = [&] {
+    if (part.empty()) EXO_THROW("--set {}: empty component in key '{}'", text, key);
+    const bool index = std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+    o.parts.push_back(index ? "[" + part + "]" : part);
+    part.clear();
+  };
+  for (char c : key) {
+    if (c == '.' || c == '[') {
+      if (!part.empty() || c == '.') flush();
+    } else if (c == ']') {
+      flush();
+    } else {
+      part += c;
+    }
+  }
+  if (!part.empty()) flush();
+  for (const auto& p : o.parts) o.path += (p[0] == '[' || o.path.empty()) ? p : "." + p;
+  return o;
 }
 
-Scenario loadScenarioString(const std::string& text, const std::string& sourceName) {
-  return readScenario(YamlView::loadString(text, sourceName));
+void applyOverride(YAML::Node& root, const Override& o) {
+  const std::string value = o.text.substr(o.text.find('=') + 1);
+  YAML::Node v;
+  try {
+    v = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    EXO_THROW("--set {}: YAML syntax error in the value: {}", o.text, e.msg);
+  }
+  if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node cur = root;
+  std::string at;
+  for (std::size_t i = 0; i < o.parts.size(); ++i) {
+    const std::string& p = o.parts[i];
+    const bool last = i + 1 == o.parts.size();
+    if (p[0] == '[') {
+      const auto idx = std::strtoul(p.c_str() + 1, nullptr, 10);
+      EXO_THROW_UNLESS(cur.IsSequence() && idx < cur.size(),
+                       "--set {}: key '{}' is not a list with an entry {}", o.text, at, idx);
+      if (last) cur[idx] = v;
+      else cur.reset(cur[idx]);
+    } else {
+      EXO_THROW_UNLESS(cur.IsMap() || cur.IsNull(), "--set {}: key '{}' is not a map", o.text, at);
+      if (last) {
+        cur[p] = v;
+      } else {
+        if (!cur[p] || cur[p].IsNull()) cur[p] = YAML::Node(YAML::NodeType::Map);
+        cur.reset(cur[p]);
+      }
+    }
+    at += (p[0] == '[' || at.empty()) ? p : "." + p;
+  }
+}
+
+/// Reads the document with the overrides applied; an error at (or below) an overridden key is
+/// reported against `--set KEY=VALUE`, not the file.
+Scenario readWithOverrides(YAML::Node doc, const std::string& source, const std::vector<std::string>& overrides) {
+  std::vector<Override> os;
+  for (const auto& text : overrides) os.push_back(parseOverride(text));
+  for (const auto& o : os) applyOverride(doc, o);
+  try {
+    return readScenario(YamlView(doc, source, ""));
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    const auto k = msg.find(": key '");
+    if (k == std::string::npos || msg.rfind(source, 0) != 0) throw;
+    const auto kEnd = msg.find("': ", k + 7);
+    if (kEnd == std::string::npos) throw;
+    const std::string path = msg.substr(k + 7, kEnd - k - 7);
+    for (auto o = os.rbegin(); o != os.rend(); ++o)  // the last override of a key wins
+      if (path == o->path || path.rfind(o->path + ".", 0) == 0 || path.rfind(o->path + "[", 0) == 0)
+        throw Error(fmt::format("--set {}{}", o->text, msg.substr(k)));
+    throw;
+  }
+}
+
+/// A YAML tree as JSON: quoted scalars stay strings; plain ones become booleans or numbers when
+/// they read as such.
+nlohmann::json yamlToJson(const YAML::Node& n) {
+  using nlohmann::json;
+  if (n.IsMap()) {
+    json j = json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = yamlToJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    json j = json::array();
+    for (const auto& x : n) j.push_back(yamlToJson(x));
+    return j;
+  }
+  if (!n.IsScalar()) return nullptr;
+  const std::string& s = n.Scalar();
+  if (n.Tag() == "!") return s;
+  if (s == "true") return true;
+  if (s == "false") return false;
+  char* end = nullptr;
+  const double d = std::strtod(s.c_str(), &end);
+  if (!s.empty() && end == s.c_str() + s.size()) return d;
+  return s;
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  return readWithOverrides(YamlView::loadFile(path).node(), path.string(), overrides);
+}
+
+Scenario loadScenarioString(const std::string& text, const std::string& sourceName,
+                            const std::vector<std::string>& overrides) {
+  return readWithOverrides(YamlView::loadString(text, sourceName).node(), sourceName, overrides);
 }
 
 InitialState resolveInitialState(const Scenario& s) {
-  const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);  // ranges do not depend on lengths
+  const ExoParams exo = makeExoParams(s.exoPreset);  // ranges do not depend on lengths
   InitialState out;
   const Vector5 q = s.neutral + s.qOffset;
   for (int i = 0; i < kNumJoints; ++i) {
@@ -242,6 +467,19 @@ human::HumanParams resolveSubject(const Scenario& s) {
   return s.subjectParams ? *s.subjectParams : human::makeSubject(s.subject);
 }
 
+Scenario withSubject(Scenario s, const human::HumanParams& p) {
+  s.subjectParams = p;
+  s.subject = p.name;
+  return s;
+}
+
+ExoParams resolveExoParams(const Scenario& s) {
+  if (s.exoPreset == KinematicPreset::kSeedDh) return makeExoParams(KinematicPreset::kSeedDh);
+  const human::HumanParams subject = resolveSubject(s);
+  return makeExoParams(KinematicPreset::kAnatomical, s.exoUpperArmLength.value_or(subject.upper_arm.length),
+                       s.exoForearmLength.value_or(subject.forearm.length));
+}
+
 ControllerSpec findControllerSpec(const Scenario& s, const std::string& name) {
   for (const auto& c : s.controllers)
     if (c.name == name) return c;
@@ -249,37 +487,63 @@ ControllerSpec findControllerSpec(const Scenario& s, const std::string& name) {
   return ControllerSpec{name, {}, {}};
 }
 
+namespace {
+
+template <class V>
+std::vector<double> vec(const V& v) {
+  std::vector<double> out(static_cast<std::size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = v[i];
+  return out;
+}
+
+/// Registry parameter values as the loader reads them: one number, or a list of 5.
+nlohmann::json paramsJson(const control::ParamValues& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : p) j[k] = v.size() == 1 ? nlohmann::json(v[0]) : nlohmann::json(v);
+  return j;
+}
+
+}  // namespace
+
 nlohmann::json toJson(const Scenario& s) {
   using nlohmann::json;
-  auto vec = [](const auto& v) {
-    std::vector<double> out(static_cast<std::size_t>(v.size()));
-    for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = v[i];
-    return out;
-  };
-  const human::HumanParams subject = resolveSubject(s);
-  const InitialState init = resolveInitialState(s);
+  const bool exoOnly = s.mode == RunMode::kExoOnly;
   json j;
-  j["file"] = s.file;
   j["name"] = s.name;
   j["description"] = s.description;
+  j["mode"] = exoOnly ? "exo_only" : "cosim";
   j["duration"] = s.duration;
   j["control_period"] = s.controlPeriod;
   j["policy_period"] = s.policyPeriod;
   j["seed"] = s.seed;
   j["integrator"] = {{"kind", s.integrator}, {"accuracy", s.accuracy}};
-  j["subject"] = s.subject;
-  j["exo"] = {{"preset", "anatomical"},
-              {"upper_arm_length", s.exoUpperArmLength.value_or(subject.upper_arm.length)},
-              {"forearm_length", s.exoForearmLength.value_or(subject.forearm.length)},
-              {"shoulder_offset", vec(s.exoShoulderOffset)}};
+  // The subject in full (not only its preset name), so that the resolved scenario stands alone.
+  j["subject"] = {{"source", s.subject},
+                  {"params", yamlToJson(YAML::Load(human::toYaml(resolveSubject(s))))}};
+  json exo = {{"preset", toString(s.exoPreset)}, {"shoulder_offset", vec(s.exoShoulderOffset)}};
+  if (s.exoUpperArmLength) exo["upper_arm_length"] = *s.exoUpperArmLength;  // else the subject's
+  if (s.exoForearmLength) exo["forearm_length"] = *s.exoForearmLength;
+  j["exo"] = exo;
+  if (!exoOnly) {
+    json cuffs = json::object();
+    for (const auto& st : s.straps)
+      cuffs[st.name] = {{"stiffness", vec(st.stiffness)},
+                        {"damping", vec(st.damping)},
+                        {"rotational_stiffness", st.rotationalStiffness},
+                        {"rotational_damping", st.rotationalDamping},
+                        {"model", st.model == coupling::StrapModel::kLinear ? "linear" : "exponential"},
+                        {"exponential_scale", st.exponentialScale},
+                        {"free_play", st.freePlay}};
+    j["cuffs"] = cuffs;
+  }
+  const auto& lc = s.sensors.loadCell;
+  j["sensors"] = {{"encoder", {{"resolution", s.sensors.encoder.resolution},
+                               {"velocity_cutoff", s.sensors.encoder.velocityCutoffHz}}},
+                  {"load_cell", {{"force_noise", lc.forceNoiseSd}, {"torque_noise", lc.torqueNoiseSd},
+                                 {"bias", vec(lc.bias)}, {"bandwidth", lc.bandwidthHz}, {"delay", lc.delay}}}};
   j["nominal_model_errors"] = {{"mass", s.massError}, {"com", s.comError}};
-  json clipped = json::array();
-  for (int i = 0; i < kNumJoints; ++i)
-    if (init.clipped[static_cast<std::size_t>(i)]) clipped.push_back(kJointNames[static_cast<std::size_t>(i)]);
-  j["initial_state"] = {{"neutral", vec(s.neutral)},       {"q_offset", vec(s.qOffset)},
-                        {"qdot", vec(s.qdot)},             {"initial_velocity_scale", s.initialVelocityScale},
-                        {"q0_resolved", vec(init.q)},      {"qdot0_resolved", vec(init.qdot)},
-                        {"clipped_joints", clipped}};
+  j["initial_state"] = {{"neutral", vec(s.neutral)}, {"q_offset", vec(s.qOffset)},
+                        {"qdot", vec(s.qdot)}, {"initial_velocity_scale", s.initialVelocityScale}};
   json task = json::array();
   for (const auto& t : s.task) {
     if (t.kind == TaskSegment::Kind::kHold) task.push_back({{"hold", t.duration}});
@@ -290,16 +554,41 @@ nlohmann::json toJson(const Scenario& s) {
                                     {"amplitude", t.amplitude}, {"frequency", t.frequency},
                                     {"duration", t.duration}}}});
   }
-  if (task.empty()) task.push_back({{"hold", s.duration}});
-  j["task"] = task;
+  j["task"] = task;  // empty: hold q(0) for the whole run
   json dist = json::array();
   for (const auto& d : s.disturbances)
     dist.push_back({{"body", d.body}, {"point", vec(d.point)}, {"frame", "ground"},
                     {"force", std::vector<std::string>(d.force.begin(), d.force.end())}});
   j["disturbances"] = dist;
   json ctrl = json::array();
-  for (const auto& c : s.controllers) ctrl.push_back({{"name", c.name}, {"params", c.params}, {"safety", c.safety}});
+  for (const auto& c : s.controllers)
+    ctrl.push_back({{"name", c.name}, {"params", paramsJson(c.params)}, {"safety", paramsJson(c.safety)}});
   j["controllers"] = ctrl;
+  if (!s.paperTable.empty()) {
+    json rows = json::object();
+    for (const auto& [k, r] : s.paperTable)
+      rows[k] = {{"label", r.label}, {"ISE", r.ise}, {"ITSE", r.itse}, {"CE", r.ce}, {"ACM", r.acm}};
+    j["paper_table"] = {{"name", s.paperTableName}, {"rows", rows}};
+  }
+  return j;
+}
+
+nlohmann::json resolvedJson(const Scenario& s) {
+  using nlohmann::json;
+  const InitialState init = resolveInitialState(s);
+  json clipped = json::array();
+  for (int i = 0; i < kNumJoints; ++i)
+    if (init.clipped[static_cast<std::size_t>(i)]) clipped.push_back(kJointNames[static_cast<std::size_t>(i)]);
+  json j = {{"file", s.file}, {"q0", vec(init.q)}, {"qdot0", vec(init.qdot)}, {"clipped_joints", clipped}};
+  if (s.mode == RunMode::kCoSimulation) {
+    const ExoParams exo = resolveExoParams(s);
+    j["exo_upper_arm_length"] = exo.upperArmLength;
+    j["exo_forearm_length"] = exo.forearmLength;
+    const human::HumanParams h = resolveSubject(s);
+    j["subject"] = {{"name", h.name}, {"sex", human::toString(h.sex)}, {"body_mass", h.body_mass},
+                    {"height", h.height}, {"strength_factor", h.strength_factor},
+                    {"spastic", h.reflex.enabled}};
+  }
   return j;
 }
 

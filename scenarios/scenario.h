@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/param_table.h"
+#include "exo_model/exo_params.h"
 #include "core/types.h"
 #include "coupling/coupling_params.h"
 #include "human_model/human_params.h"
@@ -48,9 +49,14 @@ struct PaperRow {
   double ise{0}, itse{0}, ce{0}, acm{0};
 };
 
+/// What is simulated: the exo worn by the human (straps, muscles, motor control) or the exo alone
+/// with the disturbances on exo bodies (the paper replayed as printed, DESIGN.md section 8).
+enum class RunMode { kCoSimulation, kExoOnly };
+
 struct Scenario {
   std::string file;              ///< where it was read from ("" if built in code)
   std::string name;
+  RunMode mode{RunMode::kCoSimulation};
   std::string description;
   double duration{10.0};         ///< [s]
   double controlPeriod{0.001};   ///< [s]
@@ -58,14 +64,16 @@ struct Scenario {
   std::uint64_t seed{1};         ///< sensor noise stream
   std::string integrator{"rk-merson"};
   double accuracy{1e-5};
-  std::string subject{"male50"};  ///< human_model preset (its name, or where the subject came from)
+  std::string subject{"male50"};  ///< human_model preset, or where the subject came from
+                                  ///< ("sample:SEED:INDEX", a file path, a resolved name)
   /// The subject itself when it is not a preset (sampled from a population, read from a file,
   /// or randomised by training); resolveSubject() prefers it over the preset.
   std::optional<human::HumanParams> subjectParams;
   std::vector<coupling::StrapParams> straps{coupling::defaultStraps()};  ///< the cuffs
   coupling::SensorParams sensors;  ///< encoders and load cells
-  /// Exo (always the anatomical preset in the co-simulation). Link lengths default to the
-  /// subject's segment lengths (aligned exo).
+  /// Exo: anatomical (the only wearable preset) or seed-dh (exo-only mode). Anatomical link
+  /// lengths default to the subject's segment lengths (aligned exo).
+  KinematicPreset exoPreset{KinematicPreset::kAnatomical};
   std::optional<double> exoUpperArmLength, exoForearmLength;  ///< [m]
   Vector3 exoShoulderOffset{Vector3::Zero()};  ///< misalignment of the exo shoulder centre [m]
   double massError{0.0};         ///< controller's nominal mass = (1 + e) true
@@ -87,9 +95,16 @@ struct Scenario {
 
 /// Reads and validates a scenario file. Errors are one line
 /// `FILE:LINE:COL: key 'a.b': expected ...` (unknown keys, wrong types, out-of-range values,
-/// bad expressions, unknown controllers or parameters).
-Scenario loadScenario(const std::filesystem::path& path);
-Scenario loadScenarioString(const std::string& text, const std::string& sourceName);
+/// bad expressions, unknown controllers or parameters, missing subject files).
+///
+/// `overrides` are `KEY=VALUE` strings applied to the document before it is read (`--set`):
+/// KEY is a dotted path (`cuffs.forearm.stiffness`, `task.0.hold` or `task[0].hold`), VALUE is
+/// YAML (`2`, `[4000, 4000, 4000]`, `{population: {seed: 1, index: 3}}`). Missing maps on the
+/// path are created; list entries must exist. An error in an overridden value names
+/// `--set KEY=VALUE` instead of the file. Relative subject files are relative to the scenario.
+Scenario loadScenario(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+Scenario loadScenarioString(const std::string& text, const std::string& sourceName,
+                            const std::vector<std::string>& overrides = {});
 
 /// The initial exo posture q(0) [rad] after clipping into the exo joint ranges, and which
 /// joints were clipped.
@@ -102,8 +117,19 @@ InitialState resolveInitialState(const Scenario& s);
 /// The human of the scenario: subjectParams when set, else the preset.
 human::HumanParams resolveSubject(const Scenario& s);
 
-/// The settings as resolved (defaults filled in), for summary.json.
+/// The scenario with another subject (sweeps, training): subjectParams = p, subject = p.name.
+Scenario withSubject(Scenario s, const human::HumanParams& p);
+
+/// The plant exo of a run: the preset, anatomical lengths from the scenario or the subject.
+ExoParams resolveExoParams(const Scenario& s);
+
+/// The settings as resolved (defaults filled in, the subject written out in full), for
+/// summary.json. It is itself a valid scenario document: loadScenarioString(toJson(s).dump())
+/// gives a scenario that runs to bit-identical numbers (tests/scenarios/test_roundtrip.cpp).
 nlohmann::json toJson(const Scenario& s);
+
+/// What the loader derived and the run used: q(0), q'(0), clipped joints, exo link lengths.
+nlohmann::json resolvedJson(const Scenario& s);
 
 /// The spec for `name` from the file, or the registry defaults if the file does not list it.
 ControllerSpec findControllerSpec(const Scenario& s, const std::string& name);

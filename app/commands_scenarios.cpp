@@ -1,0 +1,160 @@
+// `exozero sweep` and `exozero analyze`: the work behind the subcommands main.cpp defines.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "app/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "human_model/population.h"
+#include "human_model/subject_io.h"
+#include "scenarios/analyze.h"
+#include "scenarios/sweep.h"
+
+namespace exo::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Subjects done / total and the ETA on stderr: one redrawn bar on a terminal, plain lines
+/// otherwise (logs, CI).
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string what) : m_what(std::move(what)), m_tty(::isatty(2) != 0) {}
+
+  void update(std::size_t done, std::size_t total, std::size_t resumed) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_t0).count();
+    const std::size_t ran = done - resumed;
+    const std::string eta = ran == 0 ? "?" : fmt::format("{:.0f} s", elapsed / static_cast<double>(ran) *
+                                                                         static_cast<double>(total - done));
+    const std::string tail = fmt::format("{}/{} {}{}, elapsed {:.0f} s, ETA {}", done, total, m_what,
+                                         resumed ? fmt::format(" ({} resumed)", resumed) : "", elapsed, eta);
+    if (m_tty) {
+      const int width = 30;
+      const int fill = total ? static_cast<int>(width * done / total) : width;
+      std::cerr << "\r[" << std::string(static_cast<std::size_t>(fill), '#')
+                << std::string(static_cast<std::size_t>(width - fill), '.') << "] " << tail << "   " << std::flush;
+      if (done == total) std::cerr << '\n';
+    } else {
+      std::cerr << "sweep: " << tail << '\n' << std::flush;
+    }
+  }
+
+ private:
+  std::string m_what;
+  bool m_tty;
+  std::chrono::steady_clock::time_point m_t0{std::chrono::steady_clock::now()};
+};
+
+/// `--subjects N` (sampled) or a file listing one subject per line (preset, sample:SEED:INDEX or
+/// a subject .yaml relative to the list; '#' starts a comment).
+std::vector<human::HumanParams> readSubjects(const std::string& spec, std::uint64_t seed, nlohmann::json& info) {
+  std::vector<human::HumanParams> out;
+  const bool count = !spec.empty() && spec.find_first_not_of("0123456789") == std::string::npos;
+  if (count) {
+    const long n = std::strtol(spec.c_str(), nullptr, 10);
+    EXO_THROW_UNLESS(n >= 1 && n <= 100000, "--subjects: expected a count in [1, 100000] or a file, got '{}'", spec);
+    const human::PopulationSampler sampler(seed);
+    for (long i = 0; i < n; ++i) out.push_back(sampler.sample(static_cast<std::uint64_t>(i)));
+    info["subjects"] = n;
+    info["population"] = {{"seed", seed}, {"indices", fmt::format("0..{}", n - 1)}};
+    return out;
+  }
+  const fs::path file(spec);
+  EXO_THROW_UNLESS(fs::exists(file), "--subjects {}: expected a count or a subject list file (not found)", spec);
+  std::istringstream in(readFile(file));
+  int lineNo = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++lineNo;
+    line = line.substr(0, line.find('#'));
+    const auto b = line.find_first_not_of(" \t\r"), e = line.find_last_not_of(" \t\r");
+    if (b == std::string::npos) continue;
+    std::string item = line.substr(b, e - b + 1);
+    const fs::path p(item);
+    if ((p.extension() == ".yaml" || p.extension() == ".yml") && p.is_relative()) item = (file.parent_path() / p).string();
+    try {
+      out.push_back(human::resolveSubject(item));
+    } catch (const Error& err) {
+      EXO_THROW("{}:{}: {}", file.string(), lineNo, err.what());
+    }
+  }
+  EXO_THROW_UNLESS(!out.empty(), "{}: no subjects listed", file.string());
+  info["subjects"] = out.size();
+  info["subject_file"] = file.string();
+  return out;
+}
+
+}  // namespace
+
+int runSweepCommand(const SweepCommandOptions& o) {
+  // Everything is read and checked before any output exists.
+  const scenarios::Scenario sc = scenarios::loadScenario(o.scenario, o.sets);
+  nlohmann::json info;
+  const auto subjects = readSubjects(o.subjects, o.seed, info);
+  scenarios::SweepOptions so;
+  so.controllers = o.controllers;
+  so.threads = o.threads;
+  so.duration = o.duration;
+  so.frequencies = o.frequencies;
+  if (o.threshold) so.analysis.threshold = *o.threshold;
+  if (o.cutoff) so.analysis.cutoff = *o.cutoff;
+  EXO_THROW_UNLESS(so.analysis.threshold >= 0 && so.analysis.cutoff > 0, "--threshold must be >= 0 N and --cutoff > 0 Hz");
+  if (o.duration) EXO_THROW_UNLESS(*o.duration > 0 && *o.duration <= 3600, "--duration must be in (0, 3600] s, got {}", *o.duration);
+  const fs::path out(o.out);
+  if (!o.out.empty()) {
+    so.checkpointDir = out / "checkpoints";
+    const bool have = fs::exists(so.checkpointDir) && !fs::is_empty(so.checkpointDir);
+    EXO_THROW_UNLESS(!o.resume || have, "--resume: {} holds no checkpoints to resume from", so.checkpointDir.string());
+    if (have) std::cerr << "sweep: resuming from the checkpoints in " << so.checkpointDir.string() << '\n';
+  } else {
+    EXO_THROW_UNLESS(!o.resume, "--resume needs --out DIR (the checkpoints live there)");
+  }
+  ProgressBar bar(o.frequencies.empty() ? "subjects" : "subject x frequency runs");
+  so.progress = [&bar](std::size_t done, std::size_t total, std::size_t resumed) { bar.update(done, total, resumed); };
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto jobs = scenarios::runSweep(sc, subjects, so);
+  info["controllers"] = so.controllers.empty() ? nlohmann::json(nullptr) : nlohmann::json(so.controllers);
+  info["duration"] = o.duration ? nlohmann::json(*o.duration) : nlohmann::json(sc.duration);
+  info["frequencies"] = o.frequencies;
+  info["threshold"] = so.analysis.threshold;
+  info["cutoff"] = so.analysis.cutoff;
+  info["set"] = o.sets;
+  const auto rep = scenarios::makeSweepReport(sc, jobs, info);
+  std::size_t resumed = 0;
+  for (const auto& j : jobs) resumed += j.resumed ? 1 : 0;
+  if (!o.out.empty()) {
+    nlohmann::json summary = rep.summary;
+    writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
+    writeFileAtomically(out / "subjects.csv", rep.csv);
+    writeFileAtomically(out / "table.txt", rep.table);
+  }
+  if (o.json) std::cout << rep.summary.dump(2) << '\n';
+  else std::cout << rep.table;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cerr << fmt::format("sweep: {} jobs ({} from checkpoints) in {:.1f} s wall, {} threads\n", jobs.size(), resumed,
+                           wall, o.threads);
+  if (!o.out.empty() && !o.json)
+    std::cout << "wrote " << o.out << "/summary.json, subjects.csv, table.txt (checkpoints in " << o.out
+              << "/checkpoints)\n";
+  return 0;
+}
+
+int runAnalyzeCommand(const AnalyzeCommandOptions& o) {
+  scenarios::AnalyzeOptions ao;
+  ao.threshold = o.threshold;
+  ao.cutoff = o.cutoff;
+  ao.plots = !o.noPlots;
+  const auto rep = scenarios::analyzeDirectory(o.dir, ao);
+  if (o.json) std::cout << rep.result.dump(2) << '\n';
+  else std::cout << rep.table << "wrote " << o.dir << "/analysis/ (analysis.json, table.txt"
+                 << (o.noPlots ? ")" : ", plots/)") << '\n';
+  if (rep.result.contains("plots") && !rep.result["plots"]["rendered"].get<bool>())
+    std::cerr << "plots not rendered: " << rep.result["plots"]["reason"].get<std::string>() << '\n';
+  return 0;
+}
+
+}  // namespace exo::app

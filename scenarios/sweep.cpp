@@ -1,0 +1,279 @@
+#include "scenarios/sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "scenarios/compare.h"
+#include "scenarios/runner.h"
+
+namespace exo::scenarios {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// FNV-1a 64: a checkpoint's fingerprint (not a security hash; it only tells sweeps apart).
+std::string fingerprint(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const SweepOptions& opt,
+            const human::HumanParams& subject, std::optional<double> frequency) {
+  const RunResult base = runHumanOnly(sc, opt.duration);
+  json controllers = json::object();
+  for (const ControllerSpec& spec : specs) {
+    const RunResult r = runController(sc, spec, opt.duration);
+    json m = calcRunSummary(r, base);
+    m.erase("wall_time");  // the only number that differs between identical runs
+    m["strap_analysis"] = analyzeRun(r, sc, opt.analysis);
+    controllers[spec.name] = m;
+  }
+  const bool ok = base.completed() && base.series.t.size() >= 2;
+  const json baseSummary = ok ? calcRunSummary(base, base) : json::object();
+  return {{"subject", subjectFeatures(subject)},
+          {"frequency", frequency ? json(*frequency) : json(nullptr)},
+          {"human_only", {{"status", base.status},
+                          {"effort", ok ? baseSummary["effort"] : json(nullptr)},
+                          {"tracking_error", ok ? baseSummary["tracking_error"] : json(nullptr)}}},
+          {"controllers", controllers}};
+}
+
+}  // namespace
+
+const std::vector<std::string>& subjectFeatureKeys() {
+  static const std::vector<std::string> keys = {
+      "body_mass", "height", "strength_factor", "upper_arm_length", "forearm_length",
+      "upper_arm_mass", "forearm_mass", "sensory_delay", "reflex_gain"};
+  return keys;
+}
+
+json subjectFeatures(const human::HumanParams& p) {
+  return {{"name", p.name},
+          {"sex", human::toString(p.sex)},
+          {"body_mass", p.body_mass},
+          {"height", p.height},
+          {"strength_factor", p.strength_factor},
+          {"upper_arm_length", p.upper_arm.length},
+          {"forearm_length", p.forearm.length},
+          {"upper_arm_mass", p.upper_arm.mass},
+          {"forearm_mass", p.forearm.mass},
+          {"sensory_delay", p.sensory_delay},
+          {"spastic", p.reflex.enabled},
+          {"reflex_gain", p.reflex.enabled ? p.reflex.gain : 0.0}};
+}
+
+Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency) {
+  Scenario out = withSubject(s, subject);
+  if (frequency)
+    for (TaskSegment& seg : out.task)
+      if (seg.kind == TaskSegment::Kind::kSinusoid) seg.frequency = *frequency;
+  return out;
+}
+
+std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::HumanParams>& subjects,
+                               const SweepOptions& opt) {
+  EXO_THROW_UNLESS(!subjects.empty(), "sweep: no subjects");
+  EXO_THROW_UNLESS(opt.threads >= 1 && opt.threads <= 64, "--threads must be in [1, 64], got {}", opt.threads);
+  EXO_THROW_UNLESS(s.mode == RunMode::kCoSimulation, "sweep: scenario {} is exo-only (no subject to vary)", s.name);
+  for (double f : opt.frequencies) EXO_THROW_UNLESS(f > 0 && f <= 20, "--frequencies: each must be in (0, 20] Hz, got {}", f);
+  if (!opt.frequencies.empty()) {
+    bool sinusoid = false;
+    for (const auto& seg : s.task) sinusoid = sinusoid || seg.kind == TaskSegment::Kind::kSinusoid;
+    EXO_THROW_UNLESS(sinusoid, "--frequencies: scenario {} has no sinusoid task segment", s.name);
+  }
+  std::vector<ControllerSpec> specs;
+  if (opt.controllers.empty()) specs = s.controllers;
+  else
+    for (const auto& n : opt.controllers) specs.push_back(findControllerSpec(s, n));
+  EXO_THROW_UNLESS(!specs.empty(), "sweep: no controllers to run");
+
+  const std::size_t nf = std::max<std::size_t>(1, opt.frequencies.size());
+  std::vector<SweepJob> jobs(subjects.size() * nf);
+  std::vector<Scenario> scenarios;
+  std::vector<std::string> prints;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    jobs[j].subject = j / nf;
+    if (!opt.frequencies.empty()) jobs[j].frequency = opt.frequencies[j % nf];
+    scenarios.push_back(makeJobScenario(s, subjects[jobs[j].subject], jobs[j].frequency));
+    json names = json::array();
+    for (const auto& c : specs) names.push_back({{"name", c.name}, {"params", c.params}, {"safety", c.safety}});
+    const json key = {{"scenario", toJson(scenarios.back())}, {"controllers", names},
+                      {"duration", opt.duration ? json(*opt.duration) : json(nullptr)},
+                      {"threshold", opt.analysis.threshold}, {"cutoff", opt.analysis.cutoff},
+                      {"exozero", kVersion}};
+    prints.push_back(fingerprint(key.dump()));
+  }
+
+  auto checkpointFile = [&](std::size_t j) { return opt.checkpointDir / fmt::format("job_{:05d}.json", j); };
+  std::size_t resumed = 0;
+  std::vector<bool> pending(jobs.size(), true);
+  if (!opt.checkpointDir.empty()) {
+    fs::create_directories(opt.checkpointDir);
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      const fs::path f = checkpointFile(j);
+      if (!fs::exists(f)) continue;
+      json c;
+      try {
+        c = json::parse(readFile(f));
+      } catch (const json::exception& e) {
+        EXO_THROW("{}: unreadable checkpoint ({}); remove it to run that job again", f.string(), e.what());
+      }
+      EXO_THROW_UNLESS(c.value("fingerprint", "") == prints[j],
+                       "{}: checkpoint of a different sweep (scenario, subject, controllers or options "
+                       "differ); use another --out or remove the directory", f.string());
+      jobs[j].record = c.at("record");
+      jobs[j].resumed = true;
+      pending[j] = false;
+      ++resumed;
+    }
+  }
+
+  std::vector<std::size_t> todo;
+  for (std::size_t j = 0; j < jobs.size(); ++j)
+    if (pending[j]) todo.push_back(j);
+  std::atomic<std::size_t> next{0};
+  std::size_t done = resumed;
+  std::mutex mutex;
+  std::exception_ptr error;
+  if (opt.progress) opt.progress(done, jobs.size(), resumed);
+  auto worker = [&] {
+    for (std::size_t i; (i = next++) < todo.size();) {
+      const std::size_t j = todo[i];
+      try {
+        json rec = runJob(scenarios[j], specs, opt, subjects[jobs[j].subject], jobs[j].frequency);
+        // Through text and back, so a fresh job and a resumed one hold the very same doubles.
+        const std::string text = json{{"fingerprint", prints[j]}, {"job", j}, {"record", rec}}.dump();
+        if (!opt.checkpointDir.empty()) writeFileAtomically(checkpointFile(j), text + "\n");
+        jobs[j].record = json::parse(text).at("record");
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        if (opt.progress) opt.progress(done, jobs.size(), resumed);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        next = todo.size();  // stop handing out jobs; finished ones stay checkpointed
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < std::min<int>(opt.threads, static_cast<int>(todo.size())); ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return jobs;
+}
+
+std::vector<std::pair<std::string, std::string>> sweepMetricPointers(const std::vector<std::string>& cuffs) {
+  std::vector<std::pair<std::string, std::string>> out = {
+      {"/ISE", "N^2 m^2 s"}, {"/ITSE", "N^2 m^2 s^2"}, {"/ACM", "N m"}, {"/CE", "N^2 m^2 s"},
+      {"/chattering", "N m/s"}, {"/effort_ratio", "-"}, {"/tracking_ratio", "-"}};
+  for (const auto& c : cuffs) {
+    out.push_back({"/cuffs/" + c + "/rms", "N"});
+    out.push_back({"/cuffs/" + c + "/peak", "N"});
+    out.push_back({"/strap_analysis/" + c + "/time_above", "s"});
+    out.push_back({"/strap_analysis/" + c + "/hf_share", "-"});
+  }
+  return out;
+}
+
+namespace {
+
+double numberAt(const json& j, const std::string& pointer) {
+  const json::json_pointer p(pointer);
+  return j.contains(p) && j.at(p).is_number() ? j.at(p).get<double>() : std::nan("");
+}
+
+std::string cell(double v) { return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string(); }
+
+}  // namespace
+
+SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs, const json& info) {
+  EXO_THROW_UNLESS(!jobs.empty(), "sweep report: no jobs");
+  std::vector<std::string> controllers, cuffs;
+  for (const auto& [name, _] : jobs.front().record.at("controllers").items()) controllers.push_back(name);
+  for (const auto& [name, _] : jobs.front().record.at("controllers").at(controllers.front()).at("cuffs").items())
+    cuffs.push_back(name);
+  // Controllers in the scenario's order (json objects are sorted by key).
+  std::vector<std::string> ordered;
+  for (const auto& c : s.controllers)
+    if (std::find(controllers.begin(), controllers.end(), c.name) != controllers.end()) ordered.push_back(c.name);
+  for (const auto& c : controllers)
+    if (std::find(ordered.begin(), ordered.end(), c) == ordered.end()) ordered.push_back(c);
+  const auto metrics = sweepMetricPointers(cuffs);
+
+  SweepReport rep;
+  json dist = json::object();
+  std::string table = fmt::format("sweep of {} ({}): {} jobs ({} subjects{}); distribution over jobs per controller; "
+                                  "worst = the job with the largest value\n",
+                                  s.name, s.file, jobs.size(), info.value("subjects", json(0)).dump(),
+                                  info.contains("frequencies") && !info["frequencies"].empty()
+                                      ? fmt::format(" x {} frequencies", info["frequencies"].size()) : "");
+  for (const auto& c : ordered) {
+    table += fmt::format("\n{}\n{:<32} {:>5} {:>11} {:>11} {:>11} {:>11}  {}\n", c, "metric [unit]", "n", "mean",
+                         "sd", "min", "max", "worst subject");
+    for (const auto& [ptr, unit] : metrics) {
+      std::vector<double> x;
+      for (const auto& j : jobs) x.push_back(numberAt(j.record.at("controllers").at(c), ptr));
+      const Distribution d = calcDistribution(x);
+      const std::string name = ptr.substr(1);
+      json worst = nullptr;
+      if (d.n > 0) {
+        const SweepJob& w = jobs[d.argmax];
+        worst = {{"job", d.argmax}, {"subject", w.subject}, {"name", w.record["subject"]["name"]},
+                 {"frequency", w.record["frequency"]}, {"value", d.max}};
+      }
+      dist[c][name] = {{"unit", unit}, {"n", d.n}, {"mean", d.n ? json(d.mean) : json(nullptr)},
+                       {"sd", d.n ? json(d.sd) : json(nullptr)}, {"min", d.n ? json(d.min) : json(nullptr)},
+                       {"max", d.n ? json(d.max) : json(nullptr)}, {"worst", worst}};
+      auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:>11.4g}", v) : fmt::format("{:>11}", "-"); };
+      table += fmt::format("{:<32} {:>5} {} {} {} {}  {}\n", fmt::format("{} [{}]", name, unit), d.n, g(d.mean),
+                           g(d.sd), g(d.min), g(d.max),
+                           d.n ? jobs[d.argmax].record["subject"]["name"].get<std::string>() : "-");
+    }
+  }
+  json records = json::array();
+  for (const auto& j : jobs) records.push_back(j.record);
+  rep.summary = {{"kind", "sweep"},        {"scenario", toJson(s)}, {"info", info},
+                 {"controller_order", ordered}, {"cuff_order", cuffs}, {"distributions", dist},
+                 {"jobs", records}};
+
+  std::string csv = "job,subject_index,frequency [Hz],name,sex";
+  for (const auto& k : subjectFeatureKeys()) csv += "," + k;
+  csv += ",spastic,controller,status";
+  for (const auto& [ptr, unit] : metrics) csv += fmt::format(",{} [{}]", ptr.substr(1), unit);
+  for (const auto& c : cuffs) csv += fmt::format(",strap_analysis/{0}/impedance [N s/m],strap_analysis/{0}/phase [deg]", c);
+  csv += '\n';
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const json& r = jobs[i].record;
+    for (const auto& c : ordered) {
+      const json& m = r.at("controllers").at(c);
+      csv += fmt::format("{},{},{},{},{}", i, jobs[i].subject, jobs[i].frequency ? cell(*jobs[i].frequency) : "",
+                         r["subject"]["name"].get<std::string>(), r["subject"]["sex"].get<std::string>());
+      for (const auto& k : subjectFeatureKeys()) csv += fmt::format(",{}", cell(r["subject"][k].get<double>()));
+      csv += fmt::format(",{},{},{}", r["subject"]["spastic"].get<bool>() ? 1 : 0, c, m["status"].get<std::string>());
+      for (const auto& [ptr, unit] : metrics) csv += fmt::format(",{}", cell(numberAt(m, ptr)));
+      for (const auto& cu : cuffs)
+        csv += fmt::format(",{},{}", cell(numberAt(m, "/strap_analysis/" + cu + "/impedance/magnitude")),
+                           cell(numberAt(m, "/strap_analysis/" + cu + "/impedance/phase")));
+      csv += '\n';
+    }
+  }
+  rep.csv = csv;
+  rep.table = table;
+  return rep;
+}
+
+}  // namespace exo::scenarios

@@ -1,0 +1,76 @@
+#pragma once
+/// One scenario over a list of subjects (a population sweep), in worker threads, deterministic:
+/// every (subject, frequency) job builds its own worlds, so the numbers do not depend on the
+/// thread count or on the order jobs finish. Behind `exozero sweep`; `exozero evaluate` reuses it.
+///
+/// A job runs the human alone (the transparency baseline) and each controller, and keeps their
+/// summaries (calcRunSummary, without wall times) and strap analyses (analyzeRun), not the series.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "human_model/human_params.h"
+#include "scenarios/scenario.h"
+#include "scenarios/strap_analysis.h"
+
+namespace exo::scenarios {
+
+struct SweepOptions {
+  std::vector<std::string> controllers;  ///< empty: the scenario's list
+  int threads{1};                        ///< worker threads, in [1, 64]
+  std::optional<double> duration;        ///< [s], overrides the scenario's
+  /// Non-empty: each subject runs once per frequency, with every sinusoid task segment at that
+  /// frequency [Hz] (the apparent-impedance sweep).
+  std::vector<double> frequencies;
+  StrapAnalysisOptions analysis;
+  /// Non-empty: each finished job is written there atomically (job_NNNNN.json); a job whose
+  /// file exists with the same fingerprint is loaded instead of run (resume). A file with another
+  /// fingerprint is an error (a different sweep).
+  std::filesystem::path checkpointDir;
+  /// Called after each job (from a worker thread, serialised): jobs done, total, how many were
+  /// loaded from checkpoints.
+  std::function<void(std::size_t done, std::size_t total, std::size_t resumed)> progress;
+};
+
+struct SweepJob {
+  std::size_t subject{0};              ///< index into the subject list
+  std::optional<double> frequency;     ///< [Hz] when SweepOptions::frequencies is set
+  /// {"subject": subjectFeatures, "frequency", "human_only": {status, effort, tracking_error},
+  ///  "controllers": {NAME: calcRunSummary(...) without wall_time, + "strap_analysis"}}
+  nlohmann::json record;
+  bool resumed{false};                 ///< loaded from a checkpoint
+};
+
+/// The jobs in order: subject-major, frequency-minor.
+std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::HumanParams>& subjects,
+                               const SweepOptions& opt);
+
+/// What `exozero sweep` writes: summary.json (the scenario, the sweep settings in `info`, per
+/// controller the distribution of every metric over the jobs, and every job's record),
+/// subjects.csv (one row per job and controller) and the printed table.
+struct SweepReport {
+  nlohmann::json summary;
+  std::string csv, table;
+};
+SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs, const nlohmann::json& info);
+
+/// The metrics summarised per controller, as JSON pointers into a controller's record
+/// ("/ISE", "/cuffs/forearm/rms", "/strap_analysis/forearm/hf_share", ...), with their units.
+std::vector<std::pair<std::string, std::string>> sweepMetricPointers(const std::vector<std::string>& cuffs);
+
+/// The subject parameters a sweep correlates with cuff forces: name, sex, body_mass [kg],
+/// height [m], strength_factor [-], upper_arm_length, forearm_length [m], upper/fore-arm mass
+/// [kg], sensory_delay [s], spastic (reflex enabled), reflex_gain [-].
+nlohmann::json subjectFeatures(const human::HumanParams& p);
+/// The numeric feature keys of subjectFeatures, in order.
+const std::vector<std::string>& subjectFeatureKeys();
+
+/// The scenario of one job: the subject set and, with a frequency, each sinusoid segment at it.
+Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency);
+
+}  // namespace exo::scenarios
