@@ -407,8 +407,13 @@ Scenario readWithOverrides(YAML::Node doc, const std::string& source, const std:
     const auto kEnd = msg.find("': ", k + 7);
     if (kEnd == std::string::npos) throw;
     const std::string path = msg.substr(k + 7, kEnd - k - 7);
+    auto below = [](const std::string& a, const std::string& b) {  // a is b or inside it
+      return a == b || a.rfind(b + ".", 0) == 0 || a.rfind(b + "[", 0) == 0;
+    };
+    // A node without a line was created by an override (a map on its path).
+    const bool created = k == source.size();
     for (auto o = os.rbegin(); o != os.rend(); ++o)  // the last override of a key wins
-      if (path == o->path || path.rfind(o->path + ".", 0) == 0 || path.rfind(o->path + "[", 0) == 0)
+      if (below(path, o->path) || (created && below(o->path, path)))
         throw Error(fmt::format("--set {}{}", o->text, msg.substr(k)));
     throw;
   }

@@ -204,8 +204,9 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
   EXO_THROW_UNLESS(!jobs.empty(), "sweep report: no jobs");
   std::vector<std::string> controllers, cuffs;
   for (const auto& [name, _] : jobs.front().record.at("controllers").items()) controllers.push_back(name);
-  for (const auto& [name, _] : jobs.front().record.at("controllers").at(controllers.front()).at("cuffs").items())
-    cuffs.push_back(name);
+  const json& recordCuffs = jobs.front().record.at("controllers").at(controllers.front()).at("cuffs");
+  for (const auto& st : s.straps)  // the scenario's cuff order (json objects sort their keys)
+    if (recordCuffs.contains(st.name)) cuffs.push_back(st.name);
   // Controllers in the scenario's order (json objects are sorted by key).
   std::vector<std::string> ordered;
   for (const auto& c : s.controllers)
@@ -222,7 +223,7 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
                                   info.contains("frequencies") && !info["frequencies"].empty()
                                       ? fmt::format(" x {} frequencies", info["frequencies"].size()) : "");
   for (const auto& c : ordered) {
-    table += fmt::format("\n{}\n{:<32} {:>5} {:>11} {:>11} {:>11} {:>11}  {}\n", c, "metric [unit]", "n", "mean",
+    table += fmt::format("\n{}\n{:<40} {:>5} {:>11} {:>11} {:>11} {:>11}  {}\n", c, "metric [unit]", "n", "mean",
                          "sd", "min", "max", "worst subject");
     for (const auto& [ptr, unit] : metrics) {
       std::vector<double> x;
@@ -239,7 +240,7 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
                        {"sd", d.n ? json(d.sd) : json(nullptr)}, {"min", d.n ? json(d.min) : json(nullptr)},
                        {"max", d.n ? json(d.max) : json(nullptr)}, {"worst", worst}};
       auto g = [](double v) { return std::isfinite(v) ? fmt::format("{:>11.4g}", v) : fmt::format("{:>11}", "-"); };
-      table += fmt::format("{:<32} {:>5} {} {} {} {}  {}\n", fmt::format("{} [{}]", name, unit), d.n, g(d.mean),
+      table += fmt::format("{:<40} {:>5} {} {} {} {}  {}\n", fmt::format("{} [{}]", name, unit), d.n, g(d.mean),
                            g(d.sd), g(d.min), g(d.max),
                            d.n ? jobs[d.argmax].record["subject"]["name"].get<std::string>() : "-");
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -26,9 +27,11 @@ fs::path freshDir(const std::string& name) {
 }
 
 TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
+  std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(fs::path(EXOZERO_SOURCE_DIR) / "scenarios")) {
     if (e.path().extension() != ".yaml") continue;
     const Scenario s = loadScenario(e.path());
+    names.insert(s.name);
     const RunResult r = runController(s, findControllerSpec(s, "gravity"), 1.0);
     EXPECT_EQ(r.status, "ok") << e.path() << ": " << r.message;
     ASSERT_EQ(r.series.t.size(), 1001u) << e.path();
@@ -38,8 +41,41 @@ TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
     // force and no interaction torque at t = 0.
     for (const auto& f : r.series.cuffForce) EXPECT_LT(f.front().norm(), 1e-9) << e.path();
     EXPECT_LT(r.series.tauTrue.front().norm(), 1e-9) << e.path();
-    EXPECT_LT((r.series.exoQ.front() - r.series.humanQ.front()).norm(), 1e-12) << e.path();
+    if (s.mode == RunMode::kCoSimulation) {
+      EXPECT_LT((r.series.exoQ.front() - r.series.humanQ.front()).norm(), 1e-12) << e.path();
+      EXPECT_EQ(r.series.cuffNames.size(), 3u) << e.path();
+    } else {  // the exo alone: no cuffs; E = J^T F_e is nonzero once F_e is
+      EXPECT_TRUE(r.series.cuffNames.empty()) << e.path();
+      double peak = 0;
+      for (const auto& tau : r.series.tauTrue) peak = std::max(peak, tau.norm());
+      EXPECT_GT(peak, 1e-3) << e.path();
+    }
   }
+  // The scenarios issue #8 asks for.
+  for (const char* n : {"paper_scenario1", "paper_scenario2", "paper_scenario1_exo_only", "paper_scenario2_exo_only",
+                        "elbow_sinusoid_0p5hz", "elbow_sinusoid_1hz", "shoulder_elevation_reach", "drinking_adl",
+                        "spastic_hold", "misaligned_cuff"})
+    EXPECT_TRUE(names.count(n)) << n;
+}
+
+TEST(ScenarioRuns, TheSpasticSubjectsReflexFiresWhenThePushStretchesItsElbow) {
+  // Same scenario, the same subject without the reflex: the pushes at 1 s raise the muscle
+  // activations more when the stretch reflex is on.
+  const Scenario s = loadScenario(scenarioFile("spastic_hold.yaml"));
+  ASSERT_TRUE(s.subjectParams && s.subjectParams->reflex.enabled);
+  exo::human::HumanParams calm = *s.subjectParams;
+  calm.reflex.enabled = false;
+  const RunResult spastic = runHumanOnly(s, 1.6);
+  const RunResult plain = runHumanOnly(withSubject(s, calm), 1.6);
+  ASSERT_EQ(spastic.status, "ok") << spastic.message;
+  ASSERT_EQ(plain.status, "ok") << plain.message;
+  auto peakAfterPush = [](const RunResult& r) {
+    double m = 0;
+    for (std::size_t k = 0; k < r.series.t.size(); ++k)
+      if (r.series.t[k] > 1.0) m = std::max(m, r.series.activationSq[k]);
+    return m;
+  };
+  EXPECT_GT(peakAfterPush(spastic), 1.2 * peakAfterPush(plain));
 }
 
 void expectFiniteNumber(const json& j, const std::string& what) {

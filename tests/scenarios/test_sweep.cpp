@@ -1,0 +1,107 @@
+// Population sweeps: the numbers do not depend on the thread count, and an interrupted sweep
+// resumed from its checkpoints equals an uninterrupted one, job by job and bit for bit.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "human_model/population.h"
+#include "scenarios/sweep.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace exo::scenarios;
+
+Scenario shortScenario() {
+  return loadScenario(fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / "elbow_sinusoid_1hz.yaml",
+                      {"duration=0.4", "controllers=[none, itsmc]"});
+}
+
+std::vector<exo::human::HumanParams> subjects(int n) {
+  std::vector<exo::human::HumanParams> out;
+  const exo::human::PopulationSampler sampler(11);
+  for (int i = 0; i < n; ++i) out.push_back(sampler.sample(static_cast<std::uint64_t>(i)));
+  return out;
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("exozero_sweep_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  return d;
+}
+
+void expectSameJobs(const std::vector<SweepJob>& a, const std::vector<SweepJob>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    EXPECT_EQ(a[j].subject, b[j].subject);
+    EXPECT_EQ(a[j].record.dump(), b[j].record.dump()) << "job " << j;  // every double, bitwise
+  }
+}
+
+TEST(Sweep, TwoThreadsEqualOneThreadSubjectBySubject) {
+  const Scenario s = shortScenario();
+  SweepOptions one;
+  SweepOptions two;
+  two.threads = 2;
+  const auto a = runSweep(s, subjects(3), one);
+  const auto b = runSweep(s, subjects(3), two);
+  expectSameJobs(a, b);
+  // Different subjects give different numbers (the test could fail).
+  EXPECT_NE(a[0].record["controllers"]["itsmc"]["ISE"], a[1].record["controllers"]["itsmc"]["ISE"]);
+  EXPECT_EQ(a[2].record["subject"]["name"], "sample:11:2");
+  EXPECT_TRUE(a[0].record["controllers"]["none"]["strap_analysis"].contains("forearm"));
+}
+
+TEST(Sweep, AnInterruptedSweepResumesToTheSameNumbers) {
+  const Scenario s = shortScenario();
+  const auto people = subjects(4);
+  const auto reference = runSweep(s, people, SweepOptions{});
+
+  const fs::path dir = freshDir("resume");
+  SweepOptions opt;
+  opt.threads = 2;
+  opt.checkpointDir = dir;
+  // Interrupt after two jobs have finished: the progress callback throws, as a kill would stop it.
+  opt.progress = [](std::size_t done, std::size_t, std::size_t) {
+    if (done >= 2) throw exo::Error("interrupted");
+  };
+  EXPECT_THROW(runSweep(s, people, opt), exo::Error);
+  std::size_t saved = 0;
+  for (const auto& e : fs::directory_iterator(dir)) saved += e.path().extension() == ".json" ? 1 : 0;
+  ASSERT_GE(saved, 2u);
+  ASSERT_LT(saved, 4u);
+
+  opt.progress = nullptr;
+  const auto resumed = runSweep(s, people, opt);
+  std::size_t fromCheckpoint = 0;
+  for (const auto& j : resumed) fromCheckpoint += j.resumed ? 1 : 0;
+  EXPECT_EQ(fromCheckpoint, saved);
+  expectSameJobs(reference, resumed);
+
+  // A checkpoint of another sweep is refused, not silently reused.
+  SweepOptions other = opt;
+  other.duration = 0.3;
+  EXPECT_THROW(runSweep(s, people, other), exo::Error);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, FrequencySweepSetsEverySinusoidSegment) {
+  const Scenario s = shortScenario();
+  const Scenario j = makeJobScenario(s, subjects(1)[0], 2.5);
+  for (const auto& seg : j.task)
+    if (seg.kind == TaskSegment::Kind::kSinusoid) {
+      EXPECT_EQ(seg.frequency, 2.5);
+    }
+  SweepOptions opt;
+  opt.frequencies = {1.0, 2.0};
+  const auto jobs = runSweep(s, subjects(1), opt);
+  ASSERT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs[1].frequency.value(), 2.0);
+  EXPECT_NE(jobs[0].record["controllers"]["none"]["ISE"], jobs[1].record["controllers"]["none"]["ISE"]);
+  const SweepReport rep = makeSweepReport(s, jobs, {{"subjects", 1}, {"frequencies", opt.frequencies}});
+  EXPECT_EQ(rep.summary["distributions"]["itsmc"]["ISE"]["n"], 2);
+  EXPECT_NE(rep.csv.find("job,subject_index,frequency [Hz]"), std::string::npos);
+}
+
+}  // namespace
