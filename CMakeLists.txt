@@ -19,6 +19,10 @@ option(EXOZERO_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(EXOZERO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(EXOZERO_BUILD_TESTS "Build the test suites" ON)
 option(EXOZERO_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer target on the scenario loader (tests/scenarios/fuzz_scenario_loader.cpp). Needs clang++:
+#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DEXOZERO_FUZZ=ON -DEXOZERO_BUILD_BENCH=OFF
+# The normal gcc build skips it.
+option(EXOZERO_FUZZ "Build the libFuzzer target on the scenario loader (clang++ only)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wstringop-overflow inside fmt 9's fill_t when fmt::format is inlined at
@@ -30,6 +34,14 @@ endif()
 if(EXOZERO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(EXOZERO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EXOZERO_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for the fuzzer in every library, AddressSanitizer to turn memory errors into crashes.
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

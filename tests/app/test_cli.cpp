@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "exo_model/exo_builder.h"
@@ -98,6 +102,74 @@ TEST(Cli, ScenarioErrorsAreOneLineWithFileLineAndKey) {
                      "'pid'; expected one of: none, gravity, smc, itsmc, aitsmc, passivity\n") << cmd;
   }
   std::remove(file.c_str());
+}
+
+std::string readText(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kSource = EXOZERO_SOURCE_DIR;
+
+TEST(Cli, SetErrorsNameTheSetAndLeaveNoOutput) {
+  const std::string out = ::testing::TempDir() + "exozero_set_error_run";
+  std::filesystem::remove_all(out);
+  const Result r = run("run " + kSource + "/scenarios/paper_scenario1.yaml --set duration=0.2 --set "
+                       "cuffs.forearm.stiffness=[4000,4000] --out " + out);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.out, "exozero: error: --set cuffs.forearm.stiffness=[4000,4000]: key 'cuffs.forearm.stiffness': "
+                   "expected a list of 3 numbers, got a list of 2\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(Cli, SweepResumesToTheSameSummaryAndAnalyzeReadsIt) {
+  const std::string out = ::testing::TempDir() + "exozero_cli_sweep";
+  std::filesystem::remove_all(out);
+  const std::string cmd = "sweep " + kSource + "/scenarios/elbow_sinusoid_1hz.yaml --subjects 3 --seed 4 "
+                          "--controllers none --set duration=0.3 --threads 2 --out " + out;
+  EXPECT_NE(run(cmd + " --resume").status, 0);  // nothing to resume yet
+  const Result first = run(cmd);
+  ASSERT_EQ(first.status, 0) << first.out;
+  EXPECT_NE(first.out.find("sweep: 3/3 subjects"), std::string::npos) << first.out;  // plain progress lines
+  const std::string summary = readText(out + "/summary.json");
+  // As if killed after two subjects: one checkpoint and the final outputs missing.
+  std::filesystem::remove(out + "/checkpoints/job_00001.json");
+  std::filesystem::remove(out + "/summary.json");
+  const Result second = run(cmd + " --resume");
+  ASSERT_EQ(second.status, 0) << second.out;
+  EXPECT_NE(second.out.find("(2 resumed)"), std::string::npos) << second.out;
+  EXPECT_EQ(readText(out + "/summary.json"), summary);
+  const auto csv = readText(out + "/subjects.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 subjects x 1 controller
+
+  const Result a = run("analyze " + out + " --json --no-plots");
+  ASSERT_EQ(a.status, 0) << a.out;
+  const auto j = nlohmann::json::parse(a.out.substr(a.out.find('{')));
+  EXPECT_EQ(j["kind"], "sweep");
+  EXPECT_EQ(j["correlations"]["none"]["forearm"]["rms"]["body_mass"]["n"], 3);
+  std::filesystem::remove_all(out);
+}
+
+TEST(Cli, AnalyzeOfARunAgreesWithItsSummary) {
+  const std::string out = ::testing::TempDir() + "exozero_cli_analyze";
+  std::filesystem::remove_all(out);
+  ASSERT_EQ(run("run " + kSource + "/scenarios/spastic_hold.yaml --controller none --duration 1.2 --no-plots --out " + out).status, 0);
+  const Result a = run("analyze " + out + " --json --threshold 5 --cutoff 3 --no-plots");
+  ASSERT_EQ(a.status, 0) << a.out;
+  const auto j = nlohmann::json::parse(a.out);
+  const auto s = nlohmann::json::parse(readText(out + "/summary.json"));
+  for (const char* c : {"upper_arm", "forearm", "handle"}) {
+    // The CSV keeps 9 significant digits; the summary the full doubles.
+    const double rms = s["controllers"]["none"]["cuffs"][c]["rms"].get<double>();
+    EXPECT_NEAR(j["controllers"]["none"][c]["rms"].get<double>(), rms, 1e-7 * rms) << c;
+    EXPECT_NEAR(j["controllers"]["none"][c]["peak"].get<double>(), s["controllers"]["none"]["cuffs"][c]["peak"].get<double>(), 1e-6) << c;
+    EXPECT_GE(j["controllers"]["none"][c]["hf_share"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(j["threshold"], 5.0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/analysis/analysis.json"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -1,0 +1,2 @@
+duration: 1
+subject: female05
