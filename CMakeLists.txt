@@ -19,15 +19,17 @@ option(EXOZERO_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 option(EXOZERO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(EXOZERO_BUILD_TESTS "Build the test suites" ON)
 option(EXOZERO_BUILD_BENCH "Build the benchmarks" ON)
-# libFuzzer target on the scenario loader (tests/scenarios/fuzz_scenario_loader.cpp). Needs clang++:
-#   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DEXOZERO_FUZZ=ON -DEXOZERO_BUILD_BENCH=OFF
-# The normal gcc build skips it.
+# libFuzzer target on the scenario loader (tests/scenarios/fuzz_scenario_loader.cpp). The loader's
+# sources are compiled by clang++ with coverage instrumentation and linked with the gcc-built
+# libraries and clang's libFuzzer runtime; OFF by default, so the normal build never needs clang.
 option(EXOZERO_FUZZ "Build the libFuzzer target on the scenario loader (clang++ only)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wstringop-overflow inside fmt 9's fill_t when fmt::format is inlined at
 # -O2/-O3 (a known GCC 12 false positive); it is not in our code.
-add_compile_options(-Wno-stringop-overflow)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-stringop-overflow)
+endif()
 if(EXOZERO_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -35,15 +37,6 @@ if(EXOZERO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(EXOZERO_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "EXOZERO_FUZZ needs clang++ (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
-  endif()
-  # Coverage for the fuzzer in every library, AddressSanitizer to turn memory errors into crashes.
-  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address)
-endif()
-
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -21,6 +21,12 @@ std::string describe(const YAML::Node& n) {
   return "a map";
 }
 
+/// A map key as text; a key that is a list, a map or null fails at the key itself.
+std::string keyName(const YAML::Node& key, const std::string& file, const std::string& parent) {
+  if (!key.IsScalar()) YamlView(key, file, parent).fail(fmt::format("expected a key name, got {}", describe(key)));
+  return key.Scalar();
+}
+
 }  // namespace
 
 YamlView YamlView::loadFile(const std::filesystem::path& path) {
@@ -32,8 +38,9 @@ YamlView YamlView::loadString(const std::string& text, const std::string& source
   try {
     return YamlView(YAML::Load(text), sourceName, "");
   } catch (const YAML::Exception& e) {
-    EXO_THROW("{}:{}:{}: YAML syntax error: {}", sourceName, e.mark.line + 1, e.mark.column + 1,
-              e.msg);
+    std::string msg;  // yaml-cpp may quote the offending character: keep the error one line
+    for (char c : e.msg) msg += static_cast<unsigned char>(c) < 0x20 ? fmt::format("\\x{:02x}", c) : std::string(1, c);
+    EXO_THROW("{}:{}:{}: YAML syntax error: {}", sourceName, e.mark.line + 1, e.mark.column + 1, msg);
   }
 }
 
@@ -81,7 +88,7 @@ YamlView YamlView::at(std::size_t index) const {
 std::vector<std::string> YamlView::keys() const {
   requireMap();
   std::vector<std::string> out;
-  for (const auto& kv : m_node) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : m_node) out.push_back(keyName(kv.first, m_file, m_path));
   return out;
 }
 
@@ -92,7 +99,7 @@ void YamlView::requireKnownKeys(std::initializer_list<const char*> allowed) cons
 void YamlView::requireKnownKeys(const std::vector<std::string>& allowed) const {
   requireMap();
   for (const auto& kv : m_node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = keyName(kv.first, m_file, m_path);
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       YamlView child(kv.first, m_file, childPath(m_path, key));
       child.fail(fmt::format("unknown key; expected one of: {}", fmt::join(allowed, ", ")));

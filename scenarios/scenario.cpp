@@ -5,8 +5,8 @@
 #include <cstdlib>
 
 #include "control/registry.h"
+#include "core/atomic_file.h"
 #include "core/yaml_reader.h"
-#include "coupling/world.h"
 #include "exo_model/exo_params.h"
 #include "human_model/human_params.h"
 #include "human_model/population.h"
@@ -444,14 +444,32 @@ nlohmann::json yamlToJson(const YAML::Node& n) {
   return s;
 }
 
+/// Scenario text must be UTF-8: names and expressions end up in JSON, which is (found by the
+/// loader's fuzz target).
+void requireUtf8(const std::string& text, const std::string& source) {
+  int line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = n > 0 && i + n <= text.size() && !(n == 2 && c < 0xC2);
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    EXO_THROW_UNLESS(ok, "{}:{}: not valid UTF-8 (byte {} of the text)", source, line, i + 1);
+    if (c == '\n') ++line;
+    i += n;
+  }
+}
+
 }  // namespace
 
 Scenario loadScenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  return readWithOverrides(YamlView::loadFile(path).node(), path.string(), overrides);
+  EXO_THROW_UNLESS(std::filesystem::exists(path), "{}: file not found", path.string());
+  return loadScenarioString(readFile(path), path.string(), overrides);
 }
 
 Scenario loadScenarioString(const std::string& text, const std::string& sourceName,
                             const std::vector<std::string>& overrides) {
+  requireUtf8(text, sourceName);
+  for (const auto& o : overrides) requireUtf8(o, "--set " + o.substr(0, o.find('=')));
   return readWithOverrides(YamlView::loadString(text, sourceName).node(), sourceName, overrides);
 }
 
