@@ -23,11 +23,29 @@ std::string describe(const YAML::Node& n) {
 
 /// A map key as text; a key that is a list, a map or null fails at the key itself.
 std::string keyName(const YAML::Node& key, const std::string& file, const std::string& parent) {
-  if (!key.IsScalar()) YamlView(key, file, parent).fail(fmt::format("expected a key name, got {}", describe(key)));
+  if (!key.IsScalar() || findInvalidUtf8(key.Scalar()) != std::string::npos)
+    YamlView(key, file, parent).fail(fmt::format("expected a key name (UTF-8 text), got {}", describe(key)));
   return key.Scalar();
 }
 
 }  // namespace
+
+std::size_t findInvalidUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t n = c < 0x80 ? 1 : c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+    bool ok = n > 0 && i + n <= text.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && n >= 3) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0) && !(c == 0xF0 && c1 < 0x90) &&
+           !(c == 0xF4 && c1 >= 0x90);
+    }
+    if (!ok) return i;
+    i += n;
+  }
+  return std::string::npos;
+}
 
 YamlView YamlView::loadFile(const std::filesystem::path& path) {
   EXO_THROW_UNLESS(std::filesystem::exists(path), "{}: file not found", path.string());
@@ -53,7 +71,11 @@ std::string YamlView::where() const {
 }
 
 void YamlView::fail(const std::string& message) const {
-  throw Error(fmt::format("{}: {}", where(), message));
+  // Values are quoted in messages; a multi-line or binary one must not break the one-line rule.
+  std::string m;
+  for (char c : fmt::format("{}: {}", where(), message))
+    m += static_cast<unsigned char>(c) < 0x20 ? fmt::format("\\x{:02x}", c) : std::string(1, c);
+  throw Error(m);
 }
 
 void YamlView::requireMap() const {
@@ -151,6 +173,8 @@ bool YamlView::asBool() const {
 
 std::string YamlView::asString() const {
   if (!m_node.IsScalar()) fail(fmt::format("expected a string, got {}", describe(m_node)));
+  // Escapes such as "\_" can leave bytes that are not UTF-8 after parsing.
+  if (findInvalidUtf8(m_node.Scalar()) != std::string::npos) fail("expected UTF-8 text");
   return m_node.Scalar();
 }
 

@@ -15,6 +15,10 @@
 
 namespace exo {
 
+/// Index of the first byte that is not valid UTF-8 (RFC 3629: no overlong forms, surrogates or
+/// code points above U+10FFFF), or npos.
+std::size_t findInvalidUtf8(const std::string& text);
+
 /// A node of a YAML document together with where it came from (file, key path) so that every
 /// check can say which file, line and key was wrong.
 class YamlView {

@@ -444,19 +444,13 @@ nlohmann::json yamlToJson(const YAML::Node& n) {
   return s;
 }
 
-/// Scenario text must be UTF-8: names and expressions end up in JSON, which is (found by the
-/// loader's fuzz target).
+/// Scenario text must be UTF-8: names and expressions end up in JSON (found by the loader's
+/// fuzz target; YamlView::asString checks the parsed strings too, since escapes can make bytes).
 void requireUtf8(const std::string& text, const std::string& source) {
-  int line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    bool ok = n > 0 && i + n <= text.size() && !(n == 2 && c < 0xC2);
-    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
-    EXO_THROW_UNLESS(ok, "{}:{}: not valid UTF-8 (byte {} of the text)", source, line, i + 1);
-    if (c == '\n') ++line;
-    i += n;
-  }
+  const std::size_t bad = findInvalidUtf8(text);
+  if (bad == std::string::npos) return;
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+  EXO_THROW("{}:{}: not valid UTF-8 (byte {} of the text)", source, line, bad + 1);
 }
 
 }  // namespace

@@ -76,6 +76,21 @@ TEST(ScenarioFormat, MalformedNewKeysNameFileLineAndKey) {
   }
 }
 
+// Inputs the loader's fuzz target found: each is a one-line exo::Error, not another exception.
+TEST(ScenarioFormat, FuzzFindingsAreOneLineErrors) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"duration: 1\n? [a, b]\n: 2\n", "bad.yaml:2:3: expected a key name (UTF-8 text), got a list of 2"},
+      {"name: caf\xe9\n", "bad.yaml:1: not valid UTF-8"},
+      {"name: \"a\\_b\"\n", "bad.yaml:1:7: key 'name': expected UTF-8 text"},
+      {"subject: |\n  male\n  50\n", "bad.yaml:1:10: key 'subject': expected a subject preset"},
+  };
+  for (const auto& [text, want] : cases) {
+    const std::string msg = errorOf(text);
+    EXPECT_EQ(msg.rfind(want, 0), 0u) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
 TEST(ScenarioFormat, SubjectFormsGiveTheSameParamsAsHumanModel) {
   const Scenario p = loadScenarioString("subject:\n  population: {seed: 7, index: 3}\n", "s.yaml");
   ASSERT_TRUE(p.subjectParams);
