@@ -30,12 +30,13 @@ randomization:
   disturbance_frequency_max: 1.0  # [Hz]
 # w_ch is 5x lower than exozero tune's 1e-3: with 1e-3 the first training run traded ISE (+25%) for
 # chattering (-91%) on paper scenario 1; the target is a lower ISE at no more chattering.
-reward: {ce_weight: 1.0e-3, chattering_weight: 2.0e-4, failure_penalty: 1.0}
+# failure_penalty: once per protective stop (safety layer) or divergence; OUT/failures.csv lists them.
+reward: {ce_weight: 1.0e-3, chattering_weight: 2.0e-4, failure_penalty: 0.3}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
   workers: 2
   steps_per_worker: 300         # = one 3 s episode per worker per update
-  updates: 700
+  updates: 900
   epochs: 5
   minibatch: 100
   learning_rate: 3.0e-4
@@ -44,7 +45,10 @@ ppo:
   clip: 0.2
   target_kl: 0.02
   reward_scale: 100.0
-  lyapunov_beta: 0.01           # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}
+  # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}, per policy step: beta = 1e-4 keeps it a
+  # shaping term (~3% of the ISE term); at 0.01 it outweighed the ISE term 2.5:1 and the second
+  # training run drifted to a higher validation ISE.
+  lyapunov_beta: 1.0e-4
   lyapunov_lambda: 0.1
 checkpoint_every: 10
 validation: {episodes: 4, seed: 5000, every: 10}
