@@ -3,11 +3,14 @@
 # Every key, its unit and default: README "Training". Paths are relative to this file.
 seed: 1
 # The task set: each episode picks one of these (its task, disturbances, initial state).
+# shoulder_elevation_reach.yaml is left out: with sampled subjects the fixed-gain itsmc trips the
+# protective stop there (shoulder rotation > 6 rad/s near the gimbal's singular posture) in 5 of 6
+# subjects (exozero sweep ... --subjects 6 --seed 1000 --controllers itsmc --duration 3), and those
+# episodes, whose ISE is ~1000x the others', drowned the learning signal of earlier runs.
 scenarios:
   - ../scenarios/paper_scenario1.yaml
   - ../scenarios/paper_scenario2.yaml
   - ../scenarios/elbow_sinusoid_0p5hz.yaml
-  - ../scenarios/shoulder_elevation_reach.yaml
 episode_duration: 3.0          # [s], the first 3 s of the picked scenario
 action_layout: shared          # shared: [K1, K2, K3] on all joints | per_joint: 15 gains
 # The aitsmc parameters (registry defaults = the tuned itsmc); the fixed gains k1, k2, k3 are
@@ -36,7 +39,7 @@ network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_l
 ppo:
   workers: 2
   steps_per_worker: 300         # = one 3 s episode per worker per update
-  updates: 900
+  updates: 600
   epochs: 5
   minibatch: 100
   learning_rate: 3.0e-4

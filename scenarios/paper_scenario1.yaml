@@ -38,7 +38,7 @@ controllers:                              # compared in this order; params/safet
   - smc
   - itsmc
   - passivity
-  - aitsmc                                # no trained policy yet: runs its fixed gains (FixedGainPolicy)
+  - aitsmc                                # gains from policies/aitsmc_default.policy (PPO); policy: fixed for the fixed gains
 # The paper's Table 1, for relative comparisons only: its absolute values are NOT comparable
 # with ours (DESIGN.md item 8).
 paper_table:
