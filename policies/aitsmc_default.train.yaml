@@ -31,10 +31,11 @@ randomization:
   load_cell_delay_max: 0.002    # [s]
   disturbance_force_max: 4.0    # [N] extra sinusoidal hand force per axis
   disturbance_frequency_max: 1.0  # [Hz]
-# w_ch is 5x lower than exozero tune's 1e-3: with 1e-3 the first training run traded ISE (+25%) for
-# chattering (-91%) on paper scenario 1; the target is a lower ISE at no more chattering.
-# failure_penalty: once per protective stop (safety layer) or divergence; OUT/failures.csv lists them.
-reward: {ce_weight: 1.0e-3, chattering_weight: 2.0e-4, failure_penalty: 0.3}
+# Reward weights: ISE only (w_CE = w_ch = 0; the eq. 37 term and the failure penalty stay). With
+# the objective of `exozero tune` (w_CE = w_ch = 1e-3), and with w_ch = 2e-4, earlier training
+# runs lowered J mostly by cutting chattering while the ISE rose (held-out paper scenario 2:
+# ISE +21 %, chattering -79 % vs the tuned itsmc); the issue's target is a lower ISE.
+reward: {ce_weight: 0, chattering_weight: 0, failure_penalty: 0.3}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
   workers: 2

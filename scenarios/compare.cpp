@@ -13,6 +13,7 @@
 
 #include "control/registry.h"
 #include "core/atomic_file.h"
+#include "core/parallel.h"
 #include "core/simbody.h"
 #include "core/version.h"
 #include "scenarios/metrics.h"
@@ -227,28 +228,14 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   // Job 0 is the human alone; jobs 1.. the controllers. Each job owns its world: the results do
   // not depend on the thread count.
   std::vector<RunResult> results(specs.size() + 1);
-  std::atomic<std::size_t> next{0};
   std::mutex mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (std::size_t j; (j = next++) < results.size();) {
-      try {
-        results[j] = j == 0 ? runHumanOnly(sc, opt.duration) : runController(sc, specs[j - 1], opt.duration);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (progress)
-          *progress << fmt::format("  {:<10} {:<12} {:6.1f} s wall\n", results[j].controller,
-                                   results[j].status, results[j].wallSeconds) << std::flush;
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < std::min<int>(opt.threads, static_cast<int>(results.size())); ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  parallelFor(results.size(), opt.threads, [&](std::size_t j) {
+    results[j] = j == 0 ? runHumanOnly(sc, opt.duration) : runController(sc, specs[j - 1], opt.duration);
+    std::lock_guard<std::mutex> lock(mutex);
+    if (progress)
+      *progress << fmt::format("  {:<10} {:<12} {:6.1f} s wall\n", results[j].controller, results[j].status,
+                               results[j].wallSeconds) << std::flush;
+  });
 
   json summary;
   summary["scenario"] = toJson(sc);

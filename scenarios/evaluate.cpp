@@ -6,10 +6,10 @@
 #include <mutex>
 #include <numeric>
 #include <ostream>
-#include <thread>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/parallel.h"
 #include "human_model/population.h"
 #include "scenarios/compare.h"
 #include "scenarios/learned_policy.h"
@@ -125,51 +125,38 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
 
   const std::size_t nJobs = scenarios.size() * subjects.size();
   std::vector<json> jobs(nJobs);
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> done{0};
   std::mutex printMutex;
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(std::max(1, o.threads)));
   const auto wall0 = std::chrono::steady_clock::now();
-  auto work = [&](std::size_t w) {
-    try {
-      for (std::size_t k; (k = next++) < nJobs;) {
-        const std::size_t si = k / subjects.size(), ji = k % subjects.size();
-        const fs::path jobFile = jobsDir / fmt::format("s{}_{}.json", si, ji);
-        if (!o.out.empty() && fs::exists(jobFile)) {
-          jobs[k] = json::parse(readFile(jobFile));
-        } else {
-          Scenario s = scenarios[si];
-          s.subject = subjects[ji].params.name;
-          s.subjectParams = subjects[ji].params;
-          const RunResult base = runHumanOnly(s, o.duration);
-          json metrics;
-          for (const std::string& c : o.controllers) {
-            ControllerSpec spec = findControllerSpec(s, c);
-            if (c == "aitsmc") spec.policy = policy.string();
-            const RunResult r = runController(s, spec, o.duration);
-            metrics[c] = reduceRun(calcRunSummary(r, base));
-            if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
-          }
-          jobs[k] = {{"scenario", s.name}, {"subject", subjects[ji].source}, {"metrics", metrics}};
-          if (!o.out.empty()) writeFileAtomically(jobFile, jobs[k].dump() + "\n");
-        }
-        const std::size_t n = ++done;
-        if (progress) {
-          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-          std::lock_guard<std::mutex> lock(printMutex);
-          *progress << fmt::format("[{}/{}] {} / {}  ({:.0f} s, ETA {:.0f} s)\n", n, nJobs, scenarios[si].name,
-                                   subjects[ji].source, el, el / static_cast<double>(n) * static_cast<double>(nJobs - n));
-        }
+  parallelFor(nJobs, o.threads, [&](std::size_t k) {
+    const std::size_t si = k / subjects.size(), ji = k % subjects.size();
+    const fs::path jobFile = jobsDir / fmt::format("s{}_{}.json", si, ji);
+    if (!o.out.empty() && fs::exists(jobFile)) {
+      jobs[k] = json::parse(readFile(jobFile));
+    } else {
+      Scenario s = scenarios[si];
+      s.subject = subjects[ji].params.name;
+      s.subjectParams = subjects[ji].params;
+      const RunResult base = runHumanOnly(s, o.duration);
+      json metrics;
+      for (const std::string& c : o.controllers) {
+        ControllerSpec spec = findControllerSpec(s, c);
+        if (c == "aitsmc") spec.policy = policy.string();
+        const RunResult r = runController(s, spec, o.duration);
+        metrics[c] = reduceRun(calcRunSummary(r, base));
+        if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
       }
-    } catch (...) {
-      errors[w] = std::current_exception();
+      jobs[k] = {{"scenario", s.name}, {"subject", subjects[ji].source}, {"metrics", metrics}};
+      if (!o.out.empty()) writeFileAtomically(jobFile, jobs[k].dump() + "\n");
     }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < errors.size(); ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    const std::size_t n = ++done;
+    if (progress) {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      std::lock_guard<std::mutex> lock(printMutex);
+      *progress << fmt::format("[{}/{}] {} / {}  ({:.0f} s, ETA {:.0f} s)\n", n, nJobs, scenarios[si].name,
+                               subjects[ji].source, el, el / static_cast<double>(n) * static_cast<double>(nJobs - n));
+    }
+  });
 
   // Aggregation.
   EvaluateReport rep;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "core/atomic_file.h"
+#include "core/parallel.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "scenarios/compare.h"
@@ -144,35 +145,21 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
   std::vector<std::size_t> todo;
   for (std::size_t j = 0; j < jobs.size(); ++j)
     if (pending[j]) todo.push_back(j);
-  std::atomic<std::size_t> next{0};
   std::size_t done = resumed;
   std::mutex mutex;
-  std::exception_ptr error;
   if (opt.progress) opt.progress(done, jobs.size(), resumed);
-  auto worker = [&] {
-    for (std::size_t i; (i = next++) < todo.size();) {
-      const std::size_t j = todo[i];
-      try {
-        json rec = runJob(scenarios[j], specs, opt, subjects[jobs[j].subject], jobs[j].frequency);
-        // Through text and back, so a fresh job and a resumed one hold the very same doubles.
-        const std::string text = json{{"fingerprint", prints[j]}, {"job", j}, {"record", rec}}.dump();
-        if (!opt.checkpointDir.empty()) writeFileAtomically(checkpointFile(j), text + "\n");
-        jobs[j].record = json::parse(text).at("record");
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        if (opt.progress) opt.progress(done, jobs.size(), resumed);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        next = todo.size();  // stop handing out jobs; finished ones stay checkpointed
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < std::min<int>(opt.threads, static_cast<int>(todo.size())); ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  // On an error no further job starts; the finished ones stay checkpointed.
+  parallelFor(todo.size(), opt.threads, [&](std::size_t i) {
+    const std::size_t j = todo[i];
+    json rec = runJob(scenarios[j], specs, opt, subjects[jobs[j].subject], jobs[j].frequency);
+    // Through text and back, so a fresh job and a resumed one hold the very same doubles.
+    const std::string text = json{{"fingerprint", prints[j]}, {"job", j}, {"record", rec}}.dump();
+    if (!opt.checkpointDir.empty()) writeFileAtomically(checkpointFile(j), text + "\n");
+    jobs[j].record = json::parse(text).at("record");
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (opt.progress) opt.progress(done, jobs.size(), resumed);
+  });
   return jobs;
 }
 

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <numeric>
 #include <sstream>
-#include <thread>
 
 #include "core/atomic_file.h"
+#include "core/parallel.h"
 #include "core/yaml_reader.h"
 #include "scenarios/plots.h"
 
@@ -293,39 +293,25 @@ std::vector<EpisodeStats> validatePolicy(std::shared_ptr<const TrainingEnvConfig
                                          const learning::Policy* policy,
                                          const std::vector<std::uint64_t>& seeds, int threads) {
   std::vector<EpisodeStats> out(seeds.size());
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(std::max(1, threads)));
-  auto work = [&](std::size_t w) {
-    try {
-      TrainingEnv e(env);
-      const learning::ActionMap map(gainActionBounds(itsmcParams(env->aitsmc), env->layout));
-      for (std::size_t i; (i = next++) < seeds.size();) {
-        Eigen::VectorXd frame = e.resetWithSeed(seeds[i]);
-        Eigen::VectorXd action = map.apply(Eigen::VectorXd::Zero(e.actionDim()));  // the fixed gains
-        learning::ObservationWindow window(kPolicyFrameDim, policy ? policy->window() : 1);
-        learning::Policy::Workspace ws;
-        Rng unused;
-        for (;;) {
-          if (policy) {
-            window.push(frame);
-            policy->act(window, ws, action);
-          }
-          const learning::StepResult r = e.step(action, unused);
-          if (r.terminated || r.truncated) break;
-          frame = r.observation;
-        }
-        out[i] = e.takeFinishedEpisodes().at(0);
+  const learning::ActionMap map(gainActionBounds(itsmcParams(env->aitsmc), env->layout));
+  parallelFor(seeds.size(), threads, [&](std::size_t i) {
+    TrainingEnv e(env);
+    Eigen::VectorXd frame = e.resetWithSeed(seeds[i]);
+    Eigen::VectorXd action = map.apply(Eigen::VectorXd::Zero(e.actionDim()));  // the fixed gains
+    learning::ObservationWindow window(kPolicyFrameDim, policy ? policy->window() : 1);
+    learning::Policy::Workspace ws;
+    Rng unused;
+    for (;;) {
+      if (policy) {
+        window.push(frame);
+        policy->act(window, ws, action);
       }
-    } catch (...) {
-      errors[w] = std::current_exception();
+      const learning::StepResult r = e.step(action, unused);
+      if (r.terminated || r.truncated) break;
+      frame = r.observation;
     }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < errors.size(); ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    out[i] = e.takeFinishedEpisodes().at(0);
+  });
   return out;
 }
 
