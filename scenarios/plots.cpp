@@ -324,7 +324,10 @@ std::string formatPlotTable(const std::vector<std::string>& header, const std::v
   for (std::size_t i = 0; i < header.size(); ++i) out += fmt::format(" {}:{}", i + 1, header[i]);
   out += '\n';
   for (const auto& r : rows) {
-    for (std::size_t i = 0; i < r.size(); ++i) out += (i ? " " : "") + fmt::format("{:.9g}", r[i]);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (i) out += ' ';
+      out += fmt::format("{:.9g}", r[i]);
+    }
     out += '\n';
   }
   return out;
