@@ -280,3 +280,28 @@ TEST(Evaluate, PairedTableAgreesWithTheSingleRunsAndResumes) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ScenarioPolicyKey, BadPolicyEntriesAreOneLineErrorsWithTheLine) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"controllers:\n  - {name: smc, policy: fixed}\n", "only aitsmc takes a gain policy"},
+      {"controllers:\n  - {name: aitsmc, policy: no_such.policy}\n", "does not exist"},
+  };
+  for (const auto& [text, expect] : cases) {
+    try {
+      loadScenarioString(text, "mem.yaml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("mem.yaml:2:"), std::string::npos) << m;
+      EXPECT_NE(m.find(expect), std::string::npos) << m;
+    }
+  }
+  const Scenario s = loadScenarioString("controllers:\n  - {name: aitsmc, policy: fixed}\n", "mem.yaml");
+  const RunResult r = runController(s, s.controllers.at(0), 0.05);
+  EXPECT_NE(r.gainSource.find("fixed"), std::string::npos) << r.gainSource;
+  for (const auto& k : r.series.gainK1) EXPECT_EQ(k[0], control::ItsmcParams{}.k1[0]);
+}
+
+}  // namespace
