@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/distributed.h"
 #include "control/registry.h"
 #include "core/error.h"
 #include "core/version.h"
@@ -227,7 +228,10 @@ void addTuneCommand(CLI::App& app, const std::string& commandLine) {
     o->perJoint = *perJoint == "free" ? exo::scenarios::PerJointMode::kFree : exo::scenarios::PerJointMode::kShared;
     o->command = commandLine;
     o->commit = exo::scenarios::gitCommitOf(std::filesystem::current_path());
-    const auto r = exo::scenarios::runTune(*o, &std::cerr);
+    const std::unique_ptr<exo::learning::Communicator> comm = exo::app::makeLaunchCommunicator();
+    o->comm = comm.get();
+    const auto r = exo::scenarios::runTune(*o, comm && comm->rank() != 0 ? nullptr : &std::cerr);
+    if (comm && comm->rank() != 0) return;  // rank 0 reports
     std::cout << fmt::format("tune {}: J {:.6g} at the defaults -> {:.6g} tuned ({} evaluations); {}\n", o->controller,
                              r.startObjective, r.bestObjective, r.evaluations, r.tuned["params"].dump());
   });

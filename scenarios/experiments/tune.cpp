@@ -27,6 +27,45 @@ using nlohmann::json;
 
 namespace {
 
+/// Every status a run can end with (RunResult::status), for the MPI exchange of run records.
+const std::vector<std::string>& runStatuses() {
+  static const std::vector<std::string> v = {"ok", "safety_stop", "human_off_intention", "non-finite state",
+                                             "diverged", "integrator failed", "evaluation_limit", "not applicable"};
+  return v;
+}
+
+/// Over MPI: every rank filled the run records and costs of its own runs (i % ranks == rank);
+/// afterwards every rank holds all of them. Each run travels as five numbers (status, ISE, CE,
+/// chattering, cost) summed over the ranks, where every other rank adds zeros: exact.
+void gatherRuns(learning::Communicator& comm, const std::vector<Scenario>& runs, std::vector<json>& out,
+                std::vector<double>& cost, std::size_t rank, std::size_t ranks) {
+  constexpr std::size_t kWidth = 5;
+  const auto& statuses = runStatuses();
+  std::vector<double> buf(out.size() * kWidth, 0.0);
+  for (std::size_t i = rank; i < out.size(); i += ranks) {
+    const auto it = std::find(statuses.begin(), statuses.end(), out[i]["status"].get<std::string>());
+    EXO_THROW_UNLESS(it != statuses.end(), "tune over MPI: run status '{}' has no code (add it to runStatuses)",
+                     out[i]["status"].get<std::string>());
+    double* b = &buf[i * kWidth];
+    b[0] = static_cast<double>(it - statuses.begin());
+    b[1] = out[i].value("ISE", 0.0);
+    b[2] = out[i].value("CE", 0.0);
+    b[3] = out[i].value("chattering", 0.0);
+    b[4] = cost[i];
+  }
+  comm.allreduceSum(buf.data(), buf.size());
+  const std::size_t nRuns = runs.size();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double* b = &buf[i * kWidth];
+    const Scenario& r = runs[i % nRuns];
+    json m = {{"scenario", r.name}, {"subject", r.subject}, {"status", statuses.at(static_cast<std::size_t>(b[0]))}};
+    if (b[0] == 0) m.update({{"ISE", b[1]}, {"CE", b[2]}, {"chattering", b[3]}});
+    m["cost"] = b[4];
+    cost[i] = b[4];
+    out[i] = std::move(m);
+  }
+}
+
 /// A linear coordinate spans this many units across its box (a log coordinate spans ln(hi/lo)),
 /// so one sigma0 suits both kinds.
 constexpr double kLinearWidth = 4.0;
@@ -381,6 +420,8 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
     cma.emplace(copt);
   }
 
+  const std::size_t rank = o.comm ? static_cast<std::size_t>(o.comm->rank()) : 0;
+  const std::size_t ranks = o.comm ? static_cast<std::size_t>(o.comm->size()) : 1;
   const auto started = std::chrono::steady_clock::now();
   TuneResult result;
   const std::size_t nRuns = runs.size();
@@ -394,6 +435,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
     std::vector<json> out(values.size() * nRuns);
     std::vector<double> cost(out.size(), 0.0);
     parallelFor(out.size(), o.threads, [&](std::size_t i) {
+      if (i % ranks != rank) return;  // another rank's run
       const std::size_t p = i / nRuns, r = i % nRuns;
       const ControllerSpec spec{o.controller, values[p], {}, o.controller == "aitsmc" ? "fixed" : ""};
       const RunResult rr = runController(runs[r], spec, o.duration);
@@ -410,6 +452,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
       m["cost"] = cost[i];
       out[i] = std::move(m);
     });
+    if (ranks > 1) gatherRuns(*o.comm, runs, out, cost, rank, ranks);
     std::vector<double> objective(values.size(), 0.0);
     for (std::size_t p = 0; p < values.size(); ++p) {
       json perRun = json::array();
@@ -428,7 +471,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
     return objective;
   };
   auto save = [&] {
-    if (stateFile.empty()) return;
+    if (stateFile.empty() || rank != 0) return;
     writeFileAtomically(stateFile, json{{"format", "exozero tune state 1"}, {"signature", signature},
                                         {"options", optionsJson}, {"generations", generations},
                                         {"cmaes", saveCmaes(cma->state())}, {"points", points}}
@@ -460,7 +503,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
     if (take == static_cast<std::size_t>(lambda)) cma->tell(f);  // a cut last generation only counts for the best
     ++generations;
     save();
-    if (progress) {
+    if (progress && rank == 0) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       const double eta = result.simulated > 0 ? elapsed / result.simulated * static_cast<double>(budget - points.size()) : 0.0;
       *progress << fmt::format("tune {}: generation {} (restart {}, lambda {}), evaluations {}/{}, generation best "
@@ -532,7 +575,7 @@ TuneResult runTune(const TuneOptions& o, std::ostream* progress) {
                    {"date", date},
                    {"commit", o.commit.empty() ? "unknown" : o.commit},
                    {"command", o.command}};
-  if (!o.out.empty()) {
+  if (!o.out.empty() && rank == 0) {
     writeFileAtomically(o.out / "tune.json", result.report.dump(2));
     writeFileAtomically(o.out / "tuned.json", result.tuned.dump(2) + "\n");
   }

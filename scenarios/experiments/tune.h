@@ -17,6 +17,9 @@
 /// otherwise clamp the fixed gains). Per-joint fields: one log factor on the start profile
 /// (`shared`, default) or one coordinate per joint (`free`).
 ///
+/// Over MPI (TuneOptions::comm) the runs of a generation are shared among the ranks; the numbers
+/// are those of one process.
+///
 /// Evaluation 0 is the start point (the registry defaults); then generations of lambda
 /// candidates, each generation's runs in parallel (`threads`; the result does not depend on it).
 /// The budget is exact: the last generation is cut to what remains. After every generation
@@ -33,6 +36,7 @@
 #include <nlohmann/json.hpp>
 
 #include "control/param_table.h"
+#include "learning/communicator.h"
 
 namespace exo::scenarios {
 
@@ -59,6 +63,11 @@ struct TuneOptions {
   std::filesystem::path out;     ///< tune_state.json, tune.json, tuned.json; empty: nothing written
   std::string command;           ///< the command line, for the provenance record
   std::string commit;            ///< the source's git commit, for the provenance record
+  /// Distributed runs (`mpirun -np N exozero tune`): every rank runs the runs k of each generation
+  /// with k % size == rank, the costs are summed over the ranks (each run's numbers come from one
+  /// rank, the others add zeros), and every rank then takes the same CMA-ES step, so the search is
+  /// the one of a single process. Only rank 0 writes files and prints. Null: one process.
+  learning::Communicator* comm{nullptr};
   /// In-process interruption (tests): return after this many generations of this call, with the
   /// state saved, as a kill after that generation's checkpoint would. 0 = run to the budget.
   int stopAfterGenerations{0};
