@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/statistics.h"
 #include "human_model/population.h"
 #include "scenarios/experiments/compare.h"
 #include "scenarios/run/learned_policy.h"
@@ -81,6 +82,18 @@ json toJson(const Stats& s) {
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   return {{"mean", num(s.mean)}, {"sd", num(s.sd)}, {"min", num(s.min)}, {"max", num(s.max)}, {"n", s.n}};
 }
+/// The 95 % percentile-bootstrap interval of the mean difference (10 000 resamples, seed 1) and
+/// the two-sided Wilcoxon signed-rank p-value, over the finite differences.
+json pairedTests(const std::vector<double>& d) {
+  std::vector<double> x;
+  for (double v : d)
+    if (std::isfinite(v)) x.push_back(v);
+  if (x.empty()) return {{"ci95", nullptr}, {"wilcoxon_p", nullptr}, {"wilcoxon_exact", nullptr}};
+  const Interval ci = bootstrapMeanInterval(x, 0.95, 10000, 1);
+  const WilcoxonResult w = wilcoxonSignedRank(x);
+  return {{"ci95", {ci.lo, ci.hi}}, {"wilcoxon_p", w.p}, {"wilcoxon_exact", w.exact}};
+}
+
 std::vector<double> column(const std::vector<json>& jobs, const std::string& ctrl, const std::string& metric) {
   std::vector<double> v;
   for (const json& j : jobs) v.push_back(numberOr(j["metrics"][ctrl].value(metric, json(nullptr)), NAN));
@@ -287,8 +300,9 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
                        stops, failed > stops ? fmt::format("  ({} runs failed)", failed - stops) : "");
     }
     if (withAitsmc) {
-      t += "paired vs aitsmc (aitsmc - other over the subjects where both finished; negative = aitsmc lower; a "
-           "protective stop or failure is a loss for the controller that stopped):\n";
+      t += "paired vs aitsmc (aitsmc - other over the subjects where both finished: mean [95% bootstrap interval] "
+           "Wilcoxon signed-rank p; negative = aitsmc lower; a protective stop or failure is a loss for the "
+           "controller that stopped):\n";
       for (const auto& c : o.controllers) {
         if (c == "aitsmc") continue;
         json pj;
@@ -314,16 +328,22 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
                    {"aitsmc_lower", better}, {"n", st.n},
                    {"finished", {{"diff_mean", std::isfinite(sf.mean) ? json(sf.mean) : json(nullptr)},
                                  {"diff_sd", std::isfinite(sf.sd) ? json(sf.sd) : json(nullptr)}, {"n", sf.n}}}};
+          pj[m].update(pairedTests(d));
+          pj[m]["finished"].update(pairedTests(dFin));
         }
         sj["paired"][c] = pj;
+        auto num = [](const json& v) { return v.is_number() ? v.get<double>() : NAN; };
         auto f = [&](const char* m) {
           const json& x = pj[m]["finished"];
-          return fmt::format("{:+.3g} ({:.2g}, n {})", x["diff_mean"].is_number() ? x["diff_mean"].get<double>() : NAN,
-                             x["diff_sd"].is_number() ? x["diff_sd"].get<double>() : NAN, x["n"].get<int>());
+          const bool ci = x["ci95"].is_array();
+          return fmt::format("{:+.3g} [{:+.3g}, {:+.3g}] p {:.2g} (n {})", num(x["diff_mean"]),
+                             ci ? num(x["ci95"][0]) : NAN, ci ? num(x["ci95"][1]) : NAN, num(x["wilcoxon_p"]),
+                             x["n"].get<int>());
         };
-        t += fmt::format("  vs {:<10} ISE {} aitsmc wins {} / loses {} / ties {} (stops: aitsmc {}, {} {})  CE {}  "
-                         "chattering {}\n",
-                         c, f("ISE"), winsA, lossesA, ties, stopsA, c, stopsB, f("CE"), f("chattering"));
+        t += fmt::format("  vs {:<10} ISE {}  aitsmc wins {} / loses {} / ties {} (stops: aitsmc {}, {} {})\n"
+                         "  {:13} cuff_rms {}  CE {}  chattering {}\n",
+                         c, f("ISE"), winsA, lossesA, ties, stopsA, c, stopsB, "", f("cuff_rms"), f("CE"),
+                         f("chattering"));
       }
     }
     // The paper's reductions, as ratios only (absolute values are not comparable, DESIGN.md item 8).

@@ -10,8 +10,13 @@
 ///                                       which every compared run finished (what the table shows)
 ///   scenarios.<scenario>.controllers.<name>.{stops, runs_not_ok, params, safety_params, tuning}
 ///   scenarios.<scenario>.complete_subjects  subjects on which every compared run finished
-///   scenarios.<scenario>.paired.<name>.<metric>.{diff_mean, diff_sd, aitsmc_lower, n, finished}
-///                                       (aitsmc - name); .ISE_outcome.{aitsmc_wins, aitsmc_losses,
+///   scenarios.<scenario>.paired.<name>.<metric>.{diff_mean, diff_sd, aitsmc_lower, n, ci95,
+///                                       wilcoxon_p, wilcoxon_exact, finished} (aitsmc - name; ci95 =
+///                                       [lo, hi], the 95 % percentile-bootstrap interval of the
+///                                       mean difference, 10 000 resamples, seed 1; wilcoxon_p the
+///                                       two-sided signed-rank p-value, core/statistics.h; finished
+///                                       holds the same over the subjects where both finished);
+///                                       .ISE_outcome.{aitsmc_wins, aitsmc_losses,
 ///                                       ties, aitsmc_not_finished, other_not_finished}: a stop loses
 ///   scenarios.<scenario>.wins.<name>    subjects on which <name> has the lowest ISE among the runs
 ///                                       that finished

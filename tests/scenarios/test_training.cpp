@@ -283,6 +283,12 @@ TEST(Evaluate, PairedTableAgreesWithTheSingleRunsAndResumes) {
   const double diff = sc["paired"]["itsmc"]["ISE"]["diff_mean"].get<double>();
   EXPECT_DOUBLE_EQ(diff, sc["controllers"]["aitsmc"]["ISE"]["mean"].get<double>() - ise);
   EXPECT_EQ(sc["wins"]["itsmc"].get<int>() + sc["wins"]["aitsmc"].get<int>(), 1);
+  // Issue 16 item 6: with one paired subject the bootstrap interval is the difference itself and
+  // the exact two-sided signed-rank p-value is 1 (one sign pattern of two on each side).
+  EXPECT_EQ(sc["paired"]["itsmc"]["ISE"]["ci95"], nlohmann::json::array({diff, diff}));
+  EXPECT_EQ(sc["paired"]["itsmc"]["ISE"]["wilcoxon_p"].get<double>(), 1.0);
+  EXPECT_TRUE(sc["paired"]["itsmc"]["ISE"]["wilcoxon_exact"].get<bool>());
+  EXPECT_EQ(sc["paired"]["itsmc"]["cuff_rms"]["finished"]["ci95"].size(), 2u);
   // A rerun finds every job on disk and gives the same summary.
   const EvaluateReport b = runEvaluate(o, nullptr);
   EXPECT_EQ(a.summary["scenarios"].dump(), b.summary["scenarios"].dump());
