@@ -26,16 +26,15 @@
 namespace exo::control {
 
 struct PassivityParams {
-  Vector5 admittanceInertia{Vector5::Constant(0.05)};  ///< M_a [kg m^2]
-  Vector5 admittanceDamping{Vector5::Constant(0.5)};   ///< B_a [N·m·s/rad]
-  double lambda{5.0};                 ///< Lambda [1/s]
-  /// K_D [N·m·s/rad], per joint in proportion to the joint's inertia: pronation's is ~50x smaller
-  /// than the shoulder's, and K_D = 3 there made the 1 kHz loop oscillate between the torque
-  /// limits (measured with `exozero compare` on paper scenario 1).
-  Vector5 kd{3.0, 3.0, 3.0, 1.5, 0.1};
-  double adaptationGain{0.5};         ///< Gamma [1/(N·m·rad/s·s)], same for every link
-  double thetaMin{0.3}, thetaMax{3.0};
-  double frictionCompensation{1.0};   ///< fraction of f^(q') fed forward
+  Vector5 admittanceInertia{Vector5::Constant(0.06556737743213585)};  ///< M_a [kg m^2]
+  Vector5 admittanceDamping{Vector5::Constant(0.5887113565046092)};   ///< B_a [N·m·s/rad]
+  double lambda{1.8498502158145687};  ///< Lambda [1/s]
+  /// K_D [N·m·s/rad], per joint in proportion to the joint's inertia (one tuned factor on the
+  /// hand-set profile 3, 3, 3, 1.5, 0.1: pronation's inertia is ~50x smaller than the shoulder's).
+  Vector5 kd{3.9466152149941562, 3.9466152149941562, 3.9466152149941562, 1.9733076074970781, 0.1315538404998052};
+  double adaptationGain{0.362256969021591};  ///< Gamma [1/(N·m·rad/s·s)], same for every link
+  double thetaMin{0.24042065174668448}, thetaMax{2.336734090224167};
+  double frictionCompensation{0.6613815376689216};  ///< fraction of f^(q') fed forward
   static const std::vector<FieldBinding<PassivityParams>>& table();
 };
 

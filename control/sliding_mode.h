@@ -18,31 +18,33 @@
 
 namespace exo::control {
 
-/// Defaults tuned by `exozero tune --controller smc --evaluations 20 --duration 3` on paper
-/// scenarios 1 and 2 x male50 and female50 (objective 3.08 -> 1.03; README "Tuned baselines").
+/// Defaults tuned by `bash scripts/tune_baselines.sh smc` (CMA-ES, 200 evaluations, 8 sampled
+/// subjects x paper scenarios 1 and 2, realistic defaults; J 7.57 -> 0.620; control/tuned/smc.json,
+/// README "Tuned baselines"). The wide boundary layer makes it a linear PI force loop,
+/// K1/phi = 2.84 on s.
 struct SmcParams {
-  double alpha1{2.15};         ///< [1/s]
-  Vector5 k1{Vector5::Constant(5.41)};  ///< [N·m]
-  double boundaryLayer{0.5};   ///< phi [N·m]; 0 = pure sign()
-  double kappa{0.0};           ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
-  double accelCutoffHz{20.0};  ///< [Hz]
+  double alpha1{2.2694821882043277};  ///< [1/s]
+  Vector5 k1{Vector5::Constant(88.7643354824907)};  ///< [N·m]
+  double boundaryLayer{31.215564513330996};  ///< phi [N·m]; 0 = pure sign()
+  double kappa{0.1041340394834363};   ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
+  double accelCutoffHz{5.019465702197402};  ///< [Hz]
   static const std::vector<FieldBinding<SmcParams>>& table();
 };
 
-/// Defaults tuned by `exozero tune --controller itsmc --evaluations 50 --duration 3` on paper
-/// scenarios 1 and 2 x male50 and female50 (objective 2.19 -> 1.28; K3 sits at its safety bound
-/// k3_max = 3; README "Tuned baselines").
+/// Defaults tuned by `bash scripts/tune_baselines.sh itsmc` (CMA-ES, 200 evaluations, 8 sampled
+/// subjects x paper scenarios 1 and 2, realistic defaults; J 0.856 -> 0.534; control/tuned/itsmc.json,
+/// README "Tuned baselines"). aitsmc's defaults are the same (control/tuned/aitsmc.json).
 struct ItsmcParams {
-  double alpha1{1.02};         ///< [1/s]
-  double alpha2{2.12};         ///< [N·m^(1-gamma)/s]
-  double gamma{0.548};         ///< 0 < gamma < 2
-  double s0{1.0};              ///< [N·m], scale of the K3 exponent
-  Vector5 k1{Vector5::Constant(0.163)};  ///< K1 [N·m] (fixed gains / aitsmc fallback)
-  Vector5 k2{Vector5::Constant(1.05)};   ///< K2 [N·m^0.5]
-  Vector5 k3{Vector5::Constant(3.0)};    ///< K3 [-], > 1
-  double boundaryLayer{0.5};   ///< phi [N·m] on the K1 sign term; 0 = pure sign()
-  double kappa{0.0};
-  double accelCutoffHz{20.0};
+  double alpha1{1.398893043921013};   ///< [1/s]
+  double alpha2{5.096869910899657};   ///< [N·m^(1-gamma)/s]
+  double gamma{0.603094221971409};    ///< 0 < gamma < 2
+  double s0{0.5376129197287869};      ///< [N·m], scale of the K3 exponent
+  Vector5 k1{Vector5::Constant(0.8980969645411588)};     ///< K1 [N·m] (fixed gains / aitsmc fallback)
+  Vector5 k2{Vector5::Constant(0.0015609246235096111)};  ///< K2 [N·m^0.5]
+  Vector5 k3{Vector5::Constant(2.3322637501899894)};     ///< K3 [-], > 1
+  double boundaryLayer{12.48948455630394};  ///< phi [N·m] on the K1 sign term; 0 = pure sign()
+  double kappa{0.08082349970249639};
+  double accelCutoffHz{5.267045555974179};
   double k1Max{20.0}, k2Max{20.0}, k3Max{3.0};  ///< aitsmc safety bounds on policy gains
   Gains gains() const { return Gains{k1, k2, k3}; }
   GainBounds bounds() const { return GainBounds{k1Max, k2Max, k3Max}; }

@@ -13,8 +13,9 @@ scenarios:
   - ../scenarios/elbow_sinusoid_0p5hz.yaml
 episode_duration: 3.0          # [s], the first 3 s of the picked scenario
 action_layout: shared          # shared: [K1, K2, K3] on all joints | per_joint: 15 gains
-# The aitsmc parameters (registry defaults = the tuned itsmc); the fixed gains k1, k2, k3 are
-# the centre of the action bounds, so the untrained policy is the tuned itsmc.
+# The aitsmc parameters (registry defaults = the itsmc tuned by scripts/tune_baselines.sh under the
+# realistic defaults); the fixed gains k1, k2, k3 are the centre of the action ranges, so the
+# untrained policy is the tuned itsmc.
 controller: {name: aitsmc, params: {}}
 # Training subjects: PopulationSampler(seed), a fresh subject every episode. Evaluation uses
 # other seeds and the four presets.
@@ -31,11 +32,16 @@ randomization:
   load_cell_delay_max: 0.002    # [s]
   disturbance_force_max: 4.0    # [N] extra sinusoidal hand force per axis
   disturbance_frequency_max: 1.0  # [Hz]
-# Reward weights: ISE only (w_CE = w_ch = 0; the eq. 37 term and the failure penalty stay). With
-# the objective of `exozero tune` (w_CE = w_ch = 1e-3), and with w_ch = 2e-4, earlier training
-# runs lowered J mostly by cutting chattering while the ISE rose (held-out paper scenario 2:
-# ISE +21 %, chattering -79 % vs the tuned itsmc); the issue's target is a lower ISE.
-reward: {ce_weight: 0, chattering_weight: 0, failure_penalty: 0.3}
+# Reward (issue 16 item 2; README "Reward"): ISE + w_F sum over cuffs of |F|^2 dt + w_N |null-space
+# cuff load|^2 dt + w_CE CE + w_ch chattering. Under this randomisation (misaligned joints, 4 N
+# hand disturbances) the tuned itsmc's episodes have RMS tau_int ~0.3 N m and RMS cuff force
+# ~2 N: w_F = w_N = 0.02 m^2 makes the cuff terms about twice the ISE rather than 100x (0.2 and 1,
+# sized on the aligned evaluation runs, drowned the ISE: validation J 38.7 vs itsmc 38.8).
+# w_ch = 1e-5 N m s prices the itsmc's chattering (~500 N m/s) at ~10 % of its ISE over a 3 s
+# episode, so the policy cannot buy ISE with chattering for free; w_CE = 0 (CE is set by gravity
+# and barely depends on the gains).
+reward: {kind: ours, ce_weight: 0, chattering_weight: 1.0e-5, cuff_weight: 0.02, null_space_weight: 0.02,
+         failure_penalty: 0.3}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
   workers: 2

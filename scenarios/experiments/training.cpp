@@ -115,12 +115,19 @@ json toJson(const TrainingConfig& c) {
                          {"load_cell_delay_max", r.loadCellDelayMax},
                          {"disturbance_force_max", r.disturbanceForceMax},
                          {"disturbance_frequency_max", r.disturbanceFrequencyMax}}},
-      {"reward", {{"ce_weight", c.env.reward.ceWeight}, {"chattering_weight", c.env.reward.chatteringWeight},
+      {"reward", {{"kind", c.env.reward.kind == RewardKind::kOurs ? "ours" : "paper"},
+                  {"ce_weight", c.env.reward.ceWeight}, {"chattering_weight", c.env.reward.chatteringWeight},
+                  {"cuff_weight", c.env.reward.cuffWeight}, {"null_space_weight", c.env.reward.nullSpaceWeight},
                   {"failure_penalty", c.env.reward.failurePenalty},
-                  {"definition", "r = -sum_j (|E_j|^2 dt + w_CE |u_j|^2 dt + w_ch sum_i |du_i,j| / T) per policy "
-                                 "step (E true interaction torque, T episode duration), times reward_scale, minus "
-                                 "the eq. 37 cost lyapunov_beta (|s|^2/2 + lyapunov_lambda |s|_1) on s_{t+1}; "
-                                 "failure_penalty once on a safety stop or divergence"}}},
+                  {"definition", c.env.reward.kind == RewardKind::kOurs
+                                     ? "r = -sum_j ((|E_j|^2 + w_F sum_c |F_c,j|^2 + w_N |W'_n,j|^2 + w_CE |u_j|^2) dt + "
+                                       "w_ch sum_i |du_i,j| / T) per policy step (E true interaction torque, F_c cuff "
+                                       "forces, W'_n null-space cuff load, T episode duration), times reward_scale, "
+                                       "minus the eq. 37 cost lyapunov_beta (|s|^2/2 + lyapunov_lambda |s|_1) on "
+                                       "s_{t+1}; failure_penalty once on a safety stop or divergence"
+                                     : "the paper's: r = 0 but for the eq. 37 cost lyapunov_beta (|s|^2/2 + "
+                                       "lyapunov_lambda |s|_1) on s_{t+1}; failure_penalty once on a safety stop or "
+                                       "divergence"}}},
       {"network", {{"trunk", learning::trunkKindName(n.trunk)}, {"window", n.window}, {"lstm_hidden", n.lstmHidden},
                    {"dense", n.dense}, {"activation", learning::activationName(n.activation)},
                    {"shared_trunk", n.sharedTrunk}, {"init_log_std", n.initLogStd}}},
@@ -252,13 +259,22 @@ TrainingConfig loadTrainingConfig(const fs::path& path) {
     c.env.aitsmc = readControllerSpec(*v);
     c.env.aitsmc.name = "aitsmc";
   }
-  (void)gainActionBounds(itsmcParams(c.env.aitsmc), c.env.layout);  // fixed gains usable as the centre
+  try {
+    (void)gainActionBounds(itsmcParams(c.env.aitsmc), c.env.layout);  // fixed gains usable as the centre
+  } catch (const Error& e) {
+    EXO_THROW("{}: key 'controller.params': {}", c.file, e.what());
+  }
   if (auto v = root.find("population")) readPopulation(*v, c.env);
   if (auto v = root.find("randomization")) readRandomization(*v, c.env.randomization);
   if (auto v = root.find("reward")) {
-    v->requireKnownKeys({"ce_weight", "chattering_weight", "failure_penalty"});
+    v->requireKnownKeys({"kind", "ce_weight", "chattering_weight", "cuff_weight", "null_space_weight",
+                         "failure_penalty"});
+    if (auto k = v->find("kind"))
+      c.env.reward.kind = k->asEnum({"ours", "paper"}) == "paper" ? RewardKind::kPaper : RewardKind::kOurs;
     v->read("ce_weight", c.env.reward.ceWeight, 0.0, 1e3);
     v->read("chattering_weight", c.env.reward.chatteringWeight, 0.0, 1e3);
+    v->read("cuff_weight", c.env.reward.cuffWeight, 0.0, 1e3);
+    v->read("null_space_weight", c.env.reward.nullSpaceWeight, 0.0, 1e3);
     v->read("failure_penalty", c.env.reward.failurePenalty, 0.0, 1e6);
   }
   c.ppo.network.inputDim = kPolicyFrameDim;
@@ -278,6 +294,9 @@ TrainingConfig loadTrainingConfig(const fs::path& path) {
     if (auto x = v->find("every")) c.validateEvery = static_cast<int>(x->asInt(0, 1000000));
   }
   c.ppo.actionBounds = gainActionBounds(itsmcParams(c.env.aitsmc), c.env.layout);
+  EXO_THROW_UNLESS(c.env.reward.kind == RewardKind::kOurs || c.ppo.lyapunovBeta > 0,
+                   "{}: key 'reward.kind': paper trains on the eq. 37 cost alone; expected ppo.lyapunov_beta > 0, "
+                   "got {}", c.file, c.ppo.lyapunovBeta);
   try {
     learning::PpoConfig check = c.ppo;
     check.checkpointPath = "OUT/checkpoint.ckpt";  // set by runTraining
@@ -354,13 +373,17 @@ TrainingOutcome runTraining(const TrainingConfig& config, const TrainingOptions&
   if (opt.resume && !fs::exists(checkpoint)) fs::remove(cfg.ppo.csvLog);
 
   const control::ItsmcParams itsmc = itsmcParams(cfg.env.aitsmc);
-  const learning::Pins pins =
-      gainPolicyPins(itsmc, cfg.env.scenarios[0].controlPeriod, cfg.env.scenarios[0].policyPeriod, cfg.env.layout);
-  for (const Scenario& s : cfg.env.scenarios)
-    EXO_THROW_UNLESS(s.controlPeriod == cfg.env.scenarios[0].controlPeriod &&
-                         s.policyPeriod == cfg.env.scenarios[0].policyPeriod,
+  const Scenario& first = cfg.env.scenarios[0];
+  const Vector5 limits = actuatorTorqueLimits(resolveNominalParams(first, resolveExoParams(first)));
+  const learning::Pins pins = gainPolicyPins(itsmc, first.controlPeriod, first.policyPeriod, cfg.env.layout, limits);
+  for (const Scenario& s : cfg.env.scenarios) {
+    EXO_THROW_UNLESS(s.controlPeriod == first.controlPeriod && s.policyPeriod == first.policyPeriod,
                      "{}: every training scenario needs the same control and policy periods ({} has {} / {} s)",
                      cfg.file, s.file, s.controlPeriod, s.policyPeriod);
+    EXO_THROW_UNLESS(actuatorTorqueLimits(resolveNominalParams(s, resolveExoParams(s))) == limits,
+                     "{}: every training scenario needs the same actuator torque limits ({} differs from {})",
+                     cfg.file, s.file, first.file);
+  }
 
   // Validation episodes: another population seed, the same randomisation, fixed episode seeds.
   TrainingEnvConfig valCfg = cfg.env;

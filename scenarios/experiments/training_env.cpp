@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "control/registry.h"
+#include "coupling/cuff_loads.h"
 #include "exo_model/exo_params.h"
 
 namespace exo::scenarios {
@@ -99,7 +100,7 @@ Eigen::VectorXd TrainingEnv::startEpisode(std::uint64_t seed) {
   EXO_DEMAND(m_controller != nullptr, "aitsmc is an ItsmcController");
   m_prevU.setZero();
   m_firstU = true;
-  m_ise = m_ce = m_chatter = m_cuffSq = 0;
+  m_ise = m_ce = m_chatter = m_cuffSq = m_nullSq = 0;
   m_samples = 0;
   return currentFrame();
 }
@@ -124,7 +125,22 @@ learning::StepResult TrainingEnv::step(const Eigen::VectorXd& action, Rng&) {
     // The reward reads the world's truth snapshot of this instant (before the step).
     const coupling::TruthSnapshot& truth = m_episode->truth();
     const Vector5 E = truth.tauInt;
-    for (const auto& cw : truth.cuffs) m_cuffSq += cw.w_C.tail<3>().squaredNorm() * dt;
+    double cuffSq = 0;
+    const auto nCuffs = static_cast<Eigen::Index>(truth.cuffs.size());
+    m_jStack.resize(6 * nCuffs, kNumJoints);
+    m_wStack.resize(6 * nCuffs);
+    for (Eigen::Index c = 0; c < nCuffs; ++c) {
+      const coupling::CuffWrench& cw = truth.cuffs[static_cast<std::size_t>(c)];
+      cuffSq += cw.w_C.tail<3>().squaredNorm();
+      m_jStack.middleRows<6>(6 * c) = truth.cuffJacobians[static_cast<std::size_t>(c)];
+      m_wStack.segment<3>(6 * c) = cw.torque_G;
+      m_wStack.segment<3>(6 * c + 3) = cw.force_G;
+    }
+    const double nullSq =
+        nCuffs > 0 ? std::pow(coupling::calcNullSpaceWrenchNorm(m_jStack, m_wStack, coupling::kNullSpaceLengthScale), 2)
+                   : 0.0;
+    m_cuffSq += cuffSq * dt;
+    m_nullSq += nullSq * dt;
     m_episode->advance();
     const Vector5& u = m_episode->lastCommand();
     const double chatter = m_firstU ? 0.0 : (u - m_prevU).cwiseAbs().sum();
@@ -134,7 +150,9 @@ learning::StepResult TrainingEnv::step(const Eigen::VectorXd& action, Rng&) {
     m_ce += u.squaredNorm() * dt;
     m_chatter += chatter / dt;
     ++m_samples;
-    cost += E.squaredNorm() * dt + w.ceWeight * u.squaredNorm() * dt + w.chatteringWeight * chatter / T;
+    if (w.kind == RewardKind::kOurs)
+      cost += (E.squaredNorm() + w.cuffWeight * cuffSq + w.nullSpaceWeight * nullSq + w.ceWeight * u.squaredNorm()) * dt +
+              w.chatteringWeight * chatter / T;
     failed = m_episode->finished() || m_episode->controller()->safety().stop().has_value();
     if (failed) break;
   }
@@ -162,7 +180,10 @@ void TrainingEnv::finishEpisode(bool failed, std::string failure) {
   const double chattering = m_samples > 1 ? m_chatter / static_cast<double>(m_samples - 1) : 0.0;
   EpisodeStats st;
   st.ise = m_ise;
-  st.J = m_ise + m_cfg->reward.ceWeight * m_ce + m_cfg->reward.chatteringWeight * chattering;
+  const RewardWeights& w = m_cfg->reward;
+  st.J = m_ise + w.cuffWeight * m_cuffSq + w.nullSpaceWeight * m_nullSq + w.ceWeight * m_ce +
+         w.chatteringWeight * chattering;
+  st.nullRms = std::sqrt(m_nullSq / T);
   st.tauRms = std::sqrt(m_ise / T);
   st.cuffRms = std::sqrt(m_cuffSq / (T * static_cast<double>(std::max<std::size_t>(1, m_scenario.straps.size()))));
   st.failed = failed;

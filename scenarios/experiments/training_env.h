@@ -9,13 +9,19 @@
 /// training population, and the domain randomisation below (cuff stiffness and placement,
 /// misalignment, nominal-model errors, sensor noise and delay, extra disturbances).
 ///
-/// Reward (per environment step, summed over its control periods j, before reward_scale):
-///   r = -( |E_j|^2 dt + w_CE |u_j|^2 dt + w_ch sum_i |u_i,j - u_i,j-1| / T )
-/// with E the TRUE interaction torque error, u the command and T the episode duration, so the
-/// episode return is minus the objective J = ISE + w_CE CE + w_ch chattering that `exozero tune`
-/// minimised for the fixed-gain baselines (scenarios/tune.h). PPO subtracts the eq. 37 Lyapunov
-/// cost on s_{t+1} (lyapunovState) on top. A safety stop or a diverged world ends the episode
-/// with a penalty of `failure_penalty`.
+/// Reward (per environment step, summed over its control periods j, before reward_scale), kind
+/// `ours` (default, issue 16 item 2):
+///   r = -( |E_j|^2 dt + w_F sum_c |F_c,j|^2 dt + w_N |W'_n,j|^2 dt + w_CE |u_j|^2 dt
+///          + w_ch sum_i |u_i,j - u_i,j-1| / T )
+/// with E the TRUE interaction torque error, F_c the true force of cuff c, W'_n the part of the
+/// cuff wrenches in the null space of the cuff Jacobians' transpose (the misalignment load the
+/// joint torque cannot see, coupling::calcNullSpaceWrenchNorm at 0.1 m), u the command and T the
+/// episode duration. The episode return is minus J = ISE + w_F cuff_sq + w_N null_sq + w_CE CE +
+/// w_ch chattering; with w_F = w_N = 0 it is the objective `exozero tune` minimised for the
+/// fixed-gain baselines (scenarios/tune.h). Kind `paper`: no task cost (r = 0), only the eq. 37
+/// Lyapunov cost that PPO subtracts on s_{t+1} (lyapunovState; needs lyapunov_beta > 0), as the
+/// reference paper trains. A safety stop or a diverged world ends the episode with a penalty of
+/// `failure_penalty` (both kinds).
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -46,9 +52,18 @@ struct Randomization {
   double disturbanceFrequencyMax{1.0};  ///< f in [0.1, this] [Hz]
 };
 
+enum class RewardKind { kOurs, kPaper };
+
 struct RewardWeights {
+  RewardKind kind{RewardKind::kOurs};
   double ceWeight{1e-3};          ///< w_CE [1/(N^2 m^2)]
   double chatteringWeight{1e-3};  ///< w_ch [N m s]
+  /// w_F [m^2] on the sum over cuffs of the squared cuff force. Under the default randomisation
+  /// (misaligned joints, hand disturbances) the tuned itsmc's episodes have RMS tau_int ~0.3 N m
+  /// and RMS cuff force ~2 N: 0.02 makes the cuff terms about twice the ISE (README "Reward").
+  double cuffWeight{0.02};
+  /// w_N [m^2] on the squared null-space cuff load.
+  double nullSpaceWeight{0.02};
   double failurePenalty{1.0};     ///< subtracted once when a safety stop or divergence ends an episode
 };
 
@@ -67,10 +82,11 @@ struct TrainingEnvConfig {
 
 /// What one finished episode measured (for the progress line and the training log).
 struct EpisodeStats {
-  double J{0};         ///< ISE + w_CE CE + w_ch chattering of the episode
+  double J{0};         ///< ISE + w_F cuff_sq + w_N null_sq + w_CE CE + w_ch chattering of the episode
   double ise{0};       ///< [N^2 m^2 s]
   double tauRms{0};    ///< RMS |E| [N·m]
   double cuffRms{0};   ///< RMS over cuffs and time of the cuff force [N]
+  double nullRms{0};   ///< RMS over time of the null-space cuff load [N]
   bool failed{false};  ///< safety stop or divergence
   std::string failure;  ///< what ended it early (the world's or the safety layer's message)
   std::uint64_t seed{0};  ///< the episode seed (TrainingEnv::resetWithSeed replays it)
@@ -113,7 +129,9 @@ class TrainingEnv final : public learning::Environment {
   std::shared_ptr<control::GainPolicy> m_gains;
   Vector5 m_prevU{Vector5::Zero()};
   bool m_firstU{true};
-  double m_ise{0}, m_ce{0}, m_chatter{0}, m_cuffSq{0};
+  double m_ise{0}, m_ce{0}, m_chatter{0}, m_cuffSq{0}, m_nullSq{0};
+  Eigen::MatrixXd m_jStack;  ///< the stacked cuff Jacobians (6 per cuff x 5), reused
+  Eigen::VectorXd m_wStack;  ///< the stacked cuff wrenches, reused
   long m_samples{0};
   std::vector<EpisodeStats> m_finished;
 };

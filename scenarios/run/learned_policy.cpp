@@ -38,11 +38,18 @@ std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& 
   const int n = layout == GainLayout::kShared ? 1 : kNumJoints;
   std::vector<ActionBound> b;
   auto centre = [&](const Vector5& v, int j) { return layout == GainLayout::kShared ? v.mean() : v[j]; };
-  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 0.0, 2.0 * centre(p.k1, j)});
-  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 0.0, 2.0 * centre(p.k2, j)});
-  for (int j = 0; j < n; ++j) b.push_back({BoundKind::kSigmoid, 1.0, 2.0 * centre(p.k3, j) - 1.0});
-  for (const ActionBound& x : b)
-    EXO_THROW_UNLESS(x.hi > x.lo, "aitsmc fixed gains must be K1, K2 > 0 and K3 > 1 to centre the policy's action bounds");
+  auto add = [&](const char* name, const Vector5& v, double lo, double max) {
+    for (int j = 0; j < n; ++j) {
+      const double c = centre(v, j);
+      EXO_THROW_UNLESS(c > lo && c < max,
+                       "aitsmc's fixed {} = {} must lie strictly inside ({}, {}) (its valid range and safety bound) "
+                       "to centre the policy's action range on it", name, c, lo, max);
+      b.push_back({BoundKind::kSigmoid, std::max(lo, 2.0 * c - max), std::min(2.0 * c - lo, max)});
+    }
+  };
+  add("k1", p.k1, 0.0, p.k1Max);
+  add("k2", p.k2, 0.0, p.k2Max);
+  add("k3", p.k3, 1.0, p.k3Max);
   return b;
 }
 
@@ -63,18 +70,35 @@ control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLay
 }
 
 learning::Pins gainPolicyPins(const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
-                              GainLayout layout) {
+                              GainLayout layout, const Vector5& torqueLimit) {
   auto num = [](double x) { return fmt::format("{:.17g}", x); };
+  std::string limits;
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (i > 0) limits.push_back(',');
+    limits.append(num(torqueLimit[i]));
+  }
   return {{"controller", "aitsmc"},
           {"alpha1", num(p.alpha1)},
           {"alpha2", num(p.alpha2)},
           {"gamma", num(p.gamma)},
           {"s0", num(p.s0)},
           {"boundary_layer", num(p.boundaryLayer)},
+          {"kappa", num(p.kappa)},
+          {"accel_cutoff_hz", num(p.accelCutoffHz)},
+          {"k1_max", num(p.k1Max)},
+          {"k2_max", num(p.k2Max)},
+          {"k3_max", num(p.k3Max)},
+          {"torque_limit", limits},
           {"control_period", num(controlPeriod)},
           {"policy_period", num(policyPeriod)},
           {"observation", "E,s,q,qdot"},
           {"action_layout", toString(layout)}};
+}
+
+Vector5 actuatorTorqueLimits(const ExoParams& params) {
+  Vector5 l;
+  for (int i = 0; i < kNumJoints; ++i) l[i] = params.actuators[static_cast<std::size_t>(i)].torqueLimit;
+  return l;
 }
 
 GainLayout policyLayout(const learning::Policy& policy) {
@@ -103,11 +127,12 @@ control::Gains LearnedGainPolicy::decide(const control::PolicyFrame& frame) {
 
 std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,
                                                        const control::ItsmcParams& p,
-                                                       double controlPeriod, double policyPeriod) {
+                                                       double controlPeriod, double policyPeriod,
+                                                       const Vector5& torqueLimit) {
   auto policy = std::make_shared<const learning::Policy>(learning::Policy::load(path));
   try {
     const GainLayout layout = policyLayout(*policy);
-    policy->requirePins(gainPolicyPins(p, controlPeriod, policyPeriod, layout), "this aitsmc controller");
+    policy->requirePins(gainPolicyPins(p, controlPeriod, policyPeriod, layout, torqueLimit), "this aitsmc controller");
   } catch (const Error& e) {
     EXO_THROW("{}: {}", path.string(), e.what());
   }

@@ -19,6 +19,7 @@
 
 #include "control/gain_policy.h"
 #include "control/sliding_mode.h"
+#include "exo_model/exo_params.h"
 #include "learning/policy.h"
 
 namespace exo::scenarios {
@@ -33,15 +34,23 @@ inline constexpr int kPolicyFrameDim = 20;
 void writeFrame(const control::PolicyFrame& f, Eigen::Ref<Eigen::VectorXd> out);
 Eigen::VectorXd frameVector(const control::PolicyFrame& f);
 
-/// The sigmoid bounds of the layout around the fixed gains of `p`.
+/// The sigmoid bounds of the layout around the fixed gains c of `p` (issue 16 item 1): each
+/// gain's range is symmetric about c (the zero action gives the fixed gains) and as wide as it can
+/// be inside the gain's valid range and its safety bound, (max(lo, 2c - max), min(2c - lo, max))
+/// with lo = 0 for K1, K2 and 1 for K3 and max = k1_max, k2_max, k3_max, so the safety clamp
+/// never cuts into what the policy can ask for. Throws when a fixed gain is not strictly inside.
 std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& p, GainLayout layout);
 /// Gains from an action (already through the action map).
 control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout);
 
-/// What a policy's observations depend on: alpha1, alpha2, gamma, s0, boundary layer, the
-/// control and policy periods, the observation and action layouts.
+/// What a policy's observations and the effect of its actions depend on: alpha1, alpha2, gamma,
+/// s0, the boundary layer, kappa, the acceleration cut-off, the safety bounds k1_max..k3_max, the
+/// actuators' torque limits (the controller's saturation and anti-windup), the control and policy
+/// periods, the observation and action layouts.
 learning::Pins gainPolicyPins(const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
-                              GainLayout layout);
+                              GainLayout layout, const Vector5& torqueLimit);
+/// The actuators' torque limits of an exo (what the controller saturates at).
+Vector5 actuatorTorqueLimits(const ExoParams& params);
 /// The layout a policy was trained with (its "action_layout" pin).
 GainLayout policyLayout(const learning::Policy& policy);
 
@@ -66,7 +75,8 @@ class LearnedGainPolicy final : public control::GainPolicy {
 /// mismatch is one line naming the file and every differing pin.
 std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,
                                                        const control::ItsmcParams& p,
-                                                       double controlPeriod, double policyPeriod);
+                                                       double controlPeriod, double policyPeriod,
+                                                       const Vector5& torqueLimit);
 
 /// The policy `compare` and `evaluate` use for aitsmc when none is given.
 std::filesystem::path defaultPolicyPath();

@@ -29,8 +29,9 @@ human::IntendedMotion makeMotion(const Scenario& s, const Vector5& q0, double du
 void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan& c, std::string& gainSource) {
   if (spec.policy == "fixed") return;
   const control::ItsmcParams p = itsmcParams(spec);
+  const Vector5 limits = actuatorTorqueLimits(c.belief);
   if (!spec.policy.empty()) {
-    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(spec.policy, p, s.controlPeriod, s.policyPeriod),
+    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(spec.policy, p, s.controlPeriod, s.policyPeriod, limits),
                                                    "PPO policy " + spec.policy);
     return;
   }
@@ -40,7 +41,7 @@ void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan
     return;
   }
   try {
-    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(def, p, s.controlPeriod, s.policyPeriod),
+    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(def, p, s.controlPeriod, s.policyPeriod, limits),
                                                    "PPO policy " + def.filename().string());
   } catch (const Error& e) {  // the default only applies where its pins match
     gainSource = fmt::format("fixed gains k1, k2, k3: the default policy does not fit ({})", e.what());

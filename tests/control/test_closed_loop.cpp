@@ -60,12 +60,21 @@ TEST(ClosedLoop1Dof, ItsmcWithKappaHalfStaysStableForMassErrorsOfBothSigns) {
   const OneDofModel exact(plant, 0.0);
   GravityController gravity(GravityParams{}, setupFor(exact));
   const double gRms = runOneDof(plant, &gravity, 10.0).rmsTauInt;
+  // The gains this property was established with (the ideal-world itsmc of before issue 15's
+  // tuning: strong K3 = 3 reaching law, thin boundary layer). With the realistic-world tuned
+  // defaults (phi = 12.5 N m, K2 ~ 0, kappa = 0.08) kappa = 0.5 stays stable on this plant but
+  // raises the rms tau_int to 0.16-0.42 N m (kappa 0.08: 0.016), above half of gravity
+  // compensation's: the tuner's small kappa is what those gains tolerate.
+  ItsmcParams strong;
+  strong.alpha1 = 1.02, strong.alpha2 = 2.12, strong.gamma = 0.548, strong.s0 = 1.0;
+  strong.k1.setConstant(0.163), strong.k2.setConstant(1.05), strong.k3.setConstant(3.0);
+  strong.boundaryLayer = 0.5, strong.kappa = 0.0, strong.accelCutoffHz = 20.0;
   for (double e : {-0.3, 0.0, 0.3}) {
     const OneDofModel model(plant, e);
-    ItsmcParams p;
+    ItsmcParams p = strong;
     p.kappa = 0.5;
     ItsmcController withKappa(p, setupFor(model));
-    ItsmcController without(ItsmcParams{}, setupFor(model));
+    ItsmcController without(strong, setupFor(model));
     const auto r = runOneDof(plant, &withKappa, 10.0);
     const auto r0 = runOneDof(plant, &without, 10.0);
     SCOPED_TRACE(e);

@@ -131,6 +131,9 @@ TEST(ControlLaws, IntegralsDoNotWindUpWhileSaturated) {
   p.k1 = Vector5::Constant(0.1);
   p.k2 = Vector5::Constant(0.1);
   p.k3 = Vector5::Constant(1.01);
+  p.s0 = 1.0;             // the hand computation below: K3 term s0 (K3^(|s|/s0) - 1) with s0 = 1
+  p.boundaryLayer = 0.5;  // |s| = 5 > phi: the K1 term is K1 sign(s)
+  p.kappa = 0.0;
   ItsmcController c(p, makeSetup(m));
   for (int k = 0; k < 2000; ++k) c.update(obsWith(Vector5::Constant(5.0)));
   // By hand: only the first step integrates (the previous command was 0); from then on u is

@@ -71,8 +71,53 @@ TEST(TrainingEnv, CentreActionEpisodeIsTheFixedGainItsmcRun) {
   // The same randomised scenario run by the runner with the fixed-gain itsmc.
   const RunResult run = runController(episode, ControllerSpec{"itsmc", {}, {}, {}}, 0.3);
   ASSERT_EQ(run.status, "ok");
-  EXPECT_EQ(st.ise, rectangleIse(run, episode.controlPeriod));  // bitwise: the same simulation
+  // The same simulation up to the centre's rounding: the action range (max(lo, 2c - max),
+  // min(2c - lo, max)) gives c back within an ulp, and that ulp of K3 moves the ISE by ~1e-12.
+  EXPECT_NEAR(st.ise, rectangleIse(run, episode.controlPeriod), 1e-9 * st.ise);
   EXPECT_GT(st.ise, 0.0);
+
+  // Issue 16 item 2: the cuff terms of the reward, from the runner's recorded cuff forces and
+  // null-space load (left rectangles like the ISE): the same episode with w_F = w_N = 0 has a J
+  // lower by exactly w_F sum |F|^2 dt + w_N sum |W'_n|^2 dt, and its rewards are higher.
+  const double dt = episode.controlPeriod;
+  double cuffSq = 0, nullSq = 0;
+  for (std::size_t k = 0; k + 1 < run.series.t.size(); ++k) {
+    for (const auto& f : run.series.cuffForce) cuffSq += f[k].squaredNorm() * dt;
+    nullSq += run.series.nullSpaceForce[k] * run.series.nullSpaceForce[k] * dt;
+  }
+  EXPECT_GT(cuffSq, 0.0);
+  EXPECT_GT(nullSq, 0.0);
+  const double T = 0.3;
+  EXPECT_NEAR(st.nullRms, std::sqrt(nullSq / T), 1e-12 * std::sqrt(nullSq / T));
+  EXPECT_NEAR(st.cuffRms, std::sqrt(cuffSq / (T * static_cast<double>(run.series.cuffForce.size()))), 1e-9);
+  auto noCuff = std::make_shared<TrainingEnvConfig>(*cfg);
+  noCuff->reward.cuffWeight = noCuff->reward.nullSpaceWeight = 0.0;
+  TrainingEnv env0(noCuff);
+  env0.resetWithSeed(42);
+  TrainingEnv env1(cfg);
+  env1.resetWithSeed(42);
+  double r0 = 0, r1 = 0;
+  for (;;) {
+    const learning::StepResult a = env0.step(centre, unused), b = env1.step(centre, unused);
+    EXPECT_GE(a.reward, b.reward);
+    r0 += a.reward;
+    r1 += b.reward;
+    if (a.truncated) break;
+  }
+  const double extra = cfg->reward.cuffWeight * cuffSq + cfg->reward.nullSpaceWeight * nullSq;
+  const EpisodeStats st0 = env0.takeFinishedEpisodes().at(0);
+  EXPECT_NEAR(st.J - st0.J, extra, 1e-9 * st.J);
+  EXPECT_NEAR(r0 - r1, extra, 1e-9 * std::abs(r1));
+  EXPECT_EQ(st0.ise, st.ise);  // the reward does not touch the simulation
+
+  // The paper's reward: no task cost at all (PPO adds the eq. 37 cost on s).
+  auto paper = std::make_shared<TrainingEnvConfig>(*cfg);
+  paper->reward.kind = RewardKind::kPaper;
+  TrainingEnv envP(paper);
+  envP.resetWithSeed(42);
+  const learning::StepResult rp = envP.step(centre, unused);
+  EXPECT_EQ(rp.reward, 0.0);
+  EXPECT_EQ(rp.lyapunovState.size(), 5);
 }
 
 TEST(TrainingEnv, DeployedPolicyRunEqualsTheEnvironmentRollout) {
@@ -89,7 +134,8 @@ TEST(TrainingEnv, DeployedPolicyRunEqualsTheEnvironmentRollout) {
   const control::ItsmcParams p = itsmcParams(cfg->aitsmc);
   const Scenario& s0 = cfg->scenarios[0];
   const learning::Policy policy(net, norm, learning::ActionMap(gainActionBounds(p, GainLayout::kShared)),
-                                gainPolicyPins(p, s0.controlPeriod, s0.policyPeriod, GainLayout::kShared));
+                                gainPolicyPins(p, s0.controlPeriod, s0.policyPeriod, GainLayout::kShared,
+                                               actuatorTorqueLimits(resolveNominalParams(s0, resolveExoParams(s0)))));
   const fs::path dir = freshDir("deploy");
   policy.save(dir / "p.policy");
 
@@ -128,21 +174,62 @@ TEST(TrainingEnv, SavedStateReplaysToTheSameEpisode) {
   EXPECT_THROW(b.loadState("garbage"), Error);
 }
 
+TEST(LearnedPolicy, ActionRangesAreCentredOnTheFixedGainsAndInsideTheSafetyBounds) {
+  // Issue 16 item 1, over a grid of fixed gains from near the lower end to near the safety bound:
+  // the zero action gives the fixed gains, every action lies in [lo, max], the range is as wide as
+  // the symmetric one allowed there, and a gain on (or past) its bound is an error, not a clamp.
+  control::ItsmcParams p;
+  p.k1Max = 20, p.k2Max = 20, p.k3Max = 3;
+  for (double f : {0.01, 0.2, 0.5, 0.8, 0.99}) {
+    p.k1.setConstant(f * p.k1Max);
+    p.k2.setConstant((1 - f) * p.k2Max);
+    p.k3.setConstant(1 + f * (p.k3Max - 1));
+    for (GainLayout layout : {GainLayout::kShared, GainLayout::kPerJoint}) {
+      const learning::ActionMap map(gainActionBounds(p, layout));
+      const int n = layout == GainLayout::kShared ? 1 : 5;
+      const control::Gains mid = actionToGains(map.apply(Eigen::VectorXd::Zero(3 * n)), layout);
+      EXPECT_NEAR(mid.k1[0], p.k1[0], 1e-12 * p.k1Max);
+      EXPECT_NEAR(mid.k2[4], p.k2[4], 1e-12 * p.k2Max);
+      EXPECT_NEAR(mid.k3[2], p.k3[2], 1e-12);
+      for (double u : {-40.0, 40.0}) {
+        const control::Gains g = actionToGains(map.apply(Eigen::VectorXd::Constant(3 * n, u)), layout);
+        EXPECT_GE(g.k1.minCoeff(), 0.0);
+        EXPECT_LE(g.k1.maxCoeff(), p.k1Max);
+        EXPECT_GE(g.k3.minCoeff(), 1.0);
+        EXPECT_LE(g.k3.maxCoeff(), p.k3Max);
+        const control::Gains c = control::clampGains(g, p.bounds());
+        EXPECT_EQ(c.k1, g.k1);  // the safety clamp has nothing to cut
+        EXPECT_EQ(c.k2, g.k2);
+        EXPECT_EQ(c.k3, g.k3);
+      }
+      const double half = std::min(p.k3[0] - 1, p.k3Max - p.k3[0]);
+      EXPECT_NEAR(map.bounds()[static_cast<std::size_t>(2 * n)].hi - map.bounds()[static_cast<std::size_t>(2 * n)].lo,
+                  2 * half, 1e-12);
+    }
+  }
+  p.k3.setConstant(p.k3Max);
+  EXPECT_THROW(gainActionBounds(p, GainLayout::kShared), Error);
+  p.k3.setConstant(2.0);
+  p.k1.setConstant(0.0);
+  EXPECT_THROW(gainActionBounds(p, GainLayout::kShared), Error);
+}
+
 TEST(LearnedPolicy, PinsMismatchIsOneLineNamingTheFileAndTheKey) {
   const fs::path dir = freshDir("pins");
+  const Vector5 limits(30, 30, 25, 10, 6);
   learning::NetworkSpec spec;
   spec.inputDim = kPolicyFrameDim;
   spec.actionDim = 3;
   control::ItsmcParams p;
   const learning::Policy policy(learning::ActorCritic<double>(spec, 1), learning::RunningNormalizer(kPolicyFrameDim),
                                 learning::ActionMap(gainActionBounds(p, GainLayout::kShared)),
-                                gainPolicyPins(p, 0.001, 0.01, GainLayout::kShared));
+                                gainPolicyPins(p, 0.001, 0.01, GainLayout::kShared, limits));
   policy.save(dir / "p.policy");
-  EXPECT_NO_THROW(loadGainPolicy(dir / "p.policy", p, 0.001, 0.01));
+  EXPECT_NO_THROW(loadGainPolicy(dir / "p.policy", p, 0.001, 0.01, limits));
   control::ItsmcParams other = p;
   other.alpha1 = 2.0;
   try {
-    loadGainPolicy(dir / "p.policy", other, 0.001, 0.01);
+    loadGainPolicy(dir / "p.policy", other, 0.001, 0.01, limits);
     ADD_FAILURE() << "a policy with other pins was accepted";
   } catch (const Error& e) {
     const std::string m = e.what();
@@ -151,7 +238,27 @@ TEST(LearnedPolicy, PinsMismatchIsOneLineNamingTheFileAndTheKey) {
     EXPECT_EQ(m.find("gamma"), std::string::npos) << m;  // only what differs
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
   }
-  EXPECT_THROW(loadGainPolicy(dir / "p.policy", p, 0.001, 0.02), Error);
+  EXPECT_THROW(loadGainPolicy(dir / "p.policy", p, 0.001, 0.02, limits), Error);
+  // Issue 16 item 1: every setting that changes what an action does is pinned.
+  auto expectPinned = [&](const control::ItsmcParams& q, const Vector5& l, const std::string& key) {
+    try {
+      loadGainPolicy(dir / "p.policy", q, 0.001, 0.01, l);
+      ADD_FAILURE() << "a change of " << key << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  for (const auto& [key, field] : std::vector<std::pair<std::string, double control::ItsmcParams::*>>{
+           {"k1_max", &control::ItsmcParams::k1Max}, {"k2_max", &control::ItsmcParams::k2Max},
+           {"k3_max", &control::ItsmcParams::k3Max}, {"kappa", &control::ItsmcParams::kappa},
+           {"accel_cutoff_hz", &control::ItsmcParams::accelCutoffHz}}) {
+    control::ItsmcParams q = p;
+    q.*field = q.*field * 0.9 + 0.05;
+    expectPinned(q, limits, key);
+  }
+  Vector5 otherLimits = limits;
+  otherLimits[4] = 5.0;
+  expectPinned(p, otherLimits, "torque_limit");
   fs::remove_all(dir);
 }
 
@@ -215,6 +322,10 @@ TEST(Training, BadConfigurationsGiveOneLineWithFileLineAndKey) {
       {"scenarios: [" + scen + "]\nrandomization: {cuff_stiffness: [2, 3]}\n", "randomization.cuff_stiffness"},
       {"scenarios: [" + scen + "]\ncontroller: {name: smc}\n", "controller.name"},
       {"scenarios: [" + scen + "]\ncontroller: {name: aitsmc, params: {alpha1: -1}}\n", "alpha1"},
+      {"scenarios: [" + scen + "]\nreward: {kind: lyapunov}\n", "reward.kind"},
+      {"scenarios: [" + scen + "]\nreward: {kind: paper}\nppo: {lyapunov_beta: 0}\n", "reward.kind"},
+      {"scenarios: [" + scen + "]\nreward: {cuff_weight: -1}\n", "reward.cuff_weight"},
+      {"scenarios: [" + scen + "]\ncontroller: {name: aitsmc, params: {k3: 3.0, k3_max: 3.0}}\n", "k3"},
   };
   for (const Case& c : cases) {
     writeFileAtomically(dir / "bad.yaml", c.text);
@@ -240,7 +351,8 @@ TEST(ShippedPolicy, LoadsWithTheDefaultAitsmcPinsAndCompareUsesIt) {
   ASSERT_TRUE(fs::exists(file)) << file;
   const Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
   const ControllerSpec spec = findControllerSpec(s, "aitsmc");
-  ASSERT_NO_THROW(loadGainPolicy(file, itsmcParams(spec), s.controlPeriod, s.policyPeriod));
+  ASSERT_NO_THROW(loadGainPolicy(file, itsmcParams(spec), s.controlPeriod, s.policyPeriod,
+                                 actuatorTorqueLimits(resolveNominalParams(s, resolveExoParams(s)))));
   const RunResult r = runController(s, spec, 0.2);
   ASSERT_EQ(r.status, "ok");
   EXPECT_NE(r.gainSource.find("PPO policy"), std::string::npos) << r.gainSource;
