@@ -2,8 +2,10 @@
 """A small PPO on exozero's "gain" environment with Debian's PyTorch (python3-torch), CleanRL
 style: one config holds every hyper-parameter and the seed, every loss term is logged.
 
-The environment is the one `exozero train policies/aitsmc_default.train.yaml` trains in (same
-task set, population, domain randomisation and reward: ISE only, failure penalty 0.3), here with
+The environment is the one `exozero train policies/ablation_our_reward.train.yaml` trains in (same
+task set, population, domain randomisation and reward: ours, with the cuff terms; the shipped
+configuration's reward is the eq. 37 cost alone, which PPO adds and this environment does not
+return), here with
 an MLP on the current frame instead of the C++ LSTM + attention on a window of 8. At the end the
 policy's mean action and the fixed gains (action 0 = the tuned itsmc) are compared on held-out
 episodes: subjects of population seed 1001 (training uses 1000), episode seeds 5000.. .
@@ -27,7 +29,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 @dataclasses.dataclass
 class Config:
     seed: int = 1
-    config: str = os.path.join(ROOT, "policies", "aitsmc_default.train.yaml")
+    config: str = os.path.join(ROOT, "policies", "ablation_our_reward.train.yaml")
     envs: int = 2
     steps: int = 150            # per environment per update (1.5 s of a 3 s episode)
     updates: int = 60
@@ -40,7 +42,7 @@ class Config:
     ent_coef: float = 0.0
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
-    reward_scale: float = 100.0  # as policies/aitsmc_default.train.yaml
+    reward_scale: float = 100.0  # as policies/ablation_our_reward.train.yaml
     init_log_std: float = -1.0
     hidden: int = 64
     eval_episodes: int = 6

@@ -1,7 +1,7 @@
-# Ablation (issue 16 item 5): the shipped configuration with a memoryless network (an MLP on the
+# Ablation (issue 16 item 5): our-reward configuration with a memoryless network (an MLP on the
 # last frame only) instead of the LSTM + attention over 8 frames; everything else the same.
-# Training configuration derived from the shipped policy policies/aitsmc_default.policy:
-#   exozero train policies/ablation_memoryless.train.yaml --out runs/ablation_memoryless
+# Derived from ablation_our_reward.train.yaml (our reward), this one change:
+#   exozero train policies/ablation_memoryless.train.yaml --out runs/ablations/train_memoryless
 # Every key, its unit and default: README "Training". Paths are relative to this file.
 seed: 1
 # The task set: each episode picks one of these (its task, disturbances, initial state).

@@ -1,5 +1,10 @@
-# Training configuration of the shipped policy policies/aitsmc_default.policy:
-#   exozero train policies/aitsmc_default.train.yaml --out runs/train_default
+# Training configuration of the shipped policy policies/aitsmc_default.policy (its best.policy):
+#   exozero train policies/aitsmc_default.train.yaml --out runs/ablations/train_paper_reward
+# Trained on the reference paper's signal, the eq. 37 Lyapunov cost on s alone (reward kind
+# paper, lyapunov_beta 1, lambda 0.1). Of the four variants trained with the same budget
+# (scripts/ablations.sh: this one, our reward, our reward with a memoryless network, our reward
+# with per-joint gains) it has the best validation J (1.5073 vs the fixed-gain itsmc's 1.5342;
+# our reward 1.5303), so it ships; README "Ablations".
 # Every key, its unit and default: README "Training". Paths are relative to this file.
 seed: 1
 # The task set: each episode picks one of these (its task, disturbances, initial state).
@@ -32,15 +37,10 @@ randomization:
   load_cell_delay_max: 0.002    # [s]
   disturbance_force_max: 4.0    # [N] extra sinusoidal hand force per axis
   disturbance_frequency_max: 1.0  # [Hz]
-# Reward (issue 16 item 2; README "Reward"): ISE + w_F sum over cuffs of |F|^2 dt + w_N |null-space
-# cuff load|^2 dt + w_CE CE + w_ch chattering. Under this randomisation (misaligned joints, 4 N
-# hand disturbances) the tuned itsmc's episodes have RMS tau_int ~0.3 N m and RMS cuff force
-# ~2 N: w_F = w_N = 0.02 m^2 makes the cuff terms about twice the ISE rather than 100x (0.2 and 1,
-# sized on the aligned evaluation runs, drowned the ISE: validation J 38.7 vs itsmc 38.8).
-# w_ch = 1e-5 N m s prices the itsmc's chattering (~500 N m/s) at ~10 % of its ISE over a 3 s
-# episode, so the policy cannot buy ISE with chattering for free; w_CE = 0 (CE is set by gravity
-# and barely depends on the gains).
-reward: {kind: ours, ce_weight: 0, chattering_weight: 1.0e-5, cuff_weight: 0.02, null_space_weight: 0.02,
+# Reward: kind paper, no task cost; the weights below only define the validation objective J
+# (ISE + w_F cuff_sq + w_N null_sq + w_ch chattering) by which best.policy is chosen, the same
+# for every variant. See ablation_our_reward.train.yaml for our reward's weights and reasons.
+reward: {kind: paper, ce_weight: 0, chattering_weight: 1.0e-5, cuff_weight: 0.02, null_space_weight: 0.02,
          failure_penalty: 0.3}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
@@ -55,10 +55,9 @@ ppo:
   clip: 0.2
   target_kl: 0.02
   reward_scale: 100.0
-  # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}, per policy step: beta = 1e-4 keeps it a
-  # shaping term (~3% of the ISE term); at 0.01 it outweighed the ISE term 2.5:1 and the second
-  # training run drifted to a higher validation ISE.
-  lyapunov_beta: 1.0e-4
+  # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}, per policy step: the whole training
+  # signal here.
+  lyapunov_beta: 1.0
   lyapunov_lambda: 0.1
 checkpoint_every: 10
 validation: {episodes: 4, seed: 5000, every: 10}

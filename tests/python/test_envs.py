@@ -109,14 +109,18 @@ class GainEnvironment(unittest.TestCase):
         tau_true = np.stack([s[n.replace("measured", "true")] for n in names], axis=1)
         u = np.stack([s[n.replace("tau_int_measured", "u_command")] for n in names], axis=1)
         # The observation frame's E is the measured interaction torque at t = 10 ms k (bit for bit).
-        np.testing.assert_array_equal(obs[:, 0:5], tau_meas[0:10 * steps + 1:10])
-        # The reward recomputed from the C++ run's series (TrainingEnv's definition, default weights).
+        # (within rounding: the action range's centre gives the fixed gains back within an ulp)
+        np.testing.assert_allclose(obs[:, 0:5], tau_meas[0:10 * steps + 1:10], rtol=1e-9, atol=1e-12)
+        # The reward recomputed from the C++ run's series (TrainingEnv's definition, default weights:
+        # w_CE = w_ch = 1e-3, w_F = w_N = 0.02 m^2 on the cuff forces and the null-space cuff load).
         dt, T = 1e-3, 0.2
-        cost = (tau_true[:-1] ** 2).sum(1) * dt + 1e-3 * (u[:-1] ** 2).sum(1) * dt
+        cuff_sq = sum(s[n][:-1] ** 2 for n in s if n.startswith("cuff_") and n[-3:] in ("_fx", "_fy", "_fz"))
+        null_sq = s["cuff_null_space_force"][:-1] ** 2
+        cost = ((tau_true[:-1] ** 2).sum(1) + 0.02 * cuff_sq + 0.02 * null_sq) * dt + 1e-3 * (u[:-1] ** 2).sum(1) * dt
         chatter = np.concatenate([[0.0], np.abs(np.diff(u[:-1], axis=0)).sum(1)])
         cost = cost + 1e-3 * chatter / T
         expected = -cost.reshape(steps, 10).sum(1)
-        np.testing.assert_allclose(rewards, expected, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(rewards, expected, rtol=1e-9, atol=0)
         del joints
 
     def test_reset_seed_is_the_training_workers_first_episode(self):

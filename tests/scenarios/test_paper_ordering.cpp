@@ -1,9 +1,10 @@
 // The paper scenarios on the default subject: the ordering none > gravity > smc in the ISE of the
-// interaction torque E must hold (issue 5) under the conditions the smc defaults were tuned in
-// (noise-free sensors, exact nominal model: `sensors: ideal`, `nominal_model_errors: ideal`);
-// under the realistic defaults only none > gravity is asserted: the smc tuned in the ideal world
-// chatters on noisy load cells and loses to gravity compensation there (measured, issue 15; the
-// retuning is its item 4). How itsmc, passivity and aitsmc compare is printed, not asserted.
+// interaction torque E must hold (issue 5), both under the realistic defaults and in the ideal
+// world (noise-free sensors, exact nominal model: `sensors: ideal`, `nominal_model_errors: ideal`).
+// Under the realistic defaults every tuned force controller (smc, itsmc, passivity, aitsmc, issue
+// 15's tuning) must also beat gravity compensation: the main job measures gravity 1.295 against
+// 0.12-0.20 (10 s). Before that tuning the ideal-world smc chattered on the noisy load cells and
+// lost to gravity there. How they compare with each other is printed, not asserted.
 // 4 s per run keeps the suite fast: the scenario-1 disturbance components start at 0, 1 and 2 s,
 // scenario 2's at 0, 4 and 5 s.
 #include <gtest/gtest.h>
@@ -36,6 +37,8 @@ void checkOrdering(const char* file) {
   const nlohmann::json c =
       runAll(file, {"none", "gravity", "smc", "itsmc", "passivity", "aitsmc"}, {}, "realistic");
   EXPECT_GT(c["none"]["ISE"].get<double>(), c["gravity"]["ISE"].get<double>()) << file;
+  for (const char* name : {"smc", "itsmc", "passivity", "aitsmc"})
+    EXPECT_GT(c["gravity"]["ISE"].get<double>(), c[name]["ISE"].get<double>()) << file << " " << name;
   const nlohmann::json i =
       runAll(file, {"none", "gravity", "smc"}, {"sensors=ideal", "nominal_model_errors=ideal"}, "ideal");
   EXPECT_GT(i["none"]["ISE"].get<double>(), i["gravity"]["ISE"].get<double>()) << file;

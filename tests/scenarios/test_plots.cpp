@@ -147,7 +147,7 @@ TEST(Plots, TwoControllerCompareWritesEveryFigureAsPngAndSvg) {
     EXPECT_NE(angles.find(n), std::string::npos) << n;
   // 0.3 s at 1 ms: 301 samples, under the decimation limit, so every sample; the data agree
   // with the CSV (t and the exo's elbow angle on the last row) and the aitsmc gains are its
-  // fixed defaults (K1 = 0.2 N m, K2 = 0.5, K3 = 1.5 on every joint).
+  // fixed defaults (ItsmcParams' K1, K2, K3 on every joint).
   const auto rows = readData(plots / "data" / "aitsmc.dat");
   ASSERT_EQ(rows.size(), 301u);
   std::ifstream csv(out / "aitsmc.csv");
@@ -162,9 +162,10 @@ TEST(Plots, TwoControllerCompareWritesEveryFigureAsPngAndSvg) {
   const exo::control::ItsmcParams fixedGains;  // aitsmc with policy: fixed runs these
   for (const auto& r : rows)
     for (int j = 0; j < 5; ++j) {
-      ASSERT_DOUBLE_EQ(r[19 + j], fixedGains.k1[j]);
-      ASSERT_DOUBLE_EQ(r[24 + j], fixedGains.k2[j]);
-      ASSERT_DOUBLE_EQ(r[29 + j], fixedGains.k3[j]);
+      // The data files carry 6 significant digits.
+      ASSERT_NEAR(r[19 + j], fixedGains.k1[j], 1e-6 * fixedGains.k1[j]);
+      ASSERT_NEAR(r[24 + j], fixedGains.k2[j], 1e-6 * fixedGains.k2[j]);
+      ASSERT_NEAR(r[29 + j], fixedGains.k3[j], 1e-6 * fixedGains.k3[j]);
     }
   fs::remove_all(root);
 }

@@ -262,8 +262,14 @@ TEST(Summary, StatesEveryEffectiveParameterTheTuningRecordAndTheResolvedSettings
   EXPECT_EQ(itsmc["params"]["alpha1"].get<double>(), 1.5);  // the scenario's override
   EXPECT_EQ(itsmc["params"]["gamma"].get<double>(), control::ItsmcParams{}.gamma);  // a default
   EXPECT_EQ(itsmc["tuning"]["overridden"], json::array({"alpha1"}));
-  EXPECT_EQ(itsmc["tuning"]["evaluations"].get<int>(), 50);
-  EXPECT_EQ(sum["controllers"]["passivity"]["tuning"]["evaluations"].get<int>(), 0);  // hand-set
+  // The tuning records of the protocol (issue 15 item 4: at least 200 evaluations on at least 8
+  // subjects), as the registry holds them.
+  for (const char* name : {"itsmc", "passivity"}) {
+    const json& t = sum["controllers"][name]["tuning"];
+    EXPECT_EQ(t["evaluations"].get<int>(), control::findControllerInfo(name).tuning.evaluations) << name;
+    EXPECT_GE(t["evaluations"].get<int>(), 200) << name;
+    EXPECT_GE(t["subjects"].get<int>(), 8) << name;
+  }
   EXPECT_EQ(sum["controllers"]["passivity"]["params"]["kd"].size(), 5u);
   EXPECT_EQ(sum["scenario"]["sensors"]["load_cell"]["force_noise"].get<double>(), s.sensors.loadCell.forceNoiseSd);
   EXPECT_EQ(sum["scenario"]["sensors"]["load_cell"]["delay"].get<double>(), s.sensors.loadCell.delay);

@@ -1,7 +1,7 @@
-# Ablation (issue 16 item 5): the shipped configuration trained on the reference paper's reward,
-# the eq. 37 Lyapunov cost on s alone (lyapunov_beta 1, lambda 0.1), instead of ours.
-# Training configuration derived from the shipped policy policies/aitsmc_default.policy:
-#   exozero train policies/ablation_paper_reward.train.yaml --out runs/ablation_paper_reward
+# Ablation (issue 16 item 2): our-reward configuration with the per-joint action layout (15
+# gains, K1..K3 for each joint) instead of the shared one (3 gains for all joints).
+# Derived from ablation_our_reward.train.yaml (our reward), this one change:
+#   exozero train policies/ablation_per_joint.train.yaml --out runs/ablations/train_per_joint
 # Every key, its unit and default: README "Training". Paths are relative to this file.
 seed: 1
 # The task set: each episode picks one of these (its task, disturbances, initial state).
@@ -14,7 +14,7 @@ scenarios:
   - ../scenarios/paper_scenario2.yaml
   - ../scenarios/elbow_sinusoid_0p5hz.yaml
 episode_duration: 3.0          # [s], the first 3 s of the picked scenario
-action_layout: shared          # shared: [K1, K2, K3] on all joints | per_joint: 15 gains
+action_layout: per_joint       # 15 gains: K1, K2, K3 per joint
 # The aitsmc parameters (registry defaults = the itsmc tuned by scripts/tune_baselines.sh under the
 # realistic defaults); the fixed gains k1, k2, k3 are the centre of the action ranges, so the
 # untrained policy is the tuned itsmc.
@@ -42,7 +42,7 @@ randomization:
 # w_ch = 1e-5 N m s prices the itsmc's chattering (~500 N m/s) at ~10 % of its ISE over a 3 s
 # episode, so the policy cannot buy ISE with chattering for free; w_CE = 0 (CE is set by gravity
 # and barely depends on the gains).
-reward: {kind: paper, ce_weight: 0, chattering_weight: 1.0e-5, cuff_weight: 0.02, null_space_weight: 0.02,
+reward: {kind: ours, ce_weight: 0, chattering_weight: 1.0e-5, cuff_weight: 0.02, null_space_weight: 0.02,
          failure_penalty: 0.3}
 network: {trunk: lstm_attention, window: 8, lstm_hidden: 32, dense: [32], init_log_std: -1.0}
 ppo:
@@ -60,7 +60,7 @@ ppo:
   # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}, per policy step: beta = 1e-4 keeps it a
   # shaping term (~3% of the ISE term); at 0.01 it outweighed the ISE term 2.5:1 and the second
   # training run drifted to a higher validation ISE.
-  lyapunov_beta: 1.0
+  lyapunov_beta: 1.0e-4
   lyapunov_lambda: 0.1
 checkpoint_every: 10
 validation: {episodes: 4, seed: 5000, every: 10}
