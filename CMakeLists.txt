@@ -15,7 +15,10 @@ foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
 endforeach()
 
-option(EXOZERO_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+# A tool built from source where it runs: the default build uses the build machine's whole
+# instruction set (AVX2/AVX-512 in Eigen, FMA), 2-3x faster PPO updates than SSE2
+# (bench/ppo_vs_pytorch.sh). -DEXOZERO_NATIVE=OFF gives a portable x86-64 binary.
+option(EXOZERO_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 option(EXOZERO_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(EXOZERO_TSAN "Build with ThreadSanitizer (scripts/tsan.sh)" OFF)
 option(EXOZERO_BUILD_TESTS "Build the test suites" ON)
@@ -37,6 +40,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 if(EXOZERO_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12's AVX-512 intrinsic headers start vectors from _mm512_undefined_*() and trip
+  # -Wmaybe-uninitialized inside avx512fintrin.h wherever Eigen uses them (GCC bug 105593, fixed
+  # in GCC 13): hundreds of warnings in system headers that are not ours. The portable build
+  # (scripts/sanitize.sh, scripts/tsan.sh) keeps the warning on for our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 if(EXOZERO_SANITIZE)  # scripts/sanitize.sh
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

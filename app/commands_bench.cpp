@@ -595,8 +595,9 @@ int runBenchMjcf(const BenchMjcfOptions& opt) {
   x += fmt::format("    <numeric name=\"neutral\" data=\"{}\"/>\n", list(plan.q0, 5));
   x += fmt::format("    <numeric name=\"initial\" data=\"{} {}\"/>\n", list(plan.q0, 5), list(plan.qdot0, 5));
   const control::ItsmcParams ip = scenarios::itsmcParams(scenarios::findControllerSpec(sc, "itsmc"));
-  x += fmt::format("    <numeric name=\"itsmc\" data=\"{:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g}\"/>\n", ip.alpha1,
-                   ip.alpha2, ip.gamma, ip.s0, ip.k1[0], ip.k2[0], ip.k3[0], ip.boundaryLayer);
+  // alpha1 alpha2 gamma, then per joint s0, K1, K2, K3, phi (5 each).
+  x += fmt::format("    <numeric name=\"itsmc\" data=\"{:.9g} {:.9g} {:.9g} {} {} {} {} {}\"/>\n", ip.alpha1, ip.alpha2,
+                   ip.gamma, list(ip.s0, 5), list(ip.k1, 5), list(ip.k2, 5), list(ip.k3, 5), list(ip.boundaryLayer, 5));
   x += "  </custom>\n</mujoco>\n";
   fmt::print("{}", x);
   return 0;

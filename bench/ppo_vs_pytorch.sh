@@ -9,7 +9,9 @@
 #   speedup_vs_pytorch_inference=<ratio>   (PyTorch's best inference / exozero Policy::act, fp64)
 #   speedup_vs_pytorch=<ratio>             (full update, fp32 both, native build)
 #   speedup_vs_pytorch_default=<ratio>     (full update on the path `exozero train` takes after
-#                                           the README's build: portable build, fp64; PyTorch fp64)
+#                                           the README's build: native build (EXOZERO_NATIVE=ON by
+#                                           default), fp32 (ppo.precision's default); PyTorch fp32,
+#                                           its own default)
 # Environment: TORCH_THREADS="1 2" to try more PyTorch thread counts (best is used; default 1,
 # the fastest setting measured for this network), PEAK_FP32/PEAK_FP64 [GFLOP/s per core],
 # CLOCK=cpu|wall for the headline ratios (default cpu: process CPU time of single-threaded runs,
@@ -103,9 +105,10 @@ print(f"speedup_vs_pytorch_inference_fp32_actor={torch_best('fp32', 'inf', clock
 print(f"speedup_vs_pytorch_inference={best_inf/(nat['BM_PolicyInference'][clock]*1e6):.2f}")
 print(f"speedup_vs_pytorch={torch_best('fp32', 'upd', clock)/nat['BM_FullPpoUpdate<float>'][clock]:.2f}")
 # The path `exozero train` takes after the README's build (issue 16 item 4): the default build is
-# the portable one (EXOZERO_NATIVE=OFF by default) and PpoTrainer trains in fp64; against PyTorch's
-# update in the same precision, and against PyTorch's own default precision (fp32).
-dft = ours["portable"]
-print(f"speedup_vs_pytorch_default={torch_best('fp64', 'upd', clock)/dft['BM_FullPpoUpdate<double>'][clock]:.2f}")
-print(f"speedup_vs_pytorch_default_vs_torch_fp32={torch_best('fp32', 'upd', clock)/dft['BM_FullPpoUpdate<double>'][clock]:.2f}")
+# the native one (EXOZERO_NATIVE=ON) and PpoTrainer optimises in fp32 (PpoConfig::precision,
+# `ppo.precision`), the same PpoOptimizer<float> this benchmark times; against PyTorch in fp32,
+# its default. The portable fp64 path (EXOZERO_NATIVE=OFF, ppo.precision: fp64) beside it.
+dft = ours["native"]
+print(f"speedup_vs_pytorch_default={torch_best('fp32', 'upd', clock)/dft['BM_FullPpoUpdate<float>'][clock]:.2f}")
+print(f"speedup_vs_pytorch_portable_fp64={torch_best('fp64', 'upd', clock)/ours['portable']['BM_FullPpoUpdate<double>'][clock]:.2f}")
 PYEOF

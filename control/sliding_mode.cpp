@@ -20,9 +20,9 @@ double integrateWithAntiWindup(double integral, double x, double dt, double prev
 const std::vector<FieldBinding<SmcParams>>& SmcParams::table() {
   static const std::vector<FieldBinding<SmcParams>> t = {
       field("alpha1", "1/s", 0.0, 1e3, &SmcParams::alpha1, "integral gain of the surface (eq. 13)"),
-      field("k1", "N m", 0.0, 100.0, &SmcParams::k1, "switching gain, per joint or one for all"),
-      field("boundary_layer", "N m", 0.0, 100.0, &SmcParams::boundaryLayer,
-            "phi of sat(s/phi); 0 = sign(s)"),
+      field("k1", "N m", 0.0, 1000.0, &SmcParams::k1, "switching gain, per joint or one for all"),
+      field("boundary_layer", "N m", 0.0, 1000.0, &SmcParams::boundaryLayer,
+            "phi of sat(s/phi), per joint or one for all; 0 = sign(s)"),
       field("kappa", "-", 0.0, 0.99, &SmcParams::kappa,
             "weight of M^ q''^ in the equivalent control (DESIGN.md item 7)"),
       field("accel_cutoff_hz", "Hz", 0.1, 1e4, &SmcParams::accelCutoffHz,
@@ -37,12 +37,12 @@ const std::vector<FieldBinding<ItsmcParams>>& ItsmcParams::table() {
       field("alpha1", "1/s", 0.0, 1e3, &P::alpha1, "integral gain (eq. 14)"),
       field("alpha2", "N m^(1-gamma)/s", 0.0, 1e3, &P::alpha2, "terminal integral gain (eq. 14)"),
       field("gamma", "-", 0.01, 1.99, &P::gamma, "power of the terminal term, 0 < gamma < 2"),
-      field("s0", "N m", 1e-3, 1e3, &P::s0, "scale of the K3 exponent (DESIGN.md item 3)"),
+      field("s0", "N m", 1e-3, 1e3, &P::s0, "scale of the K3 exponent, per joint or one for all (DESIGN.md item 3)"),
       field("k1", "N m", 0.0, 100.0, &P::k1, "reaching-law K1, per joint or one for all"),
       field("k2", "N m^0.5", 0.0, 100.0, &P::k2, "reaching-law K2"),
       field("k3", "-", 1.0, 10.0, &P::k3, "reaching-law K3 (> 1)"),
-      field("boundary_layer", "N m", 0.0, 100.0, &P::boundaryLayer,
-            "phi of sat(s/phi) on the K1 term; 0 = sign(s)"),
+      field("boundary_layer", "N m", 0.0, 1000.0, &P::boundaryLayer,
+            "phi of sat(s/phi) on the K1 term, per joint or one for all; 0 = sign(s)"),
       field("kappa", "-", 0.0, 0.99, &P::kappa, "weight of M^ q''^ in u_eq (DESIGN.md item 7)"),
       field("accel_cutoff_hz", "Hz", 0.1, 1e4, &P::accelCutoffHz,
             "low-pass cut-off of the acceleration estimate"),
@@ -98,7 +98,7 @@ Vector5 SmcController::update(const Observation& obs) {
     m_intE[i] = std::clamp(m_intE[i], -lim[i] / std::max(m_p.alpha1, 1e-9), lim[i] / std::max(m_p.alpha1, 1e-9));
   const Vector5 s = E + m_p.alpha1 * m_intE;  // eq. 13
   Vector5 usw;
-  for (int i = 0; i < 5; ++i) usw[i] = m_p.k1[i] * switching(s[i], m_p.boundaryLayer);
+  for (int i = 0; i < 5; ++i) usw[i] = m_p.k1[i] * switching(s[i], m_p.boundaryLayer[i]);
   const Vector5 ueq = model + m_p.alpha1 * m_intE;
   m_diag.s = s;
   m_diag.k1 = m_p.k1;
@@ -111,7 +111,8 @@ ItsmcController::ItsmcController(const ItsmcParams& p, const ControllerSetup& se
                                  std::shared_ptr<GainPolicy> policy)
     : m_p(p), m_core(setup, p.kappa, p.accelCutoffHz), m_policy(std::move(policy)) {
   EXO_THROW_UNLESS(p.gamma > 0 && p.gamma < 2, "itsmc gamma must be in (0, 2), got {}", p.gamma);
-  EXO_THROW_UNLESS(p.s0 > 0, "itsmc s0 must be > 0 N m, got {}", p.s0);
+  for (int i = 0; i < kNumJoints; ++i)
+    EXO_THROW_UNLESS(p.s0[i] > 0, "itsmc s0 must be > 0 N m, got {} on joint {}", p.s0[i], i);
   // The safety bounds clamp what a policy proposes; fixed gains beyond them would be clamped
   // silently too, so that the controller would not run what its parameters say (issue 15).
   for (int i = 0; i < kNumJoints; ++i) {
@@ -174,7 +175,7 @@ Vector5 ItsmcController::update(const Observation& obs) {
   ++m_step;
   Vector5 usw;
   for (int i = 0; i < 5; ++i)
-    usw[i] = reachingLaw(s[i], m_gains.k1[i], m_gains.k2[i], m_gains.k3[i], m_p.s0, m_p.boundaryLayer);
+    usw[i] = reachingLaw(s[i], m_gains.k1[i], m_gains.k2[i], m_gains.k3[i], m_p.s0[i], m_p.boundaryLayer[i]);
   const Vector5 ueq = model + integral;  // eq. 19 with item 7
   m_diag.s = s;
   m_diag.k1 = m_gains.k1;

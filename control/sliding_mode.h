@@ -24,8 +24,8 @@ namespace exo::control {
 /// K1/phi = 2.84 on s.
 struct SmcParams {
   double alpha1{2.2694821882043277};  ///< [1/s]
-  Vector5 k1{Vector5::Constant(88.7643354824907)};  ///< [N·m]
-  double boundaryLayer{31.215564513330996};  ///< phi [N·m]; 0 = pure sign()
+  Vector5 k1{117.5686562681996, 117.5686562681996, 117.5686562681996, 73.48041016762475, 17.635298440229942};  ///< [N·m]
+  Vector5 boundaryLayer{41.34511856070331, 41.34511856070331, 41.34511856070331, 25.840699100439565, 6.201767784105496};  ///< phi [N·m] per joint; 0 = pure sign()
   double kappa{0.1041340394834363};   ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
   double accelCutoffHz{5.019465702197402};  ///< [Hz]
   static const std::vector<FieldBinding<SmcParams>>& table();
@@ -38,11 +38,11 @@ struct ItsmcParams {
   double alpha1{1.398893043921013};   ///< [1/s]
   double alpha2{5.096869910899657};   ///< [N·m^(1-gamma)/s]
   double gamma{0.603094221971409};    ///< 0 < gamma < 2
-  double s0{0.5376129197287869};      ///< [N·m], scale of the K3 exponent
-  Vector5 k1{Vector5::Constant(0.8980969645411588)};     ///< K1 [N·m] (fixed gains / aitsmc fallback)
-  Vector5 k2{Vector5::Constant(0.0015609246235096111)};  ///< K2 [N·m^0.5]
+  Vector5 s0{0.7120700923560092, 0.7120700923560092, 0.7120700923560092, 0.4450438077225057, 0.10681051385340137};      ///< [N·m] per joint, scale of the K3 exponent
+  Vector5 k1{1.1895324033657735, 1.1895324033657735, 1.1895324033657735, 0.7434577521036083, 0.178429860504866};     ///< K1 [N·m] (fixed gains / aitsmc fallback)
+  Vector5 k2{0.0020674498324630614, 0.0020674498324630614, 0.0020674498324630614, 0.0012921561452894131, 0.0003101174748694592};  ///< K2 [N·m^0.5]
   Vector5 k3{Vector5::Constant(2.3322637501899894)};     ///< K3 [-], > 1
-  double boundaryLayer{12.48948455630394};  ///< phi [N·m] on the K1 sign term; 0 = pure sign()
+  Vector5 boundaryLayer{16.542363650733698, 16.542363650733698, 16.542363650733698, 10.33897728170856, 2.4813545476100547};  ///< phi [N·m] per joint on the K1 term; 0 = sign()
   double kappa{0.08082349970249639};
   double accelCutoffHz{5.267045555974179};
   double k1Max{20.0}, k2Max{20.0}, k3Max{3.0};  ///< aitsmc safety bounds on policy gains

@@ -58,6 +58,14 @@ std::string hexDecode(const std::string& s) {
 }
 }  // namespace
 
+const char* toString(Precision p) { return p == Precision::kFloat32 ? "fp32" : "fp64"; }
+
+Precision parsePrecision(const std::string& name) {
+  if (name == "fp32") return Precision::kFloat32;
+  if (name == "fp64") return Precision::kFloat64;
+  EXO_THROW("unknown precision '{}'; expected fp32 or fp64", name);
+}
+
 void PpoConfig::validate() const {
   network.validate();
   EXO_THROW_UNLESS(actionBounds.empty() ||
@@ -298,8 +306,16 @@ PpoTrainer::PpoTrainer(PpoConfig cfg, EnvironmentFactory factory, Communicator* 
       m_adam(m_net.numParams(), m_cfg.adam),
       m_norm(m_cfg.network.inputDim, m_cfg.observationClip),
       m_optimizer(m_cfg, *m_comm),
+      m_optimizer32(m_cfg, *m_comm),
       m_shuffleRng(makeRng(m_cfg.seed, 7 + static_cast<std::uint64_t>(m_comm->rank()))) {
   m_comm->broadcast(m_net.params().data(), static_cast<std::size_t>(m_net.numParams()));
+  if (m_cfg.precision == Precision::kFloat32) {
+    m_net32 = ActorCritic<float>(m_cfg.network, m_cfg.seed);
+    m_net32.params() = m_net.params().cast<float>();
+    m_net.params() = m_net32.params().cast<double>();  // the rollout network acts with the fp32 values
+    m_adam32 = Adam<float>(m_net32.numParams(), m_cfg.adam);
+    m_adam = Adam<double>();
+  }
   const int D = m_cfg.network.inputDim, W = m_cfg.network.window;
   for (int w = 0; w < m_cfg.numWorkers; ++w) {
     const int global = m_comm->rank() * m_cfg.numWorkers + w;
@@ -494,8 +510,21 @@ UpdateStats PpoTrainer::update() {
   const auto t1 = std::chrono::steady_clock::now();
   st.learningRate = linearDecay(m_cfg.learningRate, m_cfg.linearLrDecay, m_updates,
                                 m_cfg.totalUpdates);
-  const OptimizeStats os =
-      m_optimizer.optimize(m_net, m_adam, m_batch, st.learningRate, m_shuffleRng);
+  OptimizeStats os;
+  if (m_cfg.precision == Precision::kFloat32) {
+    m_batch32.size = m_batch.size;
+    m_batch32.window = m_batch.window;
+    m_batch32.obs = m_batch.obs.cast<float>();
+    m_batch32.u = m_batch.u.cast<float>();
+    m_batch32.logp = m_batch.logp.cast<float>();
+    m_batch32.values = m_batch.values.cast<float>();
+    m_batch32.advantages = m_batch.advantages.cast<float>();
+    m_batch32.returns = m_batch.returns.cast<float>();
+    os = m_optimizer32.optimize(m_net32, m_adam32, m_batch32, st.learningRate, m_shuffleRng);
+    m_net.params() = m_net32.params().cast<double>();
+  } else {
+    os = m_optimizer.optimize(m_net, m_adam, m_batch, st.learningRate, m_shuffleRng);
+  }
   st.policyLoss = os.mean.policy;
   st.valueLoss = os.mean.value;
   st.entropy = os.mean.entropy;
@@ -549,9 +578,16 @@ void PpoTrainer::saveCheckpoint(const std::filesystem::path& path) const {
   f.setInt("trainer.updates", m_updates);
   f.setInt("trainer.total_steps", m_totalSteps);
   f.set("trainer.shuffle_rng", rngState(m_shuffleRng));
-  f.setInt("adam.t", m_adam.stepCount());
-  f.setVector("adam.m", m_adam.m());
-  f.setVector("adam.v", m_adam.v());
+  f.set("trainer.precision", toString(m_cfg.precision));
+  if (m_cfg.precision == Precision::kFloat32) {  // fp32 values are exact in fp64
+    f.setInt("adam.t", m_adam32.stepCount());
+    f.setVector("adam.m", m_adam32.m().cast<double>());
+    f.setVector("adam.v", m_adam32.v().cast<double>());
+  } else {
+    f.setInt("adam.t", m_adam.stepCount());
+    f.setVector("adam.m", m_adam.m());
+    f.setVector("adam.v", m_adam.v());
+  }
   for (std::size_t i = 0; i < m_workers.size(); ++i) {
     const Worker& w = *m_workers[i];
     const std::string k = fmt::format("worker.{}.", i);
@@ -594,9 +630,20 @@ void PpoTrainer::loadCheckpoint(const std::filesystem::path& path) {
   m_updates = f.getInt("trainer.updates");
   m_totalSteps = f.getInt("trainer.total_steps");
   setRngState(m_shuffleRng, f.get("trainer.shuffle_rng"), src, "trainer.shuffle_rng");
-  m_adam.setStepCount(f.getInt("adam.t"));
-  m_adam.m() = f.getVector("adam.m", m_net.numParams());
-  m_adam.v() = f.getVector("adam.v", m_net.numParams());
+  const std::string precision = f.has("trainer.precision") ? f.get("trainer.precision") : "fp64";
+  EXO_THROW_UNLESS(precision == toString(m_cfg.precision),
+                   "{}: written by a run training in {}; this run trains in {}", src, precision,
+                   toString(m_cfg.precision));
+  if (m_cfg.precision == Precision::kFloat32) {
+    m_net32.params() = m_net.params().cast<float>();
+    m_adam32.setStepCount(f.getInt("adam.t"));
+    m_adam32.m() = f.getVector("adam.m", m_net.numParams()).cast<float>();
+    m_adam32.v() = f.getVector("adam.v", m_net.numParams()).cast<float>();
+  } else {
+    m_adam.setStepCount(f.getInt("adam.t"));
+    m_adam.m() = f.getVector("adam.m", m_net.numParams());
+    m_adam.v() = f.getVector("adam.v", m_net.numParams());
+  }
   const int D = m_cfg.network.inputDim, W = m_cfg.network.window;
   for (std::size_t i = 0; i < m_workers.size(); ++i) {
     Worker& w = *m_workers[i];

@@ -25,6 +25,13 @@
 
 namespace exo::learning {
 
+/// The scalar type of the optimisation (the network's forward and backward passes, Adam). Rollouts
+/// always act in fp64; in fp32 the trainer keeps fp32 parameters and Adam moments as the master
+/// copy and hands the rollout network their exact fp64 images after every update.
+enum class Precision : std::uint8_t { kFloat32, kFloat64 };
+const char* toString(Precision p);    ///< "fp32" | "fp64"
+Precision parsePrecision(const std::string& name);  ///< throws exo::Error on anything else
+
 /// Every hyper-parameter of a run, and its seed (CleanRL style). validate() names bad fields.
 struct PpoConfig {
   std::uint64_t seed{1};
@@ -49,6 +56,9 @@ struct PpoConfig {
   double learningRate{3e-4};
   bool linearLrDecay{true};
   AdamConfig adam;
+  /// fp32 by default: 1.8x faster updates than fp64 on this machine (bench/ppo_vs_pytorch.sh),
+  /// and the gradient checks and learning tests hold in both (tests/learning/).
+  Precision precision{Precision::kFloat32};
   double maxGradNorm{0.5};  ///< <= 0: no clipping
   double targetKl{0.0};     ///< > 0: stop the epochs when a minibatch's approx_kl > 1.5 targetKl
   // observations
@@ -182,6 +192,11 @@ class PpoTrainer {
   Adam<double> m_adam;
   RunningNormalizer m_norm;
   PpoOptimizer<double> m_optimizer;
+  // fp32 training (PpoConfig::precision): the master parameters and Adam state, and the batch.
+  ActorCritic<float> m_net32;
+  Adam<float> m_adam32;
+  PpoOptimizer<float> m_optimizer32;
+  RolloutBatch<float> m_batch32;
   Rng m_shuffleRng;
   std::vector<std::unique_ptr<Worker>> m_workers;
   RolloutBatch<double> m_batch;

@@ -54,6 +54,7 @@ ppo:
   gae_lambda: 0.95
   clip: 0.2
   target_kl: 0.02
+  precision: fp32               # the optimisation's scalars (default fp32; fp64 for studies); rollouts act in fp64
   reward_scale: 100.0
   # eq. 37 cost beta (|s|^2/2 + lambda |s|_1) on s_{t+1}, per policy step: the whole training
   # signal here.

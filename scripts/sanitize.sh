@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_SANITIZE=ON -DEXOZERO_BUILD_BENCH=OFF \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_SANITIZE=ON -DEXOZERO_NATIVE=OFF -DEXOZERO_BUILD_BENCH=OFF \
   > build-asan.cmake.log 2>&1 || { cat build-asan.cmake.log; exit 1; }
 cmake --build build-asan -j"$jobs"
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_TSAN=ON -DEXOZERO_BUILD_BENCH=OFF \
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_TSAN=ON -DEXOZERO_NATIVE=OFF -DEXOZERO_BUILD_BENCH=OFF \
   > build-tsan.cmake.log 2>&1 || { cat build-tsan.cmake.log; exit 1; }
 cmake --build build-tsan -j"$jobs" --target test_core test_learning_ppo test_scenarios
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/sanitizers/tsan.supp"

@@ -36,7 +36,7 @@ struct Strap {
 
 const mjModel* gModel = nullptr;
 std::vector<Strap> gStraps;
-double gFriction[15], gPassive[15], gNeutral[5], gItsmc[8], gLimit[5], gInitial[10];
+double gFriction[15], gPassive[15], gNeutral[5], gItsmc[28], gLimit[5], gInitial[10];
 int gExoDof[5], gHumDof[5];
 std::vector<double> gStrapQfrc;  // strap generalised forces of the last passive evaluation
 double gCuffForce[3];             // |F| of each strap at the last passive evaluation [N]
@@ -115,9 +115,10 @@ struct Controller {
   void control(const mjModel* m, mjData* d, double dt) {
     mj_fwdPosition(m, d);
     mj_fwdVelocity(m, d);  // straps (passive) and qfrc_bias at the control instant
-    const double a1 = gItsmc[0], a2 = gItsmc[1], gamma = gItsmc[2], s0 = gItsmc[3], K1 = gItsmc[4],
-                 K2 = gItsmc[5], K3 = gItsmc[6], phi = gItsmc[7];
-    for (int i = 0; i < 5; ++i) {
+    const double a1 = gItsmc[0], a2 = gItsmc[1], gamma = gItsmc[2];
+    for (int i = 0; i < 5; ++i) {  // per joint: s0, K1, K2, K3, phi
+      const double s0 = gItsmc[3 + i], K1 = gItsmc[8 + i], K2 = gItsmc[13 + i], K3 = gItsmc[18 + i],
+                   phi = gItsmc[23 + i];
       const double E = gStrapQfrc[gExoDof[i]];
       const double sg = (E > 0) - (E < 0);
       I1[i] += E * dt;
@@ -223,7 +224,7 @@ int main(int argc, char** argv) {
   std::memcpy(gFriction, numeric(m, "exo_friction", 15), sizeof gFriction);
   std::memcpy(gPassive, numeric(m, "human_passive", 15), sizeof gPassive);
   std::memcpy(gNeutral, numeric(m, "neutral", 5), sizeof gNeutral);
-  std::memcpy(gItsmc, numeric(m, "itsmc", 8), sizeof gItsmc);
+  std::memcpy(gItsmc, numeric(m, "itsmc", 28), sizeof gItsmc);
   std::memcpy(gLimit, numeric(m, "exo_torque_limit", 5), sizeof gLimit);
   std::memcpy(gInitial, numeric(m, "initial", 10), sizeof gInitial);
   gHandBody = mj_name2id(m, mjOBJ_BODY, "human_hand");

@@ -69,7 +69,7 @@ void readPpo(const YamlView& v, learning::PpoConfig& p) {
   v.requireKnownKeys({"workers", "steps_per_worker", "updates", "epochs", "minibatch", "learning_rate",
                       "lr_decay", "gamma", "gae_lambda", "clip", "value_coef", "entropy_coef",
                       "max_grad_norm", "target_kl", "reward_scale", "lyapunov_beta", "lyapunov_lambda",
-                      "optimizer_threads"});
+                      "optimizer_threads", "precision"});
   auto readInt = [&](const char* key, int& out, long lo, long hi) {
     if (auto x = v.find(key)) out = static_cast<int>(x->asInt(lo, hi));
   };
@@ -91,6 +91,7 @@ void readPpo(const YamlView& v, learning::PpoConfig& p) {
   v.read("reward_scale", p.rewardScale, 1e-6, 1e6);
   v.read("lyapunov_beta", p.lyapunovBeta, 0.0, 1e3);
   v.read("lyapunov_lambda", p.lyapunovLambda, 0.0, 1e3);
+  if (auto x = v.find("precision")) p.precision = learning::parsePrecision(x->asEnum({"fp32", "fp64"}));
 }
 
 json toJson(const TrainingConfig& c) {
@@ -137,7 +138,7 @@ json toJson(const TrainingConfig& c) {
                {"clip", p.loss.clipEps}, {"value_coef", p.loss.valueCoef}, {"entropy_coef", p.loss.entropyCoef},
                {"max_grad_norm", p.maxGradNorm}, {"target_kl", p.targetKl}, {"reward_scale", p.rewardScale},
                {"lyapunov_beta", p.lyapunovBeta}, {"lyapunov_lambda", p.lyapunovLambda},
-               {"optimizer_threads", p.optimizerThreads}}},
+               {"optimizer_threads", p.optimizerThreads}, {"precision", learning::toString(p.precision)}}},
       {"checkpoint_every", p.checkpointEvery},
       {"validation", {{"episodes", c.validationEpisodes}, {"seed", c.validationSeed}, {"every", c.validateEvery}}}};
 }

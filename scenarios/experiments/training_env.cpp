@@ -113,7 +113,7 @@ learning::StepResult TrainingEnv::step(const Eigen::VectorXd& action, Rng&) {
   EXO_DEMAND(m_episode && !m_episode->finished(), "step() before reset()");
   EXO_THROW_UNLESS(action.size() == actionDim(), "action has {} entries, expected {}", action.size(), actionDim());
   m_actions.insert(m_actions.end(), action.data(), action.data() + action.size());
-  static_cast<SettableGainPolicy&>(*m_gains).gains = actionToGains(action, m_cfg->layout);
+  static_cast<SettableGainPolicy&>(*m_gains).gains = actionToGains(action, m_cfg->layout, m_itsmc.gains());
   const double dt = m_scenario.controlPeriod;
   const double T = m_episode->steps() * dt;
   const RewardWeights& w = m_cfg->reward;

@@ -91,14 +91,14 @@ double defaultOf(const control::ControllerInfo& info, const std::string& key) {
 /// action bounds are centred on when it is trained.
 std::vector<FieldBox> boxesFor(const std::string& controller) {
   if (controller == "smc")
-    return {{"alpha1", "log", 1e-2, 1e3}, {"k1", "log", 1e-3, 100.0}, {"boundary_layer", "log", 1e-3, 100.0},
+    return {{"alpha1", "log", 1e-2, 1e3}, {"k1", "log", 1e-3, 1e3}, {"boundary_layer", "log", 1e-3, 1e3},
             {"kappa", "linear", 0.0, 0.9}, {"accel_cutoff_hz", "log", 1.0, 500.0}};
   if (controller == "itsmc" || controller == "aitsmc") {
     const control::ControllerInfo& info = control::findControllerInfo(controller);
     const double k1Max = std::min(100.0, defaultOf(info, "k1_max"));
     const double k2Max = std::min(100.0, defaultOf(info, "k2_max"));
     const double k3Max = std::min(10.0, defaultOf(info, "k3_max"));
-    std::vector<FieldBox> gains = {{"k1", "log", 1e-3, k1Max}, {"k2", "log", 1e-3, k2Max},
+    std::vector<FieldBox> gains = {{"k1", "log", 1e-3, k1Max}, {"k2", "log", 1e-5, k2Max},
                                    {"k3", "log_above_one", 1.001, k3Max}};
     if (controller == "aitsmc") return gains;
     std::vector<FieldBox> b = {{"alpha1", "log", 1e-2, 1e3}, {"alpha2", "log", 1e-2, 1e3},

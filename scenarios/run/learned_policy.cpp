@@ -32,19 +32,45 @@ Eigen::VectorXd frameVector(const control::PolicyFrame& f) {
   return v;
 }
 
+namespace {
+/// K_j / mean_j K_j (all ones for a zero mean, which gainActionBounds rejects anyway).
+Vector5 profile(const Vector5& v) {
+  const double m = v.mean();
+  return m > 0 ? Vector5(v / m) : Vector5(Vector5::Ones());
+}
+
+std::string numberList(const double* v, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) out.push_back(',');
+    out.append(fmt::format("{:.17g}", v[i]));
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& p, GainLayout layout) {
   using learning::ActionBound;
   using learning::BoundKind;
-  const int n = layout == GainLayout::kShared ? 1 : kNumJoints;
+  const bool shared = layout == GainLayout::kShared;
+  const int n = shared ? 1 : kNumJoints;
   std::vector<ActionBound> b;
-  auto centre = [&](const Vector5& v, int j) { return layout == GainLayout::kShared ? v.mean() : v[j]; };
   auto add = [&](const char* name, const Vector5& v, double lo, double max) {
     for (int j = 0; j < n; ++j) {
-      const double c = centre(v, j);
+      const double c = shared ? v.mean() : v[j];
       EXO_THROW_UNLESS(c > lo && c < max,
                        "aitsmc's fixed {} = {} must lie strictly inside ({}, {}) (its valid range and safety bound) "
                        "to centre the policy's action range on it", name, c, lo, max);
-      b.push_back({BoundKind::kSigmoid, std::max(lo, 2.0 * c - max), std::min(2.0 * c - lo, max)});
+      double loEff = lo, maxEff = max;
+      if (shared) {  // every joint's a r_j inside (lo, max)
+        const Vector5 r = profile(v);
+        loEff = lo / r.minCoeff();
+        maxEff = max / r.maxCoeff();
+        EXO_THROW_UNLESS(c > loEff && c < maxEff,
+                         "aitsmc's fixed {} = [{}] puts a joint at or beyond ({}, {}) (its valid range and safety "
+                         "bound)", name, numberList(v.data(), kNumJoints), lo, max);
+      }
+      b.push_back({BoundKind::kSigmoid, std::max(loEff, 2.0 * c - maxEff), std::min(2.0 * c - loEff, maxEff)});
     }
   };
   add("k1", p.k1, 0.0, p.k1Max);
@@ -53,13 +79,14 @@ std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& 
   return b;
 }
 
-control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout) {
+control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout,
+                             const control::Gains& fixed) {
   control::Gains g;
   if (layout == GainLayout::kShared) {
     EXO_DEMAND(a.size() == 3, "action size {}", a.size());
-    g.k1.setConstant(a[0]);
-    g.k2.setConstant(a[1]);
-    g.k3.setConstant(a[2]);
+    g.k1 = a[0] * profile(fixed.k1);
+    g.k2 = a[1] * profile(fixed.k2);
+    g.k3 = a[2] * profile(fixed.k3);
   } else {
     EXO_DEMAND(a.size() == 15, "action size {}", a.size());
     g.k1 = a.segment<5>(0);
@@ -72,27 +99,26 @@ control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLay
 learning::Pins gainPolicyPins(const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
                               GainLayout layout, const Vector5& torqueLimit) {
   auto num = [](double x) { return fmt::format("{:.17g}", x); };
-  std::string limits;
-  for (int i = 0; i < kNumJoints; ++i) {
-    if (i > 0) limits.push_back(',');
-    limits.append(num(torqueLimit[i]));
-  }
-  return {{"controller", "aitsmc"},
+  auto vec = [](const Vector5& v) { return numberList(v.data(), kNumJoints); };
+  learning::Pins pins = {{"controller", "aitsmc"},
           {"alpha1", num(p.alpha1)},
           {"alpha2", num(p.alpha2)},
           {"gamma", num(p.gamma)},
-          {"s0", num(p.s0)},
-          {"boundary_layer", num(p.boundaryLayer)},
+          {"s0", vec(p.s0)},
+          {"boundary_layer", vec(p.boundaryLayer)},
           {"kappa", num(p.kappa)},
           {"accel_cutoff_hz", num(p.accelCutoffHz)},
           {"k1_max", num(p.k1Max)},
           {"k2_max", num(p.k2Max)},
           {"k3_max", num(p.k3Max)},
-          {"torque_limit", limits},
+          {"torque_limit", vec(torqueLimit)},
           {"control_period", num(controlPeriod)},
           {"policy_period", num(policyPeriod)},
           {"observation", "E,s,q,qdot"},
           {"action_layout", toString(layout)}};
+  if (layout == GainLayout::kShared)
+    pins["gain_profile"] = vec(profile(p.k1)) + "," + vec(profile(p.k2)) + "," + vec(profile(p.k3));
+  return pins;
 }
 
 Vector5 actuatorTorqueLimits(const ExoParams& params) {
@@ -107,8 +133,10 @@ GainLayout policyLayout(const learning::Policy& policy) {
   return parseGainLayout(it->second);
 }
 
-LearnedGainPolicy::LearnedGainPolicy(std::shared_ptr<const learning::Policy> policy, std::string source)
+LearnedGainPolicy::LearnedGainPolicy(std::shared_ptr<const learning::Policy> policy, std::string source,
+                                     control::Gains fixed)
     : m_policy(std::move(policy)), m_source(std::move(source)), m_layout(policyLayout(*m_policy)),
+      m_fixed(std::move(fixed)),
       m_window(m_policy->inputDim(), m_policy->window()), m_frame(kPolicyFrameDim),
       m_action(m_policy->actionDim()) {
   EXO_THROW_UNLESS(m_policy->inputDim() == kPolicyFrameDim && m_policy->actionDim() == actionDim(m_layout),
@@ -122,7 +150,7 @@ control::Gains LearnedGainPolicy::decide(const control::PolicyFrame& frame) {
   writeFrame(frame, m_frame);
   m_window.push(m_frame);
   m_policy->act(m_window, m_ws, m_action);
-  return actionToGains(m_action, m_layout);
+  return actionToGains(m_action, m_layout, m_fixed);
 }
 
 std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,

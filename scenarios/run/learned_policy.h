@@ -39,14 +39,20 @@ Eigen::VectorXd frameVector(const control::PolicyFrame& f);
 /// be inside the gain's valid range and its safety bound, (max(lo, 2c - max), min(2c - lo, max))
 /// with lo = 0 for K1, K2 and 1 for K3 and max = k1_max, k2_max, k3_max, so the safety clamp
 /// never cuts into what the policy can ask for. Throws when a fixed gain is not strictly inside.
+/// In the shared layout an action is the gain of the mean joint, c = mean_j K_j, and joint j gets
+/// a r_j with the fixed gains' profile r_j = K_j / c (per-joint gains scaled by the torque limits,
+/// issue 15); lo and max then apply to the smallest and largest r_j.
 std::vector<learning::ActionBound> gainActionBounds(const control::ItsmcParams& p, GainLayout layout);
-/// Gains from an action (already through the action map).
-control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout);
+/// Gains from an action (already through the action map); `fixed` gives the shared layout's
+/// per-joint profile (see gainActionBounds).
+control::Gains actionToGains(const Eigen::Ref<const Eigen::VectorXd>& a, GainLayout layout,
+                             const control::Gains& fixed);
 
 /// What a policy's observations and the effect of its actions depend on: alpha1, alpha2, gamma,
 /// s0, the boundary layer, kappa, the acceleration cut-off, the safety bounds k1_max..k3_max, the
 /// actuators' torque limits (the controller's saturation and anti-windup), the control and policy
-/// periods, the observation and action layouts.
+/// periods, the observation and action layouts, and in the shared layout the gains' per-joint
+/// profile (gain_profile: K1, K2, K3 over their means, 15 numbers).
 learning::Pins gainPolicyPins(const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
                               GainLayout layout, const Vector5& torqueLimit);
 /// The actuators' torque limits of an exo (what the controller saturates at).
@@ -57,7 +63,8 @@ GainLayout policyLayout(const learning::Policy& policy);
 /// A trained policy deciding the aitsmc gains from a window of the last W frames.
 class LearnedGainPolicy final : public control::GainPolicy {
  public:
-  LearnedGainPolicy(std::shared_ptr<const learning::Policy> policy, std::string source);
+  /// `fixed`: the controller's fixed gains, whose per-joint profile the shared layout keeps.
+  LearnedGainPolicy(std::shared_ptr<const learning::Policy> policy, std::string source, control::Gains fixed);
   std::string name() const override { return m_source; }
   void reset() override;
   control::Gains decide(const control::PolicyFrame& frame) override;
@@ -66,6 +73,7 @@ class LearnedGainPolicy final : public control::GainPolicy {
   std::shared_ptr<const learning::Policy> m_policy;
   std::string m_source;
   GainLayout m_layout;
+  control::Gains m_fixed;
   learning::ObservationWindow m_window;
   learning::Policy::Workspace m_ws;
   Eigen::VectorXd m_frame, m_action;

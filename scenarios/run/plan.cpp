@@ -32,7 +32,7 @@ void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan
   const Vector5 limits = actuatorTorqueLimits(c.belief);
   if (!spec.policy.empty()) {
     c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(spec.policy, p, s.controlPeriod, s.policyPeriod, limits),
-                                                   "PPO policy " + spec.policy);
+                                                   "PPO policy " + spec.policy, p.gains());
     return;
   }
   const std::filesystem::path def = defaultPolicyPath();
@@ -42,7 +42,7 @@ void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan
   }
   try {
     c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(def, p, s.controlPeriod, s.policyPeriod, limits),
-                                                   "PPO policy " + def.filename().string());
+                                                   "PPO policy " + def.filename().string(), p.gains());
   } catch (const Error& e) {  // the default only applies where its pins match
     gainSource = fmt::format("fixed gains k1, k2, k3: the default policy does not fit ({})", e.what());
   }

@@ -66,9 +66,10 @@ TEST(ClosedLoop1Dof, ItsmcWithKappaHalfStaysStableForMassErrorsOfBothSigns) {
   // raises the rms tau_int to 0.16-0.42 N m (kappa 0.08: 0.016), above half of gravity
   // compensation's: the tuner's small kappa is what those gains tolerate.
   ItsmcParams strong;
-  strong.alpha1 = 1.02, strong.alpha2 = 2.12, strong.gamma = 0.548, strong.s0 = 1.0;
+  strong.alpha1 = 1.02, strong.alpha2 = 2.12, strong.gamma = 0.548, strong.s0.setConstant(1.0);
   strong.k1.setConstant(0.163), strong.k2.setConstant(1.05), strong.k3.setConstant(3.0);
-  strong.boundaryLayer = 0.5, strong.kappa = 0.0, strong.accelCutoffHz = 20.0;
+  strong.boundaryLayer.setConstant(0.5);
+  strong.kappa = 0.0, strong.accelCutoffHz = 20.0;
   for (double e : {-0.3, 0.0, 0.3}) {
     const OneDofModel model(plant, e);
     ItsmcParams p = strong;

@@ -72,7 +72,7 @@ TEST(ControlLaws, SmcFirstAndSecondStepByHand) {
   SmcParams p;
   p.alpha1 = 4.0;
   p.k1 = Vector5::Constant(0.8);
-  p.boundaryLayer = 0.5;
+  p.boundaryLayer.setConstant(0.5);
   SmcController c(p, makeSetup(m));
   Vector5 E;
   E << 1.0, -0.2, 0.0, 3.0, -3.0;
@@ -97,11 +97,11 @@ TEST(ControlLaws, ItsmcByHandWithTerminalIntegralAndExponentialTerm) {
   p.alpha1 = 3.0;
   p.alpha2 = 2.0;
   p.gamma = 0.5;
-  p.s0 = 1.5;
+  p.s0.setConstant(1.5);
   p.k1 = Vector5::Constant(0.2);
   p.k2 = Vector5::Constant(0.4);
   p.k3 = Vector5::Constant(1.8);
-  p.boundaryLayer = 0.0;
+  p.boundaryLayer.setConstant(0.0);
   ItsmcController c(p, makeSetup(m));
   Vector5 E;
   E << 2.0, -0.5, 0.0, 0.04, -4.0;
@@ -131,8 +131,8 @@ TEST(ControlLaws, IntegralsDoNotWindUpWhileSaturated) {
   p.k1 = Vector5::Constant(0.1);
   p.k2 = Vector5::Constant(0.1);
   p.k3 = Vector5::Constant(1.01);
-  p.s0 = 1.0;             // the hand computation below: K3 term s0 (K3^(|s|/s0) - 1) with s0 = 1
-  p.boundaryLayer = 0.5;  // |s| = 5 > phi: the K1 term is K1 sign(s)
+  p.s0.setConstant(1.0);            // the hand computation below: K3 term s0 (K3^(|s|/s0) - 1) with s0 = 1
+  p.boundaryLayer.setConstant(0.5);  // |s| = 5 > phi: the K1 term is K1 sign(s)
   p.kappa = 0.0;
   ItsmcController c(p, makeSetup(m));
   for (int k = 0; k < 2000; ++k) c.update(obsWith(Vector5::Constant(5.0)));

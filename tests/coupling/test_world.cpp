@@ -118,8 +118,9 @@ TEST(World, OneStepSchemesTakeTwoEvaluationsPerPeriodAndAreSecondOrder) {
       EXPECT_EQ(w.integratorSteps() - s0, static_cast<std::uint64_t>(n)) << toString(kind);
       EXPECT_EQ(w.integratorEvaluations() - e0, static_cast<std::uint64_t>(2 * n)) << toString(kind);
     }
-    Eigen::Matrix<double, 10, 1> x;
-    x << w.exoQ(), w.humanQ();
+    Eigen::Matrix<double, 10, 1> x;  // head/tail, not <<: GCC 12 -march=native warns on that (-Warray-bounds)
+    x.head<5>() = w.exoQ();
+    x.tail<5>() = w.humanQ();
     return x;
   };
   const auto ref = finalState(IntegratorKind::kRungeKuttaMerson, 1e-10, 0.002);

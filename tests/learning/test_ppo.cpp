@@ -21,7 +21,7 @@ using testing::CueRecall;
 using testing::Pendulum;
 using testing::PointMassReach;
 
-fs::path freshDir(const char* name) {
+fs::path freshDir(const std::string& name) {
   fs::path d = fs::temp_directory_path() / fmt::format("exozero_test_{}_{}", name, ::getpid());
   fs::remove_all(d);
   fs::create_directories(d);
@@ -93,26 +93,38 @@ PpoConfig pendulumConfig(std::uint64_t seed) {
   return c;
 }
 
-class PpoLearns : public ::testing::TestWithParam<std::uint64_t> {};
+/// Seeds 1-3 in the default precision (fp32) and seed 1 in fp64.
+struct LearnCase {
+  std::uint64_t seed;
+  Precision precision;
+};
+class PpoLearns : public ::testing::TestWithParam<LearnCase> {
+ protected:
+  PpoConfig withPrecision(PpoConfig c) const {
+    c.precision = GetParam().precision;
+    return c;
+  }
+  std::uint64_t seed() const { return GetParam().seed; }
+};
 
 TEST_P(PpoLearns, PointMassReachWithin30kSteps) {
-  PpoTrainer trainer(pointMassConfig(GetParam()), factoryOf<PointMassReach>());
+  PpoTrainer trainer(withPrecision(pointMassConfig(seed())), factoryOf<PointMassReach>());
   const double before = trainer.evaluate(20, 99);
   trainer.train();
   const double after = trainer.evaluate(20, 99);
   std::printf("point mass seed %llu: return %.2f -> %.2f\n",
-              static_cast<unsigned long long>(GetParam()), before, after);
+              static_cast<unsigned long long>(seed()), before, after);
   // Untrained (mean action ~0): about -41. Trained seeds 1-3 measured -7.2, -7.4, -7.1.
   EXPECT_GT(after, -10.0);
 }
 
 TEST_P(PpoLearns, PendulumSwingUpAndBalanceWithin120kSteps) {
-  PpoTrainer trainer(pendulumConfig(GetParam()), factoryOf<Pendulum>());
+  PpoTrainer trainer(withPrecision(pendulumConfig(seed())), factoryOf<Pendulum>());
   const double before = trainer.evaluate(20, 99);
   trainer.train();
   const double after = trainer.evaluate(20, 99);
   std::printf("pendulum seed %llu: return %.2f -> %.2f\n",
-              static_cast<unsigned long long>(GetParam()), before, after);
+              static_cast<unsigned long long>(seed()), before, after);
   // Untrained: about -640. Trained seeds 1-3 measured -62, -49, -50.
   EXPECT_GT(after, -100.0);
 }
@@ -120,7 +132,7 @@ TEST_P(PpoLearns, PendulumSwingUpAndBalanceWithin120kSteps) {
 TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
   // The paper's architecture (LSTM over a 4-frame window, attention, linear heads) on the same
   // task and budget as the MLP above.
-  PpoConfig c = pointMassConfig(GetParam());
+  PpoConfig c = withPrecision(pointMassConfig(seed()));
   c.network.trunk = TrunkKind::kLstmAttention;
   c.network.window = 4;
   c.network.lstmHidden = 32;
@@ -129,14 +141,17 @@ TEST_P(PpoLearns, PointMassReachWithTheLstmAttentionPolicyWithin30kSteps) {
   trainer.train();
   const double after = trainer.evaluate(20, 99);
   std::printf("point mass (lstm+attention) seed %llu: return %.2f\n",
-              static_cast<unsigned long long>(GetParam()), after);
+              static_cast<unsigned long long>(seed()), after);
   // Untrained about -41; trained seeds 1-3 measured -9.6, -9.0, -8.9 (the MLP reaches -7.2).
   EXPECT_GT(after, -12.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns, ::testing::Values(1, 2, 3), [](const auto& info) {
-  return "seed" + std::to_string(info.param);
-});
+INSTANTIATE_TEST_SUITE_P(Seeds, PpoLearns,
+                         ::testing::Values(LearnCase{1, Precision::kFloat32}, LearnCase{2, Precision::kFloat32},
+                                           LearnCase{3, Precision::kFloat32}, LearnCase{1, Precision::kFloat64}),
+                         [](const auto& info) {
+                           return "seed" + std::to_string(info.param.seed) + "_" + toString(info.param.precision);
+                         });
 
 PpoConfig cueConfig(std::uint64_t seed, TrunkKind trunk) {
   PpoConfig c;
@@ -224,6 +239,17 @@ TEST(PpoOptimizerThreads, ShardedGradientsMatchOneThreadAndAreDeterministic) {
   PpoConfig c = smallLstmConfig(12);
   c.totalUpdates = 2;
   c.minibatchSize = 37;  // shards of unequal size
+  {  // fp32: the same thread count gives the same run
+    c.optimizerThreads = 3;
+    PpoTrainer a(c, factoryOf<PointMassReach>()), b(c, factoryOf<PointMassReach>());
+    a.train();
+    b.train();
+    EXPECT_TRUE(sameParams(a.network(), b.network()));
+  }
+  // Against one thread in fp64, where summation rounding stays far below the tolerance (in fp32
+  // Adam's normalisation can turn a 1e-7 difference of a near-zero gradient into a full step).
+  c.precision = Precision::kFloat64;
+  c.optimizerThreads = 1;
   PpoTrainer one(c, factoryOf<PointMassReach>());
   one.train();
   c.optimizerThreads = 3;
@@ -242,9 +268,10 @@ TEST(PpoOptimizerThreads, ShardedGradientsMatchOneThreadAndAreDeterministic) {
             1e-6);  // and training moved them
 }
 
-TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
-  const fs::path d = freshDir("ppo_ckpt");
+void resumeEqualsAnUninterruptedRun(Precision precision) {
+  const fs::path d = freshDir(std::string("ppo_ckpt_") + toString(precision));
   PpoConfig c = smallLstmConfig(4);
+  c.precision = precision;
   c.numWorkers = 2;
   c.checkpointPath = d / "run.ckpt";
   c.checkpointEvery = 2;
@@ -272,6 +299,13 @@ TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
   for (std::size_t k = 0; k < sf.size(); ++k)
     EXPECT_EQ(sr[k].deterministicFields(), sf[k].deterministicFields()) << "update " << k;
   EXPECT_TRUE(sameParams(resumed.network(), full.network()));
+  if (precision == Precision::kFloat32) {  // the rollout network holds the fp32 master's values
+    const Eigen::VectorXd p = full.network().params();
+    EXPECT_EQ(p, p.cast<float>().cast<double>());
+  } else {
+    const Eigen::VectorXd p = full.network().params();
+    EXPECT_NE(p, p.cast<float>().cast<double>());
+  }
 
   // The last periodic checkpoint of the full run also resumes to the same state.
   PpoTrainer fromPeriodic(c2, factoryOf<PointMassReach>());
@@ -324,7 +358,27 @@ TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryK) {
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);
+
+  // A checkpoint written in the other precision is refused, naming both.
+  PpoConfig other = c2;
+  other.precision = precision == Precision::kFloat32 ? Precision::kFloat64 : Precision::kFloat32;
+  PpoTrainer otherPrecision(other, factoryOf<PointMassReach>());
+  try {
+    otherPrecision.loadCheckpoint(c.checkpointPath);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(std::string("training in ") + toString(precision)), std::string::npos)
+        << e.what();
+  }
   fs::remove_all(d);
+}
+
+TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryKInFp32) {
+  resumeEqualsAnUninterruptedRun(Precision::kFloat32);
+}
+
+TEST(PpoCheckpoint, ResumeEqualsAnUninterruptedRunAndFilesAreWrittenEveryKInFp64) {
+  resumeEqualsAnUninterruptedRun(Precision::kFloat64);
 }
 
 /// PointMassReach whose reward is already r - 0.5 (1/2 |p|^2 + 0.2 |p|_1) (beta = 0.5, lambda = 0.2).

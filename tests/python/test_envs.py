@@ -98,9 +98,10 @@ class GainEnvironment(unittest.TestCase):
         finally:
             os.remove(path)
         params = r["metrics"]["params"]
-        # action 0 -> the centre of the sigmoid bounds = the fixed gains k1, k2, k3
-        np.testing.assert_array_equal(infos[0]["gains"], [np.mean(params["k1"]), np.mean(params["k2"]),
-                                                           np.mean(params["k3"])])
+        # action 0 -> the centre of the sigmoid bounds = the fixed gains' means over the joints
+        # (the shared layout keeps their per-joint profile); numpy's pairwise mean may differ by an ulp
+        np.testing.assert_allclose(infos[0]["gains"], [np.mean(params["k1"]), np.mean(params["k2"]),
+                                                        np.mean(params["k3"])], rtol=1e-15, atol=0)
         s = r["series"]
         joints = ["shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion", "pronation"]
         names = [n for n in s if n.startswith("tau_int_measured_")]

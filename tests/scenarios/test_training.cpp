@@ -55,9 +55,16 @@ TEST(TrainingEnv, CentreActionEpisodeIsTheFixedGainItsmcRun) {
   const learning::ActionMap map(gainActionBounds(itsmcParams(cfg->aitsmc), cfg->layout));
   const Eigen::VectorXd centre = map.apply(Eigen::VectorXd::Zero(3));
   const control::ItsmcParams p = itsmcParams(cfg->aitsmc);
-  EXPECT_NEAR(centre[0], p.k1[0], 1e-15);
-  EXPECT_NEAR(centre[1], p.k2[0], 1e-15);
-  EXPECT_NEAR(centre[2], p.k3[0], 1e-15);
+  // The shared layout's action is the mean joint's gain; actionToGains puts the profile back.
+  EXPECT_NEAR(centre[0], p.k1.mean(), 1e-15);
+  EXPECT_NEAR(centre[1], p.k2.mean(), 1e-15);
+  EXPECT_NEAR(centre[2], p.k3.mean(), 1e-15);
+  const control::Gains g = actionToGains(centre, cfg->layout, p.gains());
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_NEAR(g.k1[j], p.k1[j], 1e-15);
+    EXPECT_NEAR(g.k2[j], p.k2[j], 1e-15);
+    EXPECT_NEAR(g.k3[j], p.k3[j], 1e-15);
+  }
   Rng unused;
   int steps = 0;
   for (;;) {
@@ -178,21 +185,33 @@ TEST(LearnedPolicy, ActionRangesAreCentredOnTheFixedGainsAndInsideTheSafetyBound
   // Issue 16 item 1, over a grid of fixed gains from near the lower end to near the safety bound:
   // the zero action gives the fixed gains, every action lies in [lo, max], the range is as wide as
   // the symmetric one allowed there, and a gain on (or past) its bound is an error, not a clamp.
+  // The K1 and K2 profiles are flat or the torque-limit one (issue 15): the largest joint's gain
+  // is the grid's f of its bound, and the shared layout keeps the profile.
   control::ItsmcParams p;
   p.k1Max = 20, p.k2Max = 20, p.k3Max = 3;
+  const Vector5 torque{40, 40, 40, 25, 6};
+  for (const Vector5& shape : {Vector5(Vector5::Ones()), Vector5(torque / torque.maxCoeff())})
   for (double f : {0.01, 0.2, 0.5, 0.8, 0.99}) {
-    p.k1.setConstant(f * p.k1Max);
-    p.k2.setConstant((1 - f) * p.k2Max);
+    p.k1 = f * p.k1Max * shape;
+    p.k2 = (1 - f) * p.k2Max * shape;
     p.k3.setConstant(1 + f * (p.k3Max - 1));
     for (GainLayout layout : {GainLayout::kShared, GainLayout::kPerJoint}) {
       const learning::ActionMap map(gainActionBounds(p, layout));
       const int n = layout == GainLayout::kShared ? 1 : 5;
-      const control::Gains mid = actionToGains(map.apply(Eigen::VectorXd::Zero(3 * n)), layout);
-      EXPECT_NEAR(mid.k1[0], p.k1[0], 1e-12 * p.k1Max);
-      EXPECT_NEAR(mid.k2[4], p.k2[4], 1e-12 * p.k2Max);
-      EXPECT_NEAR(mid.k3[2], p.k3[2], 1e-12);
+      const control::Gains mid = actionToGains(map.apply(Eigen::VectorXd::Zero(3 * n)), layout, p.gains());
+      for (int j = 0; j < 5; ++j) {
+        EXPECT_NEAR(mid.k1[j], p.k1[j], 1e-12 * p.k1Max);
+        EXPECT_NEAR(mid.k2[j], p.k2[j], 1e-12 * p.k2Max);
+        EXPECT_NEAR(mid.k3[j], p.k3[j], 1e-12);
+      }
+      if (layout == GainLayout::kShared) {  // the whole range the largest joint allows
+        const double c = p.k1.mean(), top = p.k1Max * c / p.k1.maxCoeff();
+        EXPECT_NEAR(map.bounds()[0].hi - map.bounds()[0].lo, 2 * std::min(c, top - c), 1e-12 * p.k1Max);
+      }
       for (double u : {-40.0, 40.0}) {
-        const control::Gains g = actionToGains(map.apply(Eigen::VectorXd::Constant(3 * n, u)), layout);
+        const control::Gains g = actionToGains(map.apply(Eigen::VectorXd::Constant(3 * n, u)), layout, p.gains());
+        for (int j = 0; j < 5 && layout == GainLayout::kShared; ++j)  // the profile is kept
+          EXPECT_NEAR(g.k1[j] / g.k1.mean(), p.k1[j] / p.k1.mean(), 1e-12);
         EXPECT_GE(g.k1.minCoeff(), 0.0);
         EXPECT_LE(g.k1.maxCoeff(), p.k1Max);
         EXPECT_GE(g.k3.minCoeff(), 1.0);

@@ -52,8 +52,8 @@ TEST(TuneSpace, EveryTunableFieldOfEachBaselineWithSharedOrFreePerJointCoordinat
                "friction_compensation"}));
   // Sizes: shared = one coordinate per field; free = 5 per per-joint field.
   EXPECT_EQ(tuneSpace("smc", PerJointMode::kShared).size(), 5u);
-  EXPECT_EQ(tuneSpace("smc", PerJointMode::kFree).size(), 9u);
-  EXPECT_EQ(tuneSpace("itsmc", PerJointMode::kFree).size(), 22u);
+  EXPECT_EQ(tuneSpace("smc", PerJointMode::kFree).size(), 13u);    // k1, boundary_layer per joint
+  EXPECT_EQ(tuneSpace("itsmc", PerJointMode::kFree).size(), 30u);  // s0, k1, k2, k3, boundary_layer
   EXPECT_EQ(tuneSpace("aitsmc", PerJointMode::kFree).size(), 15u);
   EXPECT_EQ(tuneSpace("passivity", PerJointMode::kFree).size(), 20u);
   EXPECT_THROW(tuneSpace("gravity", PerJointMode::kShared), Error);
