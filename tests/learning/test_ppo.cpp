@@ -98,6 +98,7 @@ struct LearnCase {
   std::uint64_t seed;
   Precision precision;
 };
+void PrintTo(const LearnCase& c, std::ostream* os) { *os << "seed " << c.seed << ", " << toString(c.precision); }
 class PpoLearns : public ::testing::TestWithParam<LearnCase> {
  protected:
   PpoConfig withPrecision(PpoConfig c) const {
