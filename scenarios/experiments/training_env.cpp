@@ -49,13 +49,15 @@ Eigen::VectorXd TrainingEnv::startEpisode(std::uint64_t seed) {
   auto uniformIndex = [&](std::uint64_t n) { return static_cast<std::size_t>(rng() % n); };
   const TrainingEnvConfig& c = *m_cfg;
   m_scenario = c.scenarios[uniformIndex(c.scenarios.size())];
-  const std::uint64_t subjectIndex = c.subjectPool > 0 ? rng() % c.subjectPool : rng() >> 1;
+  // Seeds and indices below 2^62, the range the scenario format reads back (episodeScenario()
+  // written out as a file must load: Training.EpisodeScenariosRoundTripThroughTheLoader).
+  const std::uint64_t subjectIndex = c.subjectPool > 0 ? rng() % c.subjectPool : rng() >> 2;
   const human::HumanParams subject =
       human::PopulationSampler(c.populationSeed, c.population).sample(subjectIndex);
   Scenario& s = m_scenario;
   s.subject = subject.name;
   s.subjectParams = subject;
-  s.seed = rng() >> 1;  // sensor noise stream
+  s.seed = rng() >> 2;  // sensor noise stream
   if (c.randomize) {
     const Randomization& r = c.randomization;
     const ExoParams defaults = makeExoParams(KinematicPreset::kAnatomical);

@@ -47,6 +47,21 @@ double rectangleIse(const RunResult& r, double dt) {
   return s;
 }
 
+TEST(TrainingEnv, EpisodeScenariosRoundTripThroughTheLoader) {
+  // An episode's scenario written out (exozero.make(...).episode_scenario() in Python, the
+  // failures.csv replay) loads back as the same scenario, for every seed: its seeds and subject
+  // indices were full 64-bit draws, and 3 in 4 of them were out of the format's range.
+  auto cfg = smallConfig();
+  TrainingEnv env(cfg);
+  for (std::uint64_t seed = 0; seed < 64; ++seed) {
+    env.resetWithSeed(seed);
+    const nlohmann::json j = toJson(env.episodeScenario());
+    Scenario back;
+    ASSERT_NO_THROW(back = loadScenarioString(j.dump(), "episode")) << "seed " << seed;
+    EXPECT_EQ(toJson(back).dump(), j.dump()) << "seed " << seed;
+  }
+}
+
 TEST(TrainingEnv, CentreActionEpisodeIsTheFixedGainItsmcRun) {
   auto cfg = smallConfig();
   TrainingEnv env(cfg);
