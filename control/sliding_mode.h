@@ -19,33 +19,34 @@
 namespace exo::control {
 
 /// Defaults tuned by `bash scripts/tune_baselines.sh smc` (CMA-ES, 200 evaluations, 8 sampled
-/// subjects x paper scenarios 1 and 2, realistic defaults, K1 and phi proportional to the joints'
-/// torque limits; J 0.620 -> 0.617; control/tuned/smc.json, README "Tuned baselines"). The wide
-/// boundary layer makes it a linear PI force loop, K1/phi = 2.57 on s.
+/// subjects x paper scenarios 1 and 2, realistic defaults, flat profile; J 7.57 -> 0.620;
+/// control/tuned/smc.json, README "Tuned baselines"). The wide boundary layer makes it a linear PI
+/// force loop, K1/phi = 2.84 on s.
 struct SmcParams {
-  double alpha1{2.35043696260733};  ///< [1/s]
-  Vector5 k1{83.28748995218788, 83.28748995218788, 83.28748995218788, 52.05468122011742, 12.493123492828182};  ///< [N·m]
-  Vector5 boundaryLayer{32.36136165526594, 32.36136165526594, 32.36136165526594, 20.225851034541204, 4.85420424828989};  ///< phi [N·m] per joint; 0 = pure sign()
-  double kappa{0.1390664868527036};   ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
-  double accelCutoffHz{6.346765213853195};  ///< [Hz]
+  double alpha1{2.2694821882043277};  ///< [1/s]
+  Vector5 k1{Vector5::Constant(88.7643354824907)};  ///< [N·m]
+  Vector5 boundaryLayer{Vector5::Constant(31.215564513330996)};  ///< phi [N·m] per joint; 0 = pure sign()
+  double kappa{0.1041340394834363};   ///< weight of M^ q''^ in u_eq, 0 <= kappa < 1
+  double accelCutoffHz{5.019465702197402};  ///< [Hz]
   static const std::vector<FieldBinding<SmcParams>>& table();
 };
 
 /// Defaults tuned by `bash scripts/tune_baselines.sh itsmc` (CMA-ES, 200 evaluations, 8 sampled
-/// subjects x paper scenarios 1 and 2, realistic defaults, K1, K2, s0 and phi proportional to the
-/// joints' torque limits; J 0.556 -> 0.518, the flat profile's tune 0.534; control/tuned/itsmc.json,
-/// README "Tuned baselines"). aitsmc's defaults are the same (control/tuned/aitsmc.json).
+/// subjects x paper scenarios 1 and 2, realistic defaults, flat profile; J 0.856 -> 0.534;
+/// control/tuned/itsmc.json, README "Tuned baselines"). aitsmc's defaults are the same
+/// (control/tuned/aitsmc.json). The torque-limit profile's tune (J 0.518) is not the default:
+/// control/tuned/torque_profile/itsmc.json, README "robustness margin".
 struct ItsmcParams {
-  double alpha1{0.8100635558578787};   ///< [1/s]
-  double alpha2{5.046245176937987};   ///< [N·m^(1-gamma)/s]
-  double gamma{0.3890953773370776};    ///< 0 < gamma < 2
-  Vector5 s0{0.5330744695821092, 0.5330744695821092, 0.5330744695821092, 0.3331715434888182, 0.07996117043731638};      ///< [N·m] per joint, scale of the K3 exponent
-  Vector5 k1{0.6505606500986723, 0.6505606500986723, 0.6505606500986723, 0.40660040631167005, 0.09758409751480082};     ///< K1 [N·m] (fixed gains / aitsmc fallback)
-  Vector5 k2{0.0018101779274325317, 0.0018101779274325317, 0.0018101779274325317, 0.0011313612046453321, 0.0002715266891148797};  ///< K2 [N·m^0.5]
-  Vector5 k3{Vector5::Constant(2.4975670633133715)};     ///< K3 [-], > 1
-  Vector5 boundaryLayer{28.942383265856936, 28.942383265856936, 28.942383265856936, 18.088989541160583, 4.341357489878541};  ///< phi [N·m] per joint on the K1 term; 0 = sign()
-  double kappa{0.062271149346632575};
-  double accelCutoffHz{5.841551051450507};
+  double alpha1{1.398893043921013};   ///< [1/s]
+  double alpha2{5.096869910899657};   ///< [N·m^(1-gamma)/s]
+  double gamma{0.603094221971409};    ///< 0 < gamma < 2
+  Vector5 s0{Vector5::Constant(0.5376129197287869)};      ///< [N·m] per joint, scale of the K3 exponent
+  Vector5 k1{Vector5::Constant(0.8980969645411588)};     ///< K1 [N·m] (fixed gains / aitsmc fallback)
+  Vector5 k2{Vector5::Constant(0.0015609246235096111)};  ///< K2 [N·m^0.5]
+  Vector5 k3{Vector5::Constant(2.3322637501899894)};     ///< K3 [-], > 1
+  Vector5 boundaryLayer{Vector5::Constant(12.48948455630394)};  ///< phi [N·m] per joint on the K1 term; 0 = sign()
+  double kappa{0.08082349970249639};
+  double accelCutoffHz{5.267045555974179};
   double k1Max{20.0}, k2Max{20.0}, k3Max{3.0};  ///< aitsmc safety bounds on policy gains
   Gains gains() const { return Gains{k1, k2, k3}; }
   GainBounds bounds() const { return GainBounds{k1Max, k2Max, k3Max}; }
