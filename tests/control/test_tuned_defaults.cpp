@@ -77,6 +77,32 @@ TEST(TunedDefaults, ParameterStructDefaultsMirrorTheDataFiles) {
   check("aitsmc", ItsmcParams::table());
 }
 
+TEST(TunedDefaults, TorqueProfileTunesAreValidParameterSetsShapedByTheTorqueLimits) {
+  // control/tuned/torque_profile/{smc,itsmc}.json (README "Tuned baselines"): complete records of
+  // a 200-evaluation tune whose per-joint K1, K2, s0 and phi are proportional to each joint's
+  // torque limit (from the exo's own actuators, not the file), and that build a controller.
+  const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);
+  for (const std::string name : {"smc", "itsmc"}) {
+    const nlohmann::json j = readTuned("torque_profile/" + name);
+    EXPECT_EQ(j.at("controller"), name);
+    EXPECT_EQ(j.at("tuning").at("evaluations").get<int>(), 200) << name;
+    EXPECT_TRUE(j.at("tuning").contains("start_profile")) << name;
+    ParamValues values;
+    int shaped = 0;
+    for (const auto& [key, value] : j.at("params").items()) {
+      values[key] = expanded(value, value.is_array() ? value.size() : 1);
+      if (key == "k3" || values[key].size() != 5) continue;
+      ++shaped;
+      for (int i = 0; i < 5; ++i)
+        EXPECT_NEAR(values[key][i] / values[key][0],
+                    exo.actuators[static_cast<std::size_t>(i)].torqueLimit / exo.actuators[0].torqueLimit, 1e-12)
+            << name << "." << key << "[" << i << "]";
+    }
+    EXPECT_EQ(shaped, name == "smc" ? 2 : 4) << name;
+    EXPECT_NO_THROW(buildController(ControllerConfig{name, values, {}}, exo, 0.001, 0.01)) << name;
+  }
+}
+
 TEST(TunedDefaults, FixedGainsAboveTheirSafetyBoundsAreErrorsNotClampedSilently) {
   const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);
   for (const std::string name : {"itsmc", "aitsmc"}) {
