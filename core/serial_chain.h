@@ -88,6 +88,36 @@ class SerialChain {
     return J;
   }
 
+  /// Spatial velocity [omega; v] of every body in G, v that of the body origin (Simbody's
+  /// MobilizedBody::getBodyVelocity): omega_i = omega_{i-1} + z_i q'_i, and the origin moves with
+  /// the joint point o_i (fixed on the parent) plus omega_i x (p_i - o_i).
+  void calcBodyVelocities(const VectorN& q, const VectorN& qd, std::array<Vector6d, N>& V) const {
+    update(q);
+    using V3 = Eigen::Vector3d;
+    V3 w = V3::Zero(), v = V3::Zero(), pPrev = m_pbase;  // the base is fixed
+    for (int i = 0; i < N; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const V3 vO = v + w.cross(m_o[ui] - pPrev);
+      w += m_z[ui] * qd[i];
+      pPrev = m_pose[ui].p;
+      v = vO + w.cross(pPrev - m_o[ui]);
+      V[ui] << w, v;
+    }
+  }
+
+  /// Kinetic energy 1/2 q'^T M q' with the armature [J].
+  double calcKineticEnergy(const VectorN& q, const VectorN& qd) const {
+    return 0.5 * qd.dot(calcMassMatrix(q) * qd);
+  }
+
+  /// Gravitational potential energy -sum_i m_i g . c_i [J] (zero at the G origin).
+  double calcGravityPotential(const VectorN& q) const {
+    update(q);
+    double V = 0;
+    for (int i = 0; i < N; ++i) V -= m_j[static_cast<std::size_t>(i)].mass * m_g.dot(m_c[static_cast<std::size_t>(i)]);
+    return V;
+  }
+
   /// Recursive Newton-Euler: M q'' + C q' + G + armature q'' - sum_i J_i^T F_i [N·m], with the
   /// external spatial forces F_i acting on body i (may be null: none).
   VectorN calcInverseDynamics(const VectorN& q, const VectorN& qd, const VectorN& qdd,

@@ -13,7 +13,9 @@ add_library(exozero_human_model
   population.cpp
   subject_io.cpp
   human_report.cpp
-  human_chain.cpp)
+  human_chain.cpp
+  arm_forces.cpp
+  arm_dynamics.cpp)
 target_link_libraries(exozero_human_model
   PUBLIC exozero_core exozero_meshes exozero_simbody yaml-cpp
   PRIVATE nlohmann_json::nlohmann_json)

@@ -37,27 +37,6 @@ SimTK::Body::Rigid makeBody(const SegmentParams& s) {
 
 }  // namespace
 
-HumanArmModel::HumanArmModel(const HumanParams& p)
-    : params(p), geometry(MuscleGeometry::scaled(p.upper_arm.length, p.forearm.length)) {
-  for (int i = 0; i < kNumMuscles; ++i)
-    max_force[i] = p.muscles[static_cast<std::size_t>(i)].max_isometric_force * p.strength_factor;
-  for (int k = 0; k < kNumTorqueActuators; ++k)
-    max_torque[k] = p.torque_actuators[static_cast<std::size_t>(k)].max_torque * p.strength_factor;
-}
-
-double calcPassiveJointTorque(const JointParams& j, double q, double qd) {
-  double tau = -j.stiffness * (q - j.rest) - j.damping * qd;
-  constexpr double kRamp = 0.01;  // [rad] over which the limit damping ramps in
-  if (q > j.upper) {
-    const double pen = q - j.upper;
-    tau -= j.limit_stiffness * pen + j.limit_damping * std::min(1.0, pen / kRamp) * qd;
-  } else if (q < j.lower) {
-    const double pen = j.lower - q;
-    tau += j.limit_stiffness * pen - j.limit_damping * std::min(1.0, pen / kRamp) * qd;
-  }
-  return tau;
-}
-
 // ---------------------------------------------------------------------------------------------
 // The force element: muscles, torque actuators, reserves, passive joints; owns the Z
 // (activations) and the control discrete variable.
@@ -87,65 +66,21 @@ class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
 
   void calcForce(const State& s, SimTK::Vector_<SpatialVec>& bodyForces, SimTK::Vector_<Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
-    const HumanArmModel& m = m_h.model();
-    const SimTK::Vector& u = controls(s);
-    const ShortRangeStiffnessParams& srs = m.params.short_range_stiffness;
-    const bool withSrs = srs.enabled && u[kRefFlag] > 0.5;
-    // Muscles: each path computed once per evaluation.
-    const BodyPoses X = m_h.getBodyPoses(s);
-    const auto V = m_h.getBodyVelocities(s);
-    PathGeometry& path = m_path;  // scratch: no allocation per evaluation
-    for (int i = 0; i < kNumMuscles; ++i) {
-      const MuscleParams& mp = m.params.muscles[static_cast<std::size_t>(i)];
-      m.geometry.calcPath(i, X, path);
-      const MuscleKinematics k = human::calcMuscleKinematics(
-          mp, m.params.curves, m.max_force[i], path.length, calcPathLengtheningSpeed(path, X, V));
-      const double a = std::clamp(z(s, i), 0.0, 1.0);
-      double tension = a * k.active_factor + k.passive_force;
-      if (withSrs)
-        tension += shortRangeForce(srs, a * k.isometric_factor, mp.optimal_fiber_length,
-                                   path.length - u[kRefLength0 + i],
-                                   tendonStiffness(mp, m.params.curves, m.max_force[i], tension));
-      m_h.addPathForces(s, X, path, std::max(tension, 0.0), bodyForces);  // muscles only pull
-    }
-    // Joint torques: torque actuators, reserves, passive joints (convention order).
-    Vector5 tau = m_h.calcPassiveJointTorques(s);
-    const Vector5 q = withSrs ? m_h.getJointAngles(s) : Vector5::Zero();
-    for (int k = 0; k < kNumTorqueActuators; ++k) {
-      const int j = kTorqueActuatorDofs[static_cast<std::size_t>(k)];
-      const double tk = std::clamp(z(s, kNumMuscles + k), -1.0, 1.0) * m.max_torque[k];
-      tau[j] += tk;
-      if (withSrs) tau[j] += shortRangeTorque(srs, k, tk, q[j] - u[kRefAngle0 + j]);
-    }
-    for (int j = 0; j < kNumJoints; ++j)
-      tau[j] += std::clamp(u[kReserve0 + j], -1.0, 1.0) * m.params.reserve_max_torque;
-    applyJointTorques(s, tau, mobilityForces);
-  }
-
-  void applyJointTorques(const State& s, const Vector5& tau, SimTK::Vector& mobilityForces) const {
+    calcArmForces(m_h.model(), m_h.getArmKinematics(s), m_h.getActivations(s), m_h.getControls(s), m_path,
+                  m_out);
+    m_h.addToSystem(m_out.body, bodyForces);
     const auto u = m_h.jointUIndices(s);
     for (int k = 0; k < kNumJoints; ++k)
-      mobilityForces[u[static_cast<std::size_t>(k)]] += kSign[static_cast<std::size_t>(k)] * tau[k];
+      mobilityForces[u[static_cast<std::size_t>(k)]] += kSign[static_cast<std::size_t>(k)] * m_out.joint[k];
   }
 
   SimTK::Real calcPotentialEnergy(const State&) const override { return 0; }
 
   void realizeDynamics(const State& s) const override {
     // Activation dynamics; excitations held constant over the control period.
-    const HumanParams& p = m_h.params();
-    const SimTK::Vector& u = controls(s);
+    const ActivationVector da = calcActivationRates(m_h.params(), m_h.getControls(s), m_h.getActivations(s));
     SimTK::Vector& zdot = s.updZDot(m_forces.getMySubsystemIndex());
-    for (int i = 0; i < kNumMuscles; ++i) {
-      const MuscleParams& mp = p.muscles[static_cast<std::size_t>(i)];
-      zdot[m_z0 + i] = activationDerivative(std::clamp(u[i], 0.0, 1.0), z(s, i),
-                                            mp.activation_time_constant,
-                                            mp.deactivation_time_constant);
-    }
-    for (int k = 0; k < kNumTorqueActuators; ++k) {
-      const double tc = p.torque_actuators[static_cast<std::size_t>(k)].time_constant;
-      zdot[m_z0 + kNumMuscles + k] =
-          (std::clamp(u[kNumMuscles + k], -1.0, 1.0) - z(s, kNumMuscles + k)) / tc;
-    }
+    for (int i = 0; i < kNumZ; ++i) zdot[m_z0 + i] = da[i];
   }
 
   HumanHandles& handles() { return m_h; }
@@ -156,6 +91,7 @@ class HumanArmForceImpl : public SimTK::Force::Custom::Implementation {
   mutable SimTK::ZIndex m_z0;
   mutable SimTK::DiscreteVariableIndex m_dv;
   mutable PathGeometry m_path;  ///< scratch of calcForce (one system, one thread at a time)
+  mutable ArmForces m_out;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -308,28 +244,25 @@ MuscleVector HumanHandles::calcMuscleLengtheningSpeeds(const State& s) const {
   return v;
 }
 
-void HumanHandles::addPathForces(const State& s, const PathGeometry& path, double T,
-                                 SimTK::Vector_<SpatialVec>& F) const {
-  addPathForces(s, getBodyPoses(s), path, T, F);
+void HumanHandles::addToSystem(const std::array<SpatialVec, kNumPathBodies>& F,
+                               SimTK::Vector_<SpatialVec>& bodyForces) const {
+  bodyForces[upper_arm] += F[kUpperArm];
+  bodyForces[forearm] += F[kForearm];
 }
 
-void HumanHandles::addPathForces(const State&, const BodyPoses& X, const PathGeometry& path,
-                                 double T, SimTK::Vector_<SpatialVec>& F) const {
-  const std::array<SimTK::MobilizedBodyIndex, kNumPathBodies> mob = {
-      SimTK::GroundIndex, upper_arm, forearm};
-  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
-    const PathNode& a = path.nodes[i];
-    const PathNode& b = path.nodes[i + 1];
-    if (!a.straightToNext || a.body == b.body) continue;  // cancels within one rigid body
-    const Vec3 d = b.p_G - a.p_G;
-    const double len = d.norm();
-    if (len <= 0) continue;
-    const Vec3 f = (T / len) * d;  // pulls a towards b and b towards a
-    const auto ia = static_cast<std::size_t>(a.body), ib = static_cast<std::size_t>(b.body);
-    // At the body origin, in G (what addInStationForce adds, from the poses at hand).
-    if (a.body != kGround) F[mob[ia]] += SpatialVec((a.p_G - X[ia].p()) % f, f);
-    if (b.body != kGround) F[mob[ib]] += SpatialVec((b.p_G - X[ib].p()) % -f, -f);
-  }
+ArmKinematics HumanHandles::getArmKinematics(const State& s) const {
+  ArmKinematics k;
+  k.X = getBodyPoses(s);
+  k.V = getBodyVelocities(s);
+  k.q = getJointAngles(s);
+  k.qd = getJointSpeeds(s);
+  return k;
+}
+
+ActivationVector HumanHandles::getActivations(const State& s) const {
+  ActivationVector a;
+  for (int i = 0; i < kNumActivations; ++i) a[i] = m_impl->z(s, i);
+  return a;
 }
 
 Vector5 HumanHandles::toJointForces(const State& s, const SimTK::Vector_<SpatialVec>& F) const {
@@ -349,8 +282,11 @@ MomentArmMatrix HumanHandles::calcMomentArms(const State& s) const {
   const BodyPoses X = getBodyPoses(s);
   MomentArmMatrix r;
   for (int i = 0; i < kNumMuscles; ++i) {
+    std::array<SpatialVec, kNumPathBodies> Fp;
+    Fp.fill(SpatialVec(Vec3(0), Vec3(0)));
+    addPathForces(X, m_model->geometry.calcPath(i, X), 1.0, Fp);
     SimTK::Vector_<SpatialVec> F(m_matter->getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
-    addPathForces(s, m_model->geometry.calcPath(i, X), 1.0, F);
+    addToSystem(Fp, F);
     r.row(i) = toJointForces(s, F).transpose();
   }
   return r;
@@ -375,8 +311,11 @@ void HumanHandles::calcMomentArmsAndKinematics(const State& s, MomentArmMatrix& 
   SimTK::Vector_<SpatialVec> F(m_matter->getNumBodies());
   for (int i = 0; i < kNumMuscles; ++i) {
     m_model->geometry.calcPath(i, X, path);
+    std::array<SpatialVec, kNumPathBodies> Fp;
+    Fp.fill(SpatialVec(Vec3(0), Vec3(0)));
+    addPathForces(X, path, 1.0, Fp);
     F.setToZero();
-    addPathForces(s, X, path, 1.0, F);
+    addToSystem(Fp, F);
     r.row(i) = toJointForces(s, F).transpose();
     k[static_cast<std::size_t>(i)] = human::calcMuscleKinematics(
         params().muscles[static_cast<std::size_t>(i)], params().curves, m_model->max_force[i],

@@ -16,40 +16,12 @@
 #include <memory>
 
 #include "core/types.h"
+#include "human_model/arm_forces.h"
 #include "human_model/human_params.h"
 #include "human_model/muscle_geometry.h"
 #include "human_model/muscle_model.h"
 
 namespace exo::human {
-
-using MomentArmMatrix = Eigen::Matrix<double, kNumMuscles, kNumJoints>;
-using MuscleVector = Eigen::Matrix<double, kNumMuscles, 1>;
-using TorqueActuatorVector = Eigen::Matrix<double, kNumTorqueActuators, 1>;
-
-/// The human's inputs for one control period.
-struct HumanControls {
-  MuscleVector muscle_excitation{MuscleVector::Zero()};     ///< [0, 1]
-  TorqueActuatorVector torque_excitation{TorqueActuatorVector::Zero()};  ///< [-1, 1], kTorqueActuatorDofs
-  Vector5 reserve{Vector5::Zero()};  ///< [-1, 1] x reserve_max_torque, convention order, no dynamics
-  /// The motor plan's reference for the muscles' short-range stiffness
-  /// (ShortRangeStiffnessParams): the musculotendon lengths [m] and the joint angles [rad] of the
-  /// intended posture. Without a reference (has_reference false) no short-range force acts.
-  bool has_reference{false};
-  MuscleVector reference_length{MuscleVector::Zero()};
-  Vector5 reference_angle{Vector5::Zero()};
-};
-
-/// Immutable per-subject model data shared by the force element and the handles.
-struct HumanArmModel {
-  explicit HumanArmModel(const HumanParams& p);
-  HumanParams params;
-  MuscleGeometry geometry;
-  MuscleVector max_force;              ///< F0 x strength factor [N]
-  TorqueActuatorVector max_torque;     ///< torque-actuator limits x strength factor [N m]
-};
-
-/// Passive torque of one joint (stiffness, damping, range limits) at a convention angle [N m].
-double calcPassiveJointTorque(const JointParams& j, double q, double qdot);
 
 class HumanArmForceImpl;
 
@@ -78,6 +50,11 @@ class HumanHandles {
   TorqueActuatorVector getTorqueActivations(const SimTK::State& s) const;
   void setTorqueActivations(SimTK::State& s, const TorqueActuatorVector& a) const;
 
+  /// What the force laws read (arm_forces.h): path-body poses and velocities, joint angles and
+  /// speeds (Stage::Velocity).
+  ArmKinematics getArmKinematics(const SimTK::State& s) const;
+  /// The activations, muscles then torque actuators.
+  ActivationVector getActivations(const SimTK::State& s) const;
   /// Body poses of ground, upper arm, forearm (Stage::Position).
   BodyPoses getBodyPoses(const SimTK::State& s) const;
   /// Spatial velocities of the same bodies in G (Stage::Velocity).
@@ -116,10 +93,9 @@ class HumanHandles {
   std::array<int, kNumJoints> jointUIndices(const SimTK::State& s) const;
   /// Generalised force of body forces, convention order.
   Vector5 toJointForces(const SimTK::State& s, const SimTK::Vector_<SimTK::SpatialVec>& F) const;
-  void addPathForces(const SimTK::State& s, const PathGeometry& path, double tension,
-                     SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
-  void addPathForces(const SimTK::State& s, const BodyPoses& X, const PathGeometry& path,
-                     double tension, SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
+  /// Adds the path bodies' spatial forces to the system's body-force array.
+  void addToSystem(const std::array<SimTK::SpatialVec, kNumPathBodies>& F,
+                   SimTK::Vector_<SimTK::SpatialVec>& bodyForces) const;
   friend class HumanArmForceImpl;
 };
 

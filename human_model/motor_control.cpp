@@ -163,12 +163,9 @@ DesiredMotion IntendedMotion::evaluate(double t) const {
 
 MotorController::MotorController(const HumanParams& subject, IntendedMotion motion,
                                  MotorControlParams params)
-    : m_subject(subject), m_motion(std::move(motion)), m_params(params) {
-  validate(m_subject);
+    : m_subject((validate(subject), subject)), m_motion(std::move(motion)), m_params(params), m_arm(m_subject) {
   EXO_THROW_UNLESS(m_params.control_period > 0, "control_period must be > 0 s, got {}",
                    m_params.control_period);
-  m_internal = std::make_unique<HumanOnlySystem>(m_subject);
-  m_state = m_internal->makeState();
   // RBJ band-pass biquad (0 dB peak) at the tremor frequency and bandwidth.
   const TremorParams& tr = m_subject.tremor;
   const double w0 = 2 * kPi * tr.frequency * m_params.control_period;
@@ -232,41 +229,34 @@ Vector5 MotorController::nextTremor() {
 
 StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const Vector5& qd,
                                                          const Vector5& tau) {
-  const HumanHandles& h = m_internal->handles();
-  h.setJointAngles(m_state, q);
-  h.setJointSpeeds(m_state, qd);
-  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-  return solveAtCurrentState(tau, h.calcPassiveJointTorques(m_state));
+  m_arm.setConfiguration(q, qd);
+  return solveAtCurrentState(tau, m_arm.calcPassiveJointTorques());
 }
 
 StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau,
                                                               const Vector5& passiveJointTorque,
                                                               bool warmStart) {
-  const HumanHandles& h = m_internal->handles();
   StaticOptimizationInput in;
   if (warmStart && m_lastSolution.converged)
     in.warm_start << m_lastSolution.muscle_activation, m_lastSolution.torque_activation;
   std::array<MuscleKinematics, kNumMuscles> kin;
-  h.calcMomentArmsAndKinematics(m_state, in.moment_arms, kin);
+  m_arm.calcMomentArmsAndKinematics(in.moment_arms, kin);
   const MomentArmMatrix& r = in.moment_arms;
   MuscleVector passive;
   for (int i = 0; i < kNumMuscles; ++i) {
     in.active_factor[i] = kin[static_cast<std::size_t>(i)].active_factor;
     passive[i] = kin[static_cast<std::size_t>(i)].passive_force;
   }
-  in.max_torque = h.model().max_torque;
+  in.max_torque = m_arm.model().max_torque;
   in.reserve_max_torque = m_subject.reserve_max_torque;
   in.torque = tau - passiveJointTorque - r.transpose() * passive;
   return solveStaticOptimization(in);
 }
 
 StaticOptimizationResult MotorController::holdingSolution(const Vector5& q) {
-  const HumanHandles& h = m_internal->handles();
-  h.setJointAngles(m_state, q);
-  h.setJointSpeeds(m_state, Vector5::Zero());
-  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-  const Vector5 tau = h.calcInverseDynamics(m_state, Vector5::Zero());
-  return solveAtCurrentState(tau, h.calcPassiveJointTorques(m_state));
+  m_arm.setConfiguration(q, Vector5::Zero());
+  const Vector5 tau = m_arm.calcInverseDynamics(Vector5::Zero());
+  return solveAtCurrentState(tau, m_arm.calcPassiveJointTorques());
 }
 
 Vector5 MotorController::estimateCurrentPosture(const Sample& sensed) const {
@@ -285,7 +275,6 @@ HumanControls MotorController::update(const ArmSensing& s) {
   const double keep = std::max(m_subject.sensory_delay, m_subject.reflex.delay) + 0.1;
   while (m_history.size() > 2 && m_history[1].t < s.time - keep) m_history.pop_front();
 
-  const HumanHandles& h = m_internal->handles();
   const DesiredMotion d = m_motion.evaluate(s.time);
   // Delayed PD feedback on the sensed state of one sensory delay ago, compared with what was
   // intended for that same instant (the expected sensory consequence of the plan): comparing it
@@ -306,15 +295,12 @@ HumanControls MotorController::update(const ArmSensing& s) {
   // factors use the intended speeds and the passive joint torques the intended state, so both
   // keep acting as intrinsic damping and stiffness.
   // The short-range stiffness reference: the musculotendon lengths of the intended posture.
-  h.setJointAngles(m_state, d.q);
-  m_internal->system().realize(m_state, SimTK::Stage::Position);
-  const MuscleVector referenceLength = h.calcMuscleLengths(m_state);
+  m_arm.setConfiguration(d.q, Vector5::Zero());
+  const MuscleVector referenceLength = m_arm.calcMuscleLengths();
   m_estimate = estimateCurrentPosture(fb);
-  h.setJointAngles(m_state, m_estimate);
-  h.setJointSpeeds(m_state, d.qd);
-  m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-  const Vector5 tauFF = h.calcInverseDynamics(m_state, d.qdd);
-  const Vector5 tauFB = h.calcInverseDynamics(m_state, d.qdd + accFB) - tauFF;  // M(p) accFB
+  m_arm.setConfiguration(m_estimate, d.qd);
+  const Vector5 tauFF = m_arm.calcInverseDynamics(d.qdd);
+  const Vector5 tauFB = m_arm.calcInverseDynamics(d.qdd + accFB) - tauFF;  // M(p) accFB
   m_lastTremor = nextTremor();
   m_lastTorque = tauFF + tauFB + m_lastTremor;
   Vector5 passiveJoint;
@@ -356,10 +342,8 @@ HumanControls MotorController::update(const ArmSensing& s) {
   // static optimisation: it is involuntary.
   if (m_subject.reflex.enabled) {
     const Sample rs = delayed(s.time, m_subject.reflex.delay);
-    h.setJointAngles(m_state, rs.q);
-    h.setJointSpeeds(m_state, rs.qd);
-    m_internal->system().realize(m_state, SimTK::Stage::Velocity);
-    const MuscleVector v = h.calcMuscleLengtheningSpeeds(m_state);
+    m_arm.setConfiguration(rs.q, rs.qd);
+    const MuscleVector v = m_arm.calcMuscleLengtheningSpeeds();
     for (int i = 0; i < kNumMuscles; ++i) {
       if (!m_subject.reflex.muscles[static_cast<std::size_t>(i)]) continue;
       const double vn = v[i] / m_subject.muscles[static_cast<std::size_t>(i)].optimal_fiber_length;

@@ -23,6 +23,7 @@
 
 #include "core/rng.h"
 #include "core/types.h"
+#include "human_model/arm_dynamics.h"
 #include "human_model/human_builder.h"
 #include "human_model/static_optimization.h"
 
@@ -132,7 +133,7 @@ class MotorController {
     Vector5 q, qd;
   };
   Sample delayed(double t, double delay) const;
-  /// solveForTorque at the internal state as it is (set and realised to Velocity); update()
+  /// solveForTorque at the internal model's configuration as it is; update()
   /// warm-starts the QP from the previous period's activations.
   StaticOptimizationResult solveAtCurrentState(const Vector5& tau, const Vector5& passiveJointTorque,
                                                bool warmStart = false);
@@ -142,8 +143,7 @@ class MotorController {
   HumanParams m_subject;
   IntendedMotion m_motion;
   MotorControlParams m_params;
-  std::unique_ptr<HumanOnlySystem> m_internal;  ///< internal model of its own arm
-  SimTK::State m_state;
+  ArmDynamics m_arm;  ///< internal model of its own arm (recursive, Eigen)
   std::deque<Sample> m_history;
   StaticOptimizationResult m_lastSolution;
   Vector5 m_lastTorque{Vector5::Zero()}, m_lastTremor{Vector5::Zero()}, m_estimate{Vector5::Zero()};

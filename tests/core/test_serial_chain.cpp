@@ -146,5 +146,37 @@ TEST(SerialChain, ExternalForceEntersAsJacobianTranspose) {
   EXPECT_LT((chain.calcInverseDynamics(q, qd, qdd, &F) - expected).cwiseAbs().maxCoeff(), 1e-13);
 }
 
+TEST(SerialChain, BodyVelocitiesAreTheOriginFrameJacobianTimesQdot) {
+  // Independent: J(q) of the frame at each body origin (axis cross products) times q'.
+  Rng rng = makeRng(19);
+  const auto chain = randomChain(rng);
+  for (int n = 0; n < 20; ++n) {
+    Eigen::Vector4d q, qd;
+    for (int i = 0; i < 4; ++i) q[i] = sampleUniform(rng, -3, 3), qd[i] = sampleUniform(rng, -3, 3);
+    std::array<Eigen::Matrix<double, 6, 1>, 4> V;
+    chain.calcBodyVelocities(q, qd, V);
+    for (int b = 0; b < 4; ++b)
+      EXPECT_LT((V[static_cast<std::size_t>(b)] - chain.calcFrameJacobian(q, b, Eigen::Vector3d::Zero()) * qd)
+                    .cwiseAbs().maxCoeff(), 1e-13);
+  }
+}
+
+TEST(SerialChain, GravityTorqueIsTheGradientOfTheGravityPotential) {
+  // G(q) = dV/dq by central differences (step 1e-6: truncation ~1e-12, round-off ~1e-10).
+  Rng rng = makeRng(23);
+  const auto chain = randomChain(rng);
+  for (int n = 0; n < 10; ++n) {
+    Eigen::Vector4d q;
+    for (int i = 0; i < 4; ++i) q[i] = sampleUniform(rng, -3, 3);
+    const Eigen::Vector4d G = chain.calcGravity(q);
+    for (int i = 0; i < 4; ++i) {
+      const double h = 1e-6;
+      const Eigen::Vector4d e = h * Eigen::Vector4d::Unit(i);
+      const double dV = (chain.calcGravityPotential(q + e) - chain.calcGravityPotential(q - e)) / (2 * h);
+      EXPECT_NEAR(G[i], dV, 1e-8) << "joint " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace exo
