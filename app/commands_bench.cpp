@@ -114,12 +114,16 @@ struct Config {
   WorldKind world{WorldKind::kFull};
   IntegratorKind integrator{IntegratorKind::kRungeKuttaMerson};
   double accuracy{1e-5};
+  std::optional<coupling::Dynamics> dynamics;  ///< unset: by the integrator (coupling::resolveDynamics)
   NominalBackend nominal{control::ControllerConfig{}.nominal};
   int commandEvery{1};
   double stiffness{0};  ///< 0: the scenario's cuffs
   std::string label() const {
     std::string w = world == WorldKind::kFull ? "full world" : "exo alone (F_e at the handle)";
     if (stiffness > 0) w += fmt::format(", k={:.0e} N/m", stiffness);
+    if (dynamics == coupling::Dynamics::kSimbody &&
+        (integrator == IntegratorKind::kHeun || integrator == IntegratorKind::kMidpoint))
+      w += ", Simbody dynamics";
     if (nominal == NominalBackend::kSimbody) w += ", Simbody nominal";
     if (commandEvery > 1) w += fmt::format(", motor command every {} ms", commandEvery);
     return w;
@@ -140,11 +144,13 @@ class Bench {
     Config c;
     c.integrator = m_defaultIntegrator;
     c.accuracy = m_defaultAccuracy;
+    if (!m_scenario.dynamics.empty()) c.dynamics = coupling::parseDynamics(m_scenario.dynamics);
     return c;
   }
   static Config reference(Config c) {
     c.integrator = IntegratorKind::kRungeKuttaMerson;
     c.accuracy = 1e-9;
+    c.dynamics = coupling::Dynamics::kSimbody;
     c.nominal = NominalBackend::kSimbody;
     c.commandEvery = 1;
     return c;
@@ -163,7 +169,7 @@ class Bench {
     po.duration = duration;
     po.record = record;
     scenarios::RunPlan p = scenarios::compilePlan(s, std::move(po));
-    p.world.integrator = {c.integrator, c.accuracy};
+    p.world.integrator = {c.integrator, c.accuracy, c.dynamics};
     p.controller->config.nominal = c.nominal;
     if (c.stiffness > 0)
       for (auto& st : p.world.straps) st.stiffness = Vector3::Constant(c.stiffness);
@@ -188,6 +194,7 @@ class Bench {
     return {{"configuration", c.label()},
             {"integrator", coupling::toString(c.integrator)},
             {"accuracy", c.accuracy},
+            {"dynamics", coupling::toString(coupling::resolveDynamics({c.integrator, c.accuracy, c.dynamics}))},
             {"nominal_model", toString(c.nominal)},
             {"motor_command_every", c.commandEvery},
             {"strap_stiffness", c.stiffness > 0 ? nlohmann::json(c.stiffness) : nlohmann::json("scenario")},
@@ -209,20 +216,27 @@ class Bench {
   std::map<std::string, Timed> m_refs;
 };
 
-/// CPU time of one dynamics evaluation (realize to Acceleration, every stage recomputed) of the
-/// default world at its initial state [s].
-double evaluationCost(const scenarios::RunPlan& p) {
+/// CPU time of one dynamics evaluation of the default world at its initial state [s]: Simbody's
+/// (realize to Acceleration, every stage recomputed) or the recursive engine's (its derivative).
+double evaluationCost(scenarios::RunPlan p, coupling::Dynamics dynamics) {
+  p.world.integrator.dynamics = dynamics;
   coupling::World w(p.world);
   w.reset(p.q0, p.qdot0, std::nullopt, std::nullopt, p.human ? p.human->activations0 : human::MuscleVector::Zero());
   SimTK::State s = w.state();
+  coupling::RecursivePlant::Y y = w.plant() ? w.plant()->y() : coupling::RecursivePlant::Y::Zero(), ydot;
   const int n = 4000;
   double d = 0, best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
     const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     for (int k = 0; k < n; ++k) {
       d = -d + 1e-9;
-      s.updQ()[0] += d;  // invalidates Position and every later stage
-      w.system().realize(s, SimTK::Stage::Acceleration);
+      if (w.plant()) {
+        y[0] += d;  // a new configuration: no cached kinematics
+        w.plant()->calcDerivative(y, ydot);
+      } else {
+        s.updQ()[0] += d;  // invalidates Position and every later stage
+        w.system().realize(s, SimTK::Stage::Acceleration);
+      }
     }
     best = std::min(best, (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - c0) / n);
   }
@@ -273,7 +287,7 @@ int runBenchWorld(const BenchWorldOptions& opt) {
                                       {"default_metric_error", metricError},
                                       {"default", fmt::format("{} ({}), itsmc, {} {:.0e}, {} s", sc.name, file.string(),
                                                               coupling::toString(def.integrator), def.accuracy, defaultT)},
-                                      {"reference", "rk-merson 1e-9, motor command every period, Simbody nominal model"},
+                                      {"reference", "Simbody dynamics, rk-merson 1e-9, motor command every period, Simbody nominal model"},
                                       {"default_metrics", metrics}}.dump(2));
     return 0;
   }
@@ -296,6 +310,10 @@ int runBenchWorld(const BenchWorldOptions& opt) {
     c.integrator = i.kind;
     c.accuracy = i.accuracy;
     configs.push_back(c);
+    if (i.kind == IntegratorKind::kHeun || i.kind == IntegratorKind::kMidpoint) {
+      c.dynamics = coupling::Dynamics::kSimbody;  // the same scheme on the Simbody system
+      configs.push_back(c);
+    }
   }
   {  // the levers one at a time from the default
     Config c = def;
@@ -337,13 +355,17 @@ int runBenchWorld(const BenchWorldOptions& opt) {
                  r["status"].get<std::string>());
   }
 
-  // 4. Simbody's floor.
-  const double evalCost = evaluationCost(bench.plan(def, "itsmc", T, false));
-  const nlohmann::json floor = {{"cpu_us_per_evaluation", 1e6 * evalCost},
-                                {"realtime_factor_at_1_evaluation_per_period", sc.controlPeriod / evalCost},
-                                {"realtime_factor_at_2_evaluations_per_period", sc.controlPeriod / (2 * evalCost)},
-                                {"note", "integration alone, nothing else in the period (no sensors, controller or "
-                                         "motor control): an upper bound of the real-time factor"}};
+  // 4. The engines' floors: one evaluation of each.
+  const double evalCost = evaluationCost(bench.plan(def, "itsmc", T, false), coupling::Dynamics::kSimbody);
+  const double evalCostRecursive = evaluationCost(bench.plan(def, "itsmc", T, false), coupling::Dynamics::kRecursive);
+  auto floorJson = [&](double cost) {
+    return nlohmann::json{{"cpu_us_per_evaluation", 1e6 * cost},
+                          {"realtime_factor_at_1_evaluation_per_period", sc.controlPeriod / cost},
+                          {"realtime_factor_at_2_evaluations_per_period", sc.controlPeriod / (2 * cost)},
+                          {"note", "integration alone, nothing else in the period (no sensors, controller or "
+                                   "motor control): an upper bound of the real-time factor"}};
+  };
+  const nlohmann::json floor = floorJson(evalCost), floorRecursive = floorJson(evalCostRecursive);
 
   // 5. N independent default worlds on N threads.
   nlohmann::json scaling = nlohmann::json::array();
@@ -374,15 +396,17 @@ int runBenchWorld(const BenchWorldOptions& opt) {
 
   const unsigned cores = std::thread::hardware_concurrency();
   const double load = loadAverage();
-  const std::string defName = fmt::format("{} ({}), itsmc, {} {:.0e}, nominal model {}, motor command every period, {} s",
-                                          sc.name, file.string(), coupling::toString(def.integrator), def.accuracy,
-                                          toString(def.nominal), defaultT);
+  const std::string defName = fmt::format(
+      "{} ({}), itsmc, {} {:.0e}, {} dynamics, nominal model {}, motor command every period, {} s", sc.name,
+      file.string(), coupling::toString(def.integrator), def.accuracy,
+      coupling::toString(coupling::resolveDynamics({def.integrator, def.accuracy, def.dynamics})), toString(def.nominal),
+      defaultT);
   if (opt.json) {
     fmt::print("{}\n", nlohmann::json{{"default_realtime_factor", defaultRtf},
                                       {"default_realtime_factor_wall", defaultRtfWall},
                                       {"default_metric_error", metricError},
                                       {"default", defName},
-                                      {"reference", "rk-merson 1e-9, motor command every period, Simbody nominal model"},
+                                      {"reference", "Simbody dynamics, rk-merson 1e-9, motor command every period, Simbody nominal model"},
                                       {"default_metrics", metrics},
                                       {"simulated_seconds_per_row", T},
                                       {"quick", opt.quick},
@@ -390,11 +414,13 @@ int runBenchWorld(const BenchWorldOptions& opt) {
                                       {"load_average_1min", load},
                                       {"configurations", rows},
                                       {"simbody_floor", floor},
+                                      {"recursive_floor", floorRecursive},
                                       {"thread_scaling", scaling}}.dump(2));
   } else {
-    fmt::print("Simbody floor: one dynamics evaluation of the default world {:.1f} us CPU: at most {:.0f}x real time "
-               "at 1 evaluation per period, {:.0f}x at 2, before any control work\n",
-               1e6 * evalCost, sc.controlPeriod / evalCost, sc.controlPeriod / (2 * evalCost));
+    for (const auto& [name, cost] : {std::pair{"Simbody", evalCost}, std::pair{"recursive", evalCostRecursive}})
+      fmt::print("{} floor: one dynamics evaluation of the default world {:.2f} us CPU: at most {:.0f}x real time "
+                 "at 1 evaluation per period, {:.0f}x at 2, before any control work\n",
+                 name, 1e6 * cost, sc.controlPeriod / cost, sc.controlPeriod / (2 * cost));
     fmt::print("comparison metrics vs the reference (ISE and cuff RMS of none, gravity, itsmc): largest relative "
                "difference {:.2e}\n", metricError);
     fmt::print("machine: {} hardware threads, 1-min load average {:.2f} at the end\n", cores, load);

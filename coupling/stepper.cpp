@@ -1,5 +1,7 @@
 #include "coupling/stepper.h"
 
+#include "coupling/rk2.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -279,78 +281,38 @@ class ArkodeErkStepper final : public SundialsStepper {
 class Rk2Stepper final : public Stepper {
  public:
   Rk2Stepper(const SimTK::MultibodySystem& sys, double c, double b2, double accuracy)
-      : m_sys(sys), m_c(c), m_b1(1 - b2), m_b2(b2), m_acc(accuracy) {}
+      : m_sys(sys), m_scheme{c, b2, accuracy, c == 1.0 ? "heun" : "midpoint"} {}
   void initialize(const SimTK::State& s) override {
     m_state = s;
     m_sys.realize(m_state, SimTK::Stage::Time);
     const int n = m_state.getNY();
-    m_y0.resize(n);
-    m_y1.resize(n);
-    m_k1.resize(n);
+    for (SimTK::Vector* v : {&m_y, &m_w.y0, &m_w.y1, &m_w.k1, &m_w.k2, &m_w.ytmp}) v->resize(n);
   }
   SimTK::State& updState() override { return m_state; }
   const SimTK::State& getState() const override { return m_state; }
   bool advanceTo(double t) override {
-    double t0 = m_state.getTime();
-    if (t - t0 <= 1e-12) return true;
-    if (limitReached()) return false;
-    double h = t - t0;
-    m_sys.realize(m_state, SimTK::Stage::Acceleration);
-    m_y0 = m_state.getY();
-    m_k1 = m_state.getYDot();
-    ++m_evals;
-    const int n = m_y0.size();
-    for (int attempt = 0;; ++attempt) {
-      if (limitReached()) {  // the state where it stopped: the last accepted one
-        m_state.updY() = m_y0;
-        m_state.setTime(t0);
-        return false;
-      }
-      if (attempt > 100000 || h < 1e-10)
-        EXO_THROW("the {} step size fell below 1e-10 s at t = {:.6f} s", m_c == 1.0 ? "heun" : "midpoint", t0);
-      {
-        SimTK::Vector& y = m_state.updY();
-        for (int i = 0; i < n; ++i) y[i] = m_y0[i] + m_c * h * m_k1[i];
-      }
-      m_state.setTime(t0 + m_c * h);
+    double time = m_state.getTime();
+    m_y = m_state.getY();
+    auto rhs = [this](double ti, const SimTK::Vector& y, SimTK::Vector& ydot) {
+      m_state.updY() = y;
+      m_state.setTime(ti);
       m_sys.realize(m_state, SimTK::Stage::Acceleration);
-      ++m_evals;
-      const SimTK::Vector& k2 = m_state.getYDot();  // lives in the state's cache
-      double err = 0;
-      for (int i = 0; i < n; ++i) {
-        m_y1[i] = m_y0[i] + h * (m_b1 * m_k1[i] + m_b2 * k2[i]);
-        const double e = std::abs(h * m_b2 * (k2[i] - m_k1[i])) /
-                         (m_acc * std::max({1.0, std::abs(m_y0[i]), std::abs(m_y1[i])}));
-        err = std::max(err, std::isfinite(e) ? e : 1e300);
-      }
-      if (err > 1) {  // reject: the estimate of a first-order error goes as h^2
-        h *= std::max(0.2, 0.9 / std::sqrt(err));
-        continue;
-      }
-      ++m_steps;
-      t0 += h;
-      m_state.updY() = m_y1;
-      if (t - t0 <= 1e-12) {
-        m_state.setTime(t);
-        return true;
-      }
-      // Substepping inside this period: the next step from the accepted state.
-      m_state.setTime(t0);
-      m_y0 = m_y1;
-      m_sys.realize(m_state, SimTK::Stage::Acceleration);
-      m_k1 = m_state.getYDot();
-      ++m_evals;
-      h = std::min(t - t0, h * std::min(2.0, 0.9 / std::sqrt(std::max(err, 1e-12))));
-    }
+      ydot = m_state.getYDot();
+    };
+    const bool done = rk2Advance(m_scheme, t, time, m_y, m_w, rhs, [this] { return limitReached(); }, m_evals, m_steps);
+    m_state.updY() = m_y;
+    m_state.setTime(time);
+    return done;
   }
   std::uint64_t steps() const override { return m_steps; }
   std::uint64_t evaluations() const override { return m_evals; }
 
  private:
   const SimTK::MultibodySystem& m_sys;
-  double m_c, m_b1, m_b2, m_acc;
+  Rk2Scheme m_scheme;
   SimTK::State m_state;
-  SimTK::Vector m_y0, m_y1, m_k1;
+  SimTK::Vector m_y;
+  Rk2Work<SimTK::Vector> m_w;
   std::uint64_t m_steps{0}, m_evals{0};
 };
 

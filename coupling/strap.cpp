@@ -47,7 +47,58 @@ void springForce(const StrapParams& p, const Vector3& x, Vector3& f, double& V) 
     }
   }
 }
+
+/// Rotation vector theta_G of R_GC R_GH^T (ground).
+Vec3 rotationVector(const SimTK::Rotation& R_GC, const SimTK::Rotation& R_GH) {
+  const SimTK::Vec4 aa = (R_GC * ~R_GH).convertRotationToAngleAxis();
+  return aa[0] * Vec3(aa[1], aa[2], aa[3]);
+}
+
+/// The rotational spring's torque on the exo (ground), exactly the gradient of
+/// V = 1/2 theta_C' K theta_C, theta_C = R_GC' theta_G: a rotation d(phi) of the exo body changes
+/// theta_C by R_GC' Jr^-1(theta_G) d(phi) (Jr^-1 the inverse right Jacobian of SO(3)), so
+/// T = -Jr^-T(theta_G) R_GC K theta_C, and the human gets -T. With K = k I this is -k theta_G.
+Vec3 rotationalTorque(const StrapParams& prm, const SimTK::Rotation& R_GC, const SimTK::Rotation& R_GH) {
+  const Vec3 theta = rotationVector(R_GC, R_GH);
+  const Vec3 theta_C = ~R_GC * theta;
+  Vec3 Kth_C;
+  for (int i = 0; i < 3; ++i) Kth_C[i] = prm.rotationalStiffness[i] * theta_C[i];
+  const Vec3 g = R_GC * Kth_C;  // K theta in ground
+  const double a = theta.norm();
+  // Jr^-1 = I + 1/2 [theta] + c [theta]^2, c = 1/a^2 - (1 + cos a) / (2 a sin a) (-> 1/12).
+  const double c = a < 1e-4 ? 1.0 / 12.0 + a * a / 720.0 : 1.0 / (a * a) - (1.0 + std::cos(a)) / (2.0 * a * std::sin(a));
+  // Jr^-T g = g - 1/2 theta x g + c theta x (theta x g)   ([theta]^T = -[theta], ([theta]^2)^T = [theta]^2)
+  const Vec3 txg = theta % g;
+  return -(g - 0.5 * txg + c * (theta % txg));
+}
+
 }  // namespace
+
+CuffWrench calcCuffWrench(const StrapParams& prm, const SimTK::Transform& X_GC, const SimTK::Transform& X_GH,
+                          const Vec3& vE, const Vec3& vH, const Vec3& wE, const Vec3& wH, bool withDamping) {
+  const SimTK::Rotation& R_GC = X_GC.R();
+  const Vec3 p = X_GC.p() - X_GH.p();
+  Vector3 f_C;
+  double V;
+  springForce(prm, toE(~R_GC * p), f_C, V);
+  Vec3 F = R_GC * toS(f_C);
+  Vec3 T = rotationalTorque(prm, R_GC, X_GH.R());
+  if (withDamping) {
+    const Vec3 v_C = ~R_GC * (vE - vH);
+    Vec3 fd_C;
+    for (int i = 0; i < 3; ++i) fd_C[i] = -prm.damping[i] * v_C[i];
+    F += R_GC * fd_C;
+    T -= prm.rotationalDamping * (wE - wH);
+  }
+  T -= p % F;  // the exo-side torque that the cuff-frame deflection implies (see header)
+  CuffWrench out;
+  out.force_G = toE(F);
+  out.torque_G = toE(T);
+  out.deflection_G = toE(p);
+  const Vec3 Fc = ~R_GC * F, Tc = ~R_GC * T;
+  out.w_C << Tc[0], Tc[1], Tc[2], Fc[0], Fc[1], Fc[2];
+  return out;
+}
 
 Vector3 calcCuffForceLaw(const StrapParams& p, const Vector3& x_C, const Vector3& v_C) {
   Vector3 f;
@@ -67,6 +118,7 @@ class StrapForceImpl : public SimTK::Force::Custom::Implementation {
   const SimTK::MobilizedBody& exoBody() const { return m_exo; }
   const SimTK::MobilizedBody& humanBody() const { return m_human; }
   const SimTK::Transform& exoFrame() const { return m_X_EC; }
+  const SimTK::Transform& humanFrame() const { return m_X_HC; }
 
   void spring(const Vector3& x, Vector3& f, double& V) const { springForce(m_p, x, f, V); }
 
@@ -80,31 +132,10 @@ class StrapForceImpl : public SimTK::Force::Custom::Implementation {
                     bool withDamping) const {
     X_GC = m_exo.getBodyTransform(s) * m_X_EC;
     X_GH = m_human.getBodyTransform(s) * m_X_HC;
-    const SimTK::Rotation& R_GC = X_GC.R();
-    const Vec3 p = X_GC.p() - X_GH.p();
-    Vector3 f_C;
-    double V;
-    spring(toE(~R_GC * p), f_C, V);
-    Vec3 F = R_GC * toS(f_C);
-    Vec3 T = rotationalTorque(R_GC, X_GH.R());
-    if (withDamping) {
-      const Vec3 vE = m_exo.findStationVelocityInGround(s, m_X_EC.p());
-      const Vec3 vH = m_human.findStationVelocityInGround(s, m_X_HC.p());
-      const Vec3 v_C = ~R_GC * (vE - vH);
-      Vec3 fd_C;
-      for (int i = 0; i < 3; ++i) fd_C[i] = -m_p.damping[i] * v_C[i];
-      F += R_GC * fd_C;
-      const Vec3 w = m_exo.getBodyAngularVelocity(s) - m_human.getBodyAngularVelocity(s);
-      T -= m_p.rotationalDamping * w;
-    }
-    T -= p % F;  // the exo-side torque that the cuff-frame deflection implies (see header)
-    CuffWrench out;
-    out.force_G = toE(F);
-    out.torque_G = toE(T);
-    out.deflection_G = toE(p);
-    const Vec3 Fc = ~R_GC * F, Tc = ~R_GC * T;
-    out.w_C << Tc[0], Tc[1], Tc[2], Fc[0], Fc[1], Fc[2];
-    return out;
+    if (!withDamping) return calcCuffWrench(m_p, X_GC, X_GH, Vec3(0), Vec3(0), Vec3(0), Vec3(0), false);
+    return calcCuffWrench(m_p, X_GC, X_GH, m_exo.findStationVelocityInGround(s, m_X_EC.p()),
+                          m_human.findStationVelocityInGround(s, m_X_HC.p()), m_exo.getBodyAngularVelocity(s),
+                          m_human.getBodyAngularVelocity(s), true);
   }
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -130,30 +161,6 @@ class StrapForceImpl : public SimTK::Force::Custom::Implementation {
     double Vr = 0;
     for (int i = 0; i < 3; ++i) Vr += 0.5 * m_p.rotationalStiffness[i] * theta_C[i] * theta_C[i];
     return V + Vr;
-  }
-
-  /// Rotation vector theta_G of R_GC R_GH^T (ground).
-  static Vec3 rotationVector(const SimTK::Rotation& R_GC, const SimTK::Rotation& R_GH) {
-    const SimTK::Vec4 aa = (R_GC * ~R_GH).convertRotationToAngleAxis();
-    return aa[0] * Vec3(aa[1], aa[2], aa[3]);
-  }
-
-  /// The rotational spring's torque on the exo (ground), exactly the gradient of
-  /// V = 1/2 theta_C' K theta_C, theta_C = R_GC' theta_G: a rotation d(phi) of the exo body changes
-  /// theta_C by R_GC' Jr^-1(theta_G) d(phi) (Jr^-1 the inverse right Jacobian of SO(3)), so
-  /// T = -Jr^-T(theta_G) R_GC K theta_C, and the human gets -T. With K = k I this is -k theta_G.
-  Vec3 rotationalTorque(const SimTK::Rotation& R_GC, const SimTK::Rotation& R_GH) const {
-    const Vec3 theta = rotationVector(R_GC, R_GH);
-    const Vec3 theta_C = ~R_GC * theta;
-    Vec3 Kth_C;
-    for (int i = 0; i < 3; ++i) Kth_C[i] = m_p.rotationalStiffness[i] * theta_C[i];
-    const Vec3 g = R_GC * Kth_C;  // K theta in ground
-    const double a = theta.norm();
-    // Jr^-1 = I + 1/2 [theta] + c [theta]^2, c = 1/a^2 - (1 + cos a) / (2 a sin a) (-> 1/12).
-    const double c = a < 1e-4 ? 1.0 / 12.0 + a * a / 720.0 : 1.0 / (a * a) - (1.0 + std::cos(a)) / (2.0 * a * std::sin(a));
-    // Jr^-T g = g - 1/2 theta x g + c theta x (theta x g)   ([theta]^T = -[theta], ([theta]^2)^T = [theta]^2)
-    const Vec3 txg = theta % g;
-    return -(g - 0.5 * txg + c * (theta % txg));
   }
 
  private:
@@ -183,5 +190,6 @@ void Strap::setHumanFrame(const SimTK::Transform& X_HC) { m_impl->setHumanFrame(
 const SimTK::MobilizedBody& Strap::exoBody() const { return m_impl->exoBody(); }
 const SimTK::MobilizedBody& Strap::humanBody() const { return m_impl->humanBody(); }
 const SimTK::Transform& Strap::exoFrame() const { return m_impl->exoFrame(); }
+const SimTK::Transform& Strap::humanFrame() const { return m_impl->humanFrame(); }
 
 }  // namespace exo::coupling

@@ -35,6 +35,13 @@ struct CuffWrench {
 /// -> force on the exo [N]. The element uses the same law; cuff validation probes it directly.
 Vector3 calcCuffForceLaw(const StrapParams& p, const Vector3& x_C, const Vector3& v_C);
 
+/// The strap's law from the motion of its two frames (what the Simbody element and the recursive
+/// engine both call): the exo cuff frame X_GC and the human-side frame X_GH in ground, the
+/// velocities of their origins v_E, v_H and the two bodies' angular velocities w_E, w_H (G).
+CuffWrench calcCuffWrench(const StrapParams& p, const SimTK::Transform& X_GC, const SimTK::Transform& X_GH,
+                          const SimTK::Vec3& v_E, const SimTK::Vec3& v_H, const SimTK::Vec3& w_E,
+                          const SimTK::Vec3& w_H, bool withDamping = true);
+
 class StrapForceImpl;
 
 /// Adds one strap to the system; queries take a State realised to Velocity.
@@ -54,6 +61,8 @@ class Strap {
   const SimTK::MobilizedBody& exoBody() const;
   const SimTK::MobilizedBody& humanBody() const;
   const SimTK::Transform& exoFrame() const;
+  /// The human-side frame in its segment (set by setHumanFrame).
+  const SimTK::Transform& humanFrame() const;
 
  private:
   StrapForceImpl* m_impl;

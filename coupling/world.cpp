@@ -42,6 +42,22 @@ const char* toString(IntegratorKind k) {
   }
 }
 
+Dynamics parseDynamics(const std::string& n) {
+  if (n == "recursive") return Dynamics::kRecursive;
+  if (n == "simbody") return Dynamics::kSimbody;
+  EXO_THROW("unknown dynamics '{}': expected recursive or simbody", n);
+}
+
+const char* toString(Dynamics d) { return d == Dynamics::kRecursive ? "recursive" : "simbody"; }
+
+Dynamics resolveDynamics(const IntegratorParams& p) {
+  const bool rk2 = p.kind == IntegratorKind::kHeun || p.kind == IntegratorKind::kMidpoint;
+  if (!p.dynamics) return rk2 ? Dynamics::kRecursive : Dynamics::kSimbody;
+  EXO_THROW_UNLESS(*p.dynamics == Dynamics::kSimbody || rk2,
+                   "the recursive dynamics integrates with heun or midpoint only, got integrator {}", toString(p.kind));
+  return *p.dynamics;
+}
+
 const char* toString(StepStatus s) {
   switch (s) {
     case StepStatus::kOk: return "ok";
@@ -220,8 +236,15 @@ World::World(const WorldParams& p)
       strap.setHumanFrame(~strap.humanBody().getBodyTransform(s) * X_GC);
     }
   }
+  for (const Strap& st : m_straps)
+    m_strapPoints.push_back(p.exo.frames[static_cast<std::size_t>(p.exo.findFrame(st.params().exoFrame))].p_L);
   m_sensors = std::make_unique<SensorModel>(p.sensors, m_cuffNames, m_cuffLinks, p.controlPeriod, p.seed);
-  m_integ = makeStepper(m_system, p.integrator.kind, p.integrator.accuracy);
+  if (resolveDynamics(p.integrator) == Dynamics::kRecursive) {
+    m_plant = makePlant();
+    m_synced = m_initial;
+  } else {
+    m_integ = makeStepper(m_system, p.integrator.kind, p.integrator.accuracy);
+  }
   m_truth.cuffs.resize(m_straps.size());
   m_truth.cuffVelocityG.resize(m_straps.size());
   m_truth.cuffJacobians.assign(m_straps.size(), Matrix65::Zero());
@@ -229,6 +252,32 @@ World::World(const WorldParams& p)
 }
 
 World::~World() = default;
+
+std::unique_ptr<RecursivePlant> World::makePlant() const {
+  std::vector<RecursivePlant::StrapSpec> straps;
+  auto humanBody = [&](SimTK::MobilizedBodyIndex b) {
+    return b == m_human->upper_arm ? human::ArmDynamics::kUpperArmBody
+           : b == m_human->forearm ? human::ArmDynamics::kForearmBody : human::ArmDynamics::kHandBody;
+  };
+  for (std::size_t c = 0; c < m_straps.size(); ++c) {
+    const Strap& st = m_straps[c];
+    straps.push_back({st.params(), m_cuffLinks[c], st.exoFrame(), humanBody(st.humanBody().getMobilizedBodyIndex()),
+                      st.humanFrame()});
+  }
+  std::vector<RecursivePlant::LoadSpec> loads;
+  for (std::size_t i = 0; i < m_p.loads.size(); ++i) {
+    const ExternalLoadSite& site = m_p.loads[i];
+    if (site.body == LoadBody::kExoLink) loads.push_back({true, site.exoLink, site.point});
+    else loads.push_back({false, humanBody(m_sites[i].first), site.point});
+  }
+  Rk2Scheme scheme;
+  scheme.accuracy = m_p.integrator.accuracy;
+  if (m_p.integrator.kind == IntegratorKind::kHeun) scheme = {1.0, 0.5, m_p.integrator.accuracy, "heun"};
+  std::optional<SerialChain<kNumJoints>> exoChain;
+  if (m_exo) exoChain = m_exo->makeSerialChain(/*armature=*/true);
+  return std::make_unique<RecursivePlant>(std::move(exoChain), m_p.exo, m_human ? &m_p.human : nullptr,
+                                          std::move(straps), std::move(loads), scheme);
+}
 
 void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5> humanQ0,
                   std::optional<Vector5> humanQdot0, const human::MuscleVector& activations,
@@ -249,13 +298,34 @@ void World::reset(const Vector5& q0, const Vector5& qdot0, std::optional<Vector5
   m_applied.setZero();
   m_humanControls = {};
   for (auto& f : m_siteForces) f.setZero();
-  applyInputs(s);
-  m_integ->initialize(s);
-  m_integ->setEvaluationLimit(m_p.maxEvaluations ? m_integ->evaluations() + m_p.maxEvaluations : 0);
   m_step = 0;
   m_t0 = s.getTime();
   m_message.clear();
-  fillTruth();
+  if (m_plant) {
+    RecursivePlant::Y y = RecursivePlant::Y::Zero();
+    if (m_exo) {
+      y.segment<kNumJoints>(RecursivePlant::kQExo) = q0;
+      y.segment<kNumJoints>(RecursivePlant::kUExo) = qdot0;
+    }
+    if (m_human) {
+      y.segment<kNumJoints>(RecursivePlant::kQHuman) = humanQ0.value_or(q0);
+      y.segment<kNumJoints>(RecursivePlant::kUHuman) = humanQdot0.value_or(qdot0);
+      y.segment<human::kNumMuscles>(RecursivePlant::kZ) = activations;
+      y.segment<human::kNumTorqueActuators>(RecursivePlant::kZ + human::kNumMuscles) = torqueActivations;
+    }
+    m_plant->setState(m_t0, y);
+    m_plant->setExoTorque(m_applied);
+    m_plant->setHumanControls(m_humanControls);
+    for (std::size_t i = 0; i < m_siteForces.size(); ++i) m_plant->setLoadForce(i, m_siteForces[i]);
+    m_plant->setEvaluationLimit(m_p.maxEvaluations ? m_plant->evaluations() + m_p.maxEvaluations : 0);
+    m_syncedValid = false;
+    fillTruthRecursive();
+  } else {
+    applyInputs(s);
+    m_integ->initialize(s);
+    m_integ->setEvaluationLimit(m_p.maxEvaluations ? m_integ->evaluations() + m_p.maxEvaluations : 0);
+    fillTruth();
+  }
   if (m_exo) m_sensors->reset(m_truth.exoQ, m_truth.exoQDot, m_truth.loadCells);
 }
 
@@ -294,24 +364,61 @@ void World::fillTruth() {
   updateLoadTruth();
 }
 
+void World::fillTruthRecursive() {
+  const RecursivePlant& P = *m_plant;
+  const RecursivePlant::Y& y = P.y();
+  TruthSnapshot& tr = m_truth;
+  tr.t = P.time();
+  if (m_exo) {
+    tr.exoQ = y.segment<kNumJoints>(RecursivePlant::kQExo);
+    tr.exoQDot = y.segment<kNumJoints>(RecursivePlant::kUExo);
+  }
+  if (m_human) {
+    tr.humanQ = y.segment<kNumJoints>(RecursivePlant::kQHuman);
+    tr.humanQDot = y.segment<kNumJoints>(RecursivePlant::kUHuman);
+    tr.activations = y.segment<human::kNumMuscles>(RecursivePlant::kZ);
+    tr.torqueActivations = y.segment<human::kNumTorqueActuators>(RecursivePlant::kZ + human::kNumMuscles);
+  }
+  tr.maxStrapDeflection = 0;
+  m_tauStraps.setZero();
+  if (!m_straps.empty()) P.calcCuffs(tr.cuffs, tr.cuffVelocityG);
+  for (std::size_t c = 0; c < m_straps.size(); ++c) {
+    const CuffWrench& w = tr.cuffs[c];
+    tr.loadCells[c] = w.w_C;
+    tr.maxStrapDeflection = std::max(tr.maxStrapDeflection, w.deflection_G.norm());
+    Vector6 wG;
+    wG << w.torque_G, w.force_G;
+    tr.cuffJacobians[c] = P.exoChain().calcFrameJacobian(tr.exoQ, m_cuffLinks[c], m_strapPoints[c]);
+    m_tauStraps += tr.cuffJacobians[c].transpose() * wG;
+  }
+  tr.kineticEnergy = P.calcKineticEnergy();
+  updateLoadTruth();
+}
+
 void World::updateLoadTruth() {
   m_truth.tauInt = m_tauStraps;
   if (m_sensedSites.empty()) return;
-  const SimTK::State& s = state();
   for (std::size_t j = 0; j < m_sensedSites.size(); ++j) {
     const auto i = static_cast<std::size_t>(m_sensedSites[j]);
     const ExternalLoadSite& site = m_p.loads[i];
     const Vector3& F = m_siteForces[i];
-    const Matrix65 J = m_exo->calcFrameJacobian(s, site.exoLink, site.point);
+    Matrix65 J;
+    Vector3 f_L;  // the load cell at the site, link axes: R_GL^T F
+    if (m_plant) {
+      J = m_plant->exoChain().calcFrameJacobian(m_truth.exoQ, site.exoLink, site.point);
+      f_L = m_plant->exoChain().calcBodyPose(m_truth.exoQ, site.exoLink).R.transpose() * F;
+    } else {
+      const SimTK::State& s = state();
+      J = m_exo->calcFrameJacobian(s, site.exoLink, site.point);
+      f_L = toVector3(~m_exo->link(site.exoLink).getBodyRotation(s) * toVec3(F));
+    }
     m_truth.tauInt += J.bottomRows<3>().transpose() * F;  // a pure force at the point: w = [0; F]
-    // The load cell at the site, link axes: R_GL^T F.
-    const SimTK::Vec3 f_L = ~m_exo->link(site.exoLink).getBodyRotation(s) * toVec3(F);
     Vector6& w = m_truth.loadCells[m_straps.size() + j];
-    w << 0, 0, 0, f_L[0], f_L[1], f_L[2];
+    w << 0, 0, 0, f_L;
   }
 }
 
-void World::applyInputs(SimTK::State& s) {
+void World::applyInputs(SimTK::State& s) const {
   if (m_exo) m_exo->setActuatorTorques(s, m_applied);
   if (m_human) m_human->setControls(s, m_humanControls);
   m_loads.clearAllBodyForces(s);
@@ -328,15 +435,20 @@ Observation World::observe() {
 }
 
 void World::setExoCommand(const Vector5& u) { m_command = u; }
-void World::setHumanControls(const human::HumanControls& c) { m_humanControls = c; }
+void World::setHumanControls(const human::HumanControls& c) {
+  m_humanControls = c;
+  m_syncedValid = false;
+}
 void World::setExternalForce(int site, const Vector3& f) {
   EXO_DEMAND(site >= 0 && site < static_cast<int>(m_siteForces.size()), "load site {}", site);
   m_siteForces[static_cast<std::size_t>(site)] = f;
+  m_syncedValid = false;
   if (m_p.loads[static_cast<std::size_t>(site)].sensed) updateLoadTruth();
 }
 
 StepStatus World::step() {
   if (m_exo) m_applied = m_actuators->update(m_command);
+  if (m_plant) return stepRecursive();
   applyInputs(m_integ->updState());
   const double t0 = m_integ->getState().getTime();
   try {
@@ -365,23 +477,86 @@ StepStatus World::step() {
       return StepStatus::kDiverged;
     }
   fillTruth();
+  return checkStrapDeflection();
+}
+
+StepStatus World::stepRecursive() {
+  RecursivePlant& P = *m_plant;
+  P.setExoTorque(m_applied);
+  P.setHumanControls(m_humanControls);
+  for (std::size_t i = 0; i < m_siteForces.size(); ++i) P.setLoadForce(i, m_siteForces[i]);
+  m_syncedValid = false;
+  const double t0 = P.time();
+  try {
+    if (!P.advanceTo(m_t0 + static_cast<double>(++m_step) * m_p.controlPeriod)) {
+      m_message = fmt::format("dynamics evaluation limit ({}) reached at t = {:.6f} s: the integrator crawls",
+                              m_p.maxEvaluations, P.time());
+      return StepStatus::kEvaluationLimit;
+    }
+  } catch (const std::exception& e) {
+    m_message = fmt::format("integrator failed after t = {:.6f} s: {}", t0, e.what());
+    std::replace(m_message.begin(), m_message.end(), '\n', ' ');
+    return StepStatus::kIntegratorFailed;
+  }
+  const RecursivePlant::Y& y = P.y();
+  if (!y.allFinite()) {
+    m_message = fmt::format("non-finite state at t = {:.6f} s", P.time());
+    return StepStatus::kNonFinite;
+  }
+  const bool fast = (m_exo && y.segment<kNumJoints>(RecursivePlant::kUExo).cwiseAbs().maxCoeff() > m_p.divergenceSpeed) ||
+                    (m_human && y.segment<kNumJoints>(RecursivePlant::kUHuman).cwiseAbs().maxCoeff() > m_p.divergenceSpeed);
+  if (fast) {
+    m_message = fmt::format("diverged at t = {:.6f} s: a joint speed exceeds {} rad/s", P.time(), m_p.divergenceSpeed);
+    return StepStatus::kDiverged;
+  }
+  fillTruthRecursive();
+  return checkStrapDeflection();
+}
+
+StepStatus World::checkStrapDeflection() {
   for (std::size_t c = 0; c < m_straps.size(); ++c) {
     const double d = m_truth.cuffs[c].deflection_G.norm();
     if (d > m_p.divergenceDeflection) {
       m_message = fmt::format("diverged at t = {:.6f} s: strap {} deflection {:.3f} m > {} m",
-                              s.getTime(), m_straps[c].params().name, d, m_p.divergenceDeflection);
+                              m_truth.t, m_straps[c].params().name, d, m_p.divergenceDeflection);
       return StepStatus::kDiverged;
     }
   }
   return StepStatus::kOk;
 }
 
-double World::time() const { return m_integ->getState().getTime(); }
-const SimTK::State& World::state() const { return m_integ->getState(); }
-Vector5 World::exoQ() const { return m_exo->getQ(state()); }
-Vector5 World::exoQDot() const { return m_exo->getQDot(state()); }
-Vector5 World::humanQ() const { return m_human->getJointAngles(state()); }
-Vector5 World::humanQDot() const { return m_human->getJointSpeeds(state()); }
+double World::time() const { return m_plant ? m_plant->time() : m_integ->getState().getTime(); }
+
+const SimTK::State& World::state() const {
+  if (!m_plant) return m_integ->getState();
+  if (!m_syncedValid) {  // the recursive engine's state written into a Simbody state
+    SimTK::State& s = m_synced;
+    const RecursivePlant::Y& y = m_plant->y();
+    s.setTime(m_plant->time());
+    if (m_exo) {
+      m_exo->setQ(s, y.segment<kNumJoints>(RecursivePlant::kQExo));
+      m_exo->setQDot(s, y.segment<kNumJoints>(RecursivePlant::kUExo));
+    }
+    if (m_human) {
+      m_human->setJointAngles(s, y.segment<kNumJoints>(RecursivePlant::kQHuman));
+      m_human->setJointSpeeds(s, y.segment<kNumJoints>(RecursivePlant::kUHuman));
+      m_human->setMuscleActivations(s, y.segment<human::kNumMuscles>(RecursivePlant::kZ));
+      m_human->setTorqueActivations(s, y.segment<human::kNumTorqueActuators>(RecursivePlant::kZ + human::kNumMuscles));
+    }
+    applyInputs(s);
+    m_syncedValid = true;
+  }
+  return m_synced;
+}
+
+Vector5 World::exoQ() const { return m_plant ? m_plant->y().segment<kNumJoints>(RecursivePlant::kQExo) : m_exo->getQ(state()); }
+Vector5 World::exoQDot() const { return m_plant ? m_plant->y().segment<kNumJoints>(RecursivePlant::kUExo) : m_exo->getQDot(state()); }
+Vector5 World::humanQ() const {
+  return m_plant ? m_plant->y().segment<kNumJoints>(RecursivePlant::kQHuman) : m_human->getJointAngles(state());
+}
+Vector5 World::humanQDot() const {
+  return m_plant ? m_plant->y().segment<kNumJoints>(RecursivePlant::kUHuman) : m_human->getJointSpeeds(state());
+}
 
 double World::calcEnergy() const {
   m_system.realize(state(), SimTK::Stage::Dynamics);
@@ -393,10 +568,10 @@ double World::calcKineticEnergy() const {
   return m_system.calcKineticEnergy(state()) + (m_exo ? m_exo->calcRotorKineticEnergy(state()) : 0.0);
 }
 
-std::uint64_t World::integratorSteps() const {
-  return m_integ->steps();
-}
+std::uint64_t World::integratorSteps() const { return m_plant ? m_plant->steps() : m_integ->steps(); }
 
-std::uint64_t World::integratorEvaluations() const { return m_integ->evaluations(); }
+std::uint64_t World::integratorEvaluations() const {
+  return m_plant ? m_plant->evaluations() : m_integ->evaluations();
+}
 
 }  // namespace exo::coupling

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/simbody.h"
+#include "coupling/plant.h"
 #include "coupling/sensors.h"
 #include "coupling/stepper.h"
 #include "coupling/strap.h"
@@ -25,10 +26,24 @@ namespace exo::coupling {
 IntegratorKind parseIntegratorKind(const std::string& name);
 const char* toString(IntegratorKind kind);
 
+/// What computes the world's motion. kRecursive: our Eigen engine (coupling/plant.h), with the
+/// heun and midpoint integrators only; kSimbody: the Simbody system (every integrator; the
+/// reference). The World builds the Simbody system either way (queries, exports, energies).
+enum class Dynamics { kRecursive, kSimbody };
+/// "recursive" | "simbody"
+Dynamics parseDynamics(const std::string& name);
+const char* toString(Dynamics d);
+
 struct IntegratorParams {
   IntegratorKind kind{IntegratorKind::kRungeKuttaMerson};
   double accuracy{1e-5};  ///< Simbody's relative accuracy
+  /// Unset: recursive for heun and midpoint, Simbody for every other integrator.
+  std::optional<Dynamics> dynamics;
 };
+
+/// The engine a world with these integrator parameters runs (IntegratorParams::dynamics); throws
+/// for the recursive engine with an integrator it does not have.
+Dynamics resolveDynamics(const IntegratorParams& p);
 
 /// kEvaluationLimit: the run used WorldParams::maxEvaluations dynamics evaluations before its end
 /// (a crawling integration, e.g. a very stiff sampled subject); it ends there with this status.
@@ -110,6 +125,10 @@ class World {
 
   const WorldParams& params() const { return m_p; }
   const SimTK::MultibodySystem& system() const { return m_system; }
+  /// The engine stepping this world (IntegratorParams::dynamics).
+  Dynamics dynamics() const { return m_plant ? Dynamics::kRecursive : Dynamics::kSimbody; }
+  /// The recursive engine (null with Simbody's).
+  const RecursivePlant* plant() const { return m_plant.get(); }
   bool hasExo() const { return m_exo.has_value(); }
   bool hasHuman() const { return m_human.has_value(); }
   const ExoBuilder& exo() const { return *m_exo; }
@@ -140,6 +159,8 @@ class World {
   std::string statusMessage() const { return m_message; }
 
   double time() const;
+  /// The Simbody state of the current instant (with the recursive engine: a copy of its state,
+  /// made when asked for).
   const SimTK::State& state() const;
   Vector5 exoQ() const;
   Vector5 exoQDot() const;
@@ -154,9 +175,16 @@ class World {
   std::uint64_t integratorEvaluations() const;
 
  private:
-  void applyInputs(SimTK::State& s);
+  void applyInputs(SimTK::State& s) const;
   /// Fills m_truth from the current state (Stage::Velocity).
   void fillTruth();
+  /// The same from the recursive engine's state.
+  void fillTruthRecursive();
+  StepStatus stepRecursive();
+  /// kDiverged (with the message) when a strap's deflection exceeds the limit.
+  StepStatus checkStrapDeflection();
+  /// The straps and loads as the recursive engine takes them.
+  std::unique_ptr<RecursivePlant> makePlant() const;
   /// tau_int of the sensed load sites added to the straps' part.
   void updateLoadTruth();
 
@@ -178,7 +206,11 @@ class World {
   std::unique_ptr<NominalModel> m_kinematics;  // the sensor layer's kinematics (sensorKinematics)
   std::optional<ExoActuatorModel> m_actuators;
   std::unique_ptr<SensorModel> m_sensors;
-  std::unique_ptr<Stepper> m_integ;
+  std::unique_ptr<Stepper> m_integ;           // the Simbody engine's integrator (null: recursive)
+  std::unique_ptr<RecursivePlant> m_plant;    // the recursive engine (null: Simbody)
+  mutable SimTK::State m_synced;              // state() of the recursive engine
+  mutable bool m_syncedValid{false};
+  std::vector<Vector3> m_strapPoints;         // each strap's cuff point on its exo link [m]
   SimTK::State m_initial;
   Vector5 m_command{Vector5::Zero()}, m_applied{Vector5::Zero()};
   long m_step{0};  ///< control periods since reset: t_k = t_0 + k dt exactly, no drift

@@ -142,8 +142,7 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
  public:
   ExoJointForces(const SimTK::SimbodyMatterSubsystem& matter, std::array<SimTK::MobilizedBodyIndex, kNumJoints> links,
                  const ExoParams& p, SerialChain<kNumJoints> chain, Vector5 armature)
-      : m_matter(matter), m_links(links), m_act(p.actuators), m_limits(p.limits), m_friction(p.friction),
-        m_stops(p.jointStops), m_k(p.stopStiffness), m_d(p.stopDissipation), m_chain(std::move(chain)),
+      : m_matter(matter), m_links(links), m_p(p), m_chain(std::move(chain)),
         m_D(std::move(armature)), m_armature(m_D.maxCoeff() > 0) {}
 
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -156,13 +155,8 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
       q[static_cast<int>(i)] = Q[m_q[i]];
       u[static_cast<int>(i)] = U[m_u[i]];
     }
-    for (std::size_t i = 0; i < kNumJoints; ++i) {
-      const int j = static_cast<int>(i);
-      double f = 0;
-      if (m_friction) f -= m_act[i].viscous * u[j] + m_act[i].coulomb * std::tanh(u[j] / m_act[i].coulombVelocity);
-      if (m_stops) f += stopForce(i, q[j], u[j]);
-      mobilityForces[m_u[i]] += f;
-    }
+    const Vector5 f = calcExoJointForces(m_p, q, u);
+    for (std::size_t i = 0; i < kNumJoints; ++i) mobilityForces[m_u[i]] += f[static_cast<int>(i)];
     if (!m_armature) return;
     SerialChain<kNumJoints>::BodyForces F;
     Vector5 tauMob;
@@ -181,23 +175,14 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    if (!m_stops) return 0;
+    if (!m_p.jointStops) return 0;
     cacheIndices(s);
-    double V = 0;
-    for (std::size_t i = 0; i < kNumJoints; ++i) {
-      const double q = s.getQ()[m_q[i]];
-      const double x = q > m_limits[i].upper ? q - m_limits[i].upper : q < m_limits[i].lower ? q - m_limits[i].lower : 0.0;
-      V += 0.5 * m_k * x * x;
-    }
-    return V;
+    Vector5 q;
+    for (std::size_t i = 0; i < kNumJoints; ++i) q[static_cast<int>(i)] = s.getQ()[m_q[i]];
+    return calcExoStopPotential(m_p, q);
   }
 
  private:
-  double stopForce(std::size_t i, double q, double qd) const {
-    if (q > m_limits[i].upper) return std::min(0.0, -m_k * (q - m_limits[i].upper) * (1 + m_d * qd));
-    if (q < m_limits[i].lower) return std::max(0.0, -m_k * (q - m_limits[i].lower) * (1 - m_d * qd));
-    return 0.0;
-  }
   /// q and u indices of the five Pins (fixed once the system's model is realised).
   void cacheIndices(const SimTK::State& s) const {
     if (m_indexed) return;
@@ -211,10 +196,7 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
 
   const SimTK::SimbodyMatterSubsystem& m_matter;
   std::array<SimTK::MobilizedBodyIndex, kNumJoints> m_links;
-  std::array<ActuatorParams, kNumJoints> m_act;
-  std::array<JointRange, kNumJoints> m_limits;
-  bool m_friction, m_stops;
-  double m_k, m_d;
+  ExoParams m_p;
   SerialChain<kNumJoints> m_chain;  // the plant's links, no armature (D is added here)
   Vector5 m_D;
   bool m_armature;
@@ -224,6 +206,34 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
 };
 
 }  // namespace
+
+Vector5 calcExoJointForces(const ExoParams& p, const Vector5& q, const Vector5& u) {
+  Vector5 f = Vector5::Zero();
+  for (std::size_t i = 0; i < kNumJoints; ++i) {
+    const int j = static_cast<int>(i);
+    const ActuatorParams& a = p.actuators[i];
+    if (p.friction) f[j] -= a.viscous * u[j] + a.coulomb * std::tanh(u[j] / a.coulombVelocity);
+    if (p.jointStops) {  // Simbody's MobilityLinearStop law (never sticking)
+      const JointRange& r = p.limits[i];
+      const double k = p.stopStiffness, d = p.stopDissipation;
+      if (q[j] > r.upper) f[j] += std::min(0.0, -k * (q[j] - r.upper) * (1 + d * u[j]));
+      else if (q[j] < r.lower) f[j] += std::max(0.0, -k * (q[j] - r.lower) * (1 - d * u[j]));
+    }
+  }
+  return f;
+}
+
+double calcExoStopPotential(const ExoParams& p, const Vector5& q) {
+  if (!p.jointStops) return 0;
+  double V = 0;
+  for (std::size_t i = 0; i < kNumJoints; ++i) {
+    const JointRange& r = p.limits[i];
+    const double qi = q[static_cast<int>(i)];
+    const double x = qi > r.upper ? qi - r.upper : qi < r.lower ? qi - r.lower : 0.0;
+    V += 0.5 * p.stopStiffness * x * x;
+  }
+  return V;
+}
 
 ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces,
                        const ExoParams& params, const Transform& X_GB)

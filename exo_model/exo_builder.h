@@ -12,6 +12,12 @@
 
 namespace exo {
 
+/// The exo's joint friction (viscous + smoothed Coulomb) and joint stops at (q, q') [N m], as
+/// params enable them: what ExoBuilder's joint element applies and the recursive engine too.
+Vector5 calcExoJointForces(const ExoParams& p, const Vector5& q, const Vector5& qd);
+/// The joint stops' potential energy 1/2 k x^2 summed over the joints [J].
+double calcExoStopPotential(const ExoParams& p, const Vector5& q);
+
 /// The exo inside a Simbody system. Built once; holds only handles, every query takes the State.
 /// The five link mobilizers are Pins in joint order. The reflected rotor inertias D = diag(J_r N^2)
 /// (the "armature" of MuJoCo and Drake) are added exactly to the exo's diagonal of the mass

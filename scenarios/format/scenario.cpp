@@ -364,11 +364,16 @@ Scenario readScenario(const YamlView& root) {
     root.at("policy_period").fail("must be >= control_period");
   if (auto v = root.find("seed")) s.seed = static_cast<std::uint64_t>(v->asInt(0, 1L << 62));
   if (auto v = root.find("integrator")) {
-    v->requireKnownKeys({"kind", "accuracy"});
+    v->requireKnownKeys({"kind", "accuracy", "dynamics"});
     if (auto k = v->find("kind"))
       s.integrator = k->asEnum({"rk-merson", "rk3", "rk-feldberg", "verlet", "semi-explicit-euler2", "heun",
                                 "midpoint", "arkode-heun"});
     v->read("accuracy", s.accuracy, 1e-12, 0.1);
+    if (auto d = v->find("dynamics")) {
+      s.dynamics = d->asEnum({"recursive", "simbody"});
+      if (s.dynamics == "recursive" && s.integrator != "heun" && s.integrator != "midpoint")
+        d->fail(fmt::format("recursive integrates with heun or midpoint only, not {}: expected simbody", s.integrator));
+    }
   }
   root.read("max_evaluations_per_period", s.maxEvaluationsPerPeriod, 1.0, 1e6);
   if (auto v = root.find("subject")) readSubject(*v, s);
@@ -715,6 +720,7 @@ nlohmann::json toJson(const Scenario& s) {
   j["policy_period"] = s.policyPeriod;
   j["seed"] = s.seed;
   j["integrator"] = {{"kind", s.integrator}, {"accuracy", s.accuracy}};
+  if (!s.dynamics.empty()) j["integrator"]["dynamics"] = s.dynamics;
   j["max_evaluations_per_period"] = s.maxEvaluationsPerPeriod;
   // The subject in full (not only its preset name), so that the resolved scenario stands alone.
   j["subject"] = {{"source", s.subject},

@@ -80,6 +80,9 @@ struct Scenario {
   /// error estimate splits it (README "Speed").
   std::string integrator{"midpoint"};
   double accuracy{1e-3};
+  /// "recursive" (our Eigen engine: heun and midpoint), "simbody" (the reference, every
+  /// integrator) or empty: recursive for heun and midpoint, Simbody otherwise.
+  std::string dynamics;
   /// Per-run bound on the integrator's dynamics evaluations, per control period of the run: a
   /// run that uses more ends with status "evaluation_limit" (normal runs use 2-42; issue 17).
   double maxEvaluationsPerPeriod{100.0};

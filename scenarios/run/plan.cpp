@@ -74,6 +74,8 @@ coupling::WorldParams resolveWorldParams(const Scenario& s, bool withExo, bool w
   wp.exoShoulderOffset = s.exoShoulderOffset;
   wp.integrator.kind = coupling::parseIntegratorKind(s.integrator);
   wp.integrator.accuracy = s.accuracy;
+  if (!s.dynamics.empty()) wp.integrator.dynamics = coupling::parseDynamics(s.dynamics);
+  coupling::resolveDynamics(wp.integrator);  // validated here, once (a set-override may combine them)
   wp.controlPeriod = s.controlPeriod;
   wp.seed = s.seed;
   return wp;

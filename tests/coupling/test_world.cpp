@@ -107,7 +107,7 @@ TEST(World, OneStepSchemesTakeTwoEvaluationsPerPeriodAndAreSecondOrder) {
   vh << 0.3, -0.2, 0.4, -0.5, 0.6;
   auto finalState = [&](IntegratorKind kind, double accuracy, double period) {
     WorldParams p = conservativeWorld();
-    p.integrator = {kind, accuracy};
+    p.integrator = {kind, accuracy, std::nullopt};
     p.controlPeriod = period;
     World w(p);
     w.reset(test::neutralPosture(), Vector5::Zero(), qh, vh);
@@ -142,7 +142,7 @@ TEST(World, OneStepSchemesSplitThePeriodsWhereTheArmIsStiff) {
   auto run = [&](IntegratorKind kind, double accuracy, std::uint64_t* steps) {
     WorldParams p = alignedWorld(test::neutralPosture());
     p.withExo = false;
-    p.integrator = {kind, accuracy};
+    p.integrator = {kind, accuracy, std::nullopt};
     human::JointParams& j = p.human.joints[4];
     j.limit_damping = 50.0;  // c / I ~ 1e5 1/s for the hand about its long axis
     World w(p);
@@ -300,7 +300,7 @@ namespace {
 // change the numerics).
 void checkLimitAgainstUnlimitedRun(IntegratorKind kind, double accuracy, std::uint64_t limit) {
   WorldParams p = test::alignedWorld(test::neutralPosture());
-  p.integrator = {kind, accuracy};
+  p.integrator = {kind, accuracy, std::nullopt};
   World free(p);
   p.maxEvaluations = limit;
   World bounded(p);
