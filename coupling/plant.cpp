@@ -29,7 +29,7 @@ Vector6d spatial(const Vec3& torque, const Vec3& force) {
 RecursivePlant::RecursivePlant(std::optional<Chain> exoChain, const ExoParams& exo, const human::HumanParams* human,
                                std::vector<StrapSpec> straps, std::vector<LoadSpec> loads, Rk2Scheme scheme)
     : m_exoChain(std::move(exoChain)), m_exo(exo), m_straps(std::move(straps)), m_loads(std::move(loads)),
-      m_loadForces(m_loads.size(), Vector3::Zero()), m_scheme(scheme) {
+      m_loadWrenches(m_loads.size(), Vector6d::Zero()), m_scheme(scheme) {
   if (human) m_arm.emplace(*human, exo.gravity);  // one gravity for the whole world
   EXO_DEMAND(m_straps.empty() || (hasExo() && hasHuman()), "straps need the exo and the human");
   for (const LoadSpec& l : m_loads)
@@ -62,15 +62,17 @@ void RecursivePlant::calcForces(const Y& y, std::vector<CuffWrench>* cuffs, std:
     if (cuffs) (*cuffs)[c] = w;
     if (cuffVelocity) (*cuffVelocity)[c] = Vector3(vE[0], vE[1], vE[2]);
   }
-  // External loads: a force at a point of a body (Simbody's addForceToBodyPoint).
-  for (std::size_t i = 0; i < m_loads.size(); ++i) {
-    const Vector3& f = m_loadForces[i];
-    if (f.squaredNorm() == 0) continue;
-    const LoadSpec& l = m_loads[i];
-    const Chain& chain = l.onExo ? *m_exoChain : m_arm->chain();
-    const Vector3 r = chain.calcBodyPose(l.onExo ? qe : qh, l.body).R * l.point;
-    (l.onExo ? m_Fe : m_Fh)[static_cast<std::size_t>(l.body)] += (Vector6d() << r.cross(f), f).finished();
-  }
+  for (std::size_t i = 0; i < m_loads.size(); ++i)
+    (m_loads[i].onExo ? m_Fe : m_Fh)[static_cast<std::size_t>(m_loads[i].body)] += m_loadWrenches[i];
+}
+
+void RecursivePlant::setLoadForce(std::size_t site, const Vector3& f) {
+  // A force at a point of a body (Simbody's addForceToBodyPoint), the moment arm of now.
+  const LoadSpec& l = m_loads[site];
+  const Chain& chain = l.onExo ? *m_exoChain : m_arm->chain();
+  const Vector5 q = m_y.segment<kNumJoints>(l.onExo ? kQExo : kQHuman);
+  const Vector3 r = chain.calcBodyPose(q, l.body).R * l.point;
+  m_loadWrenches[site] << r.cross(f), f;
 }
 
 void RecursivePlant::calcDerivative(const Y& y, Y& ydot) const {

@@ -62,7 +62,9 @@ class RecursivePlant {
   /// Inputs held until changed.
   void setExoTorque(const Vector5& u) { m_u = u; }
   void setHumanControls(const human::HumanControls& c) { m_controls = c; }
-  void setLoadForce(std::size_t site, const Vector3& f_G) { m_loadForces[site] = f_G; }
+  /// The force on load site `site` [N, ground] at its point where the body is now: the wrench
+  /// about the body origin is held (zero-order hold, as Simbody's Force::DiscreteForces holds it).
+  void setLoadForce(std::size_t site, const Vector3& f_G);
 
   /// Integrates to tEnd (the rk2 pair, substepping on its error estimate). False when the
   /// evaluation limit (total count, 0 = none) was reached first; throws exo::Error when the step
@@ -91,7 +93,7 @@ class RecursivePlant {
   mutable std::optional<human::ArmDynamics> m_arm;  // holds the kinematics of the last evaluation
   std::vector<StrapSpec> m_straps;
   std::vector<LoadSpec> m_loads;
-  std::vector<Vector3> m_loadForces;
+  std::vector<Eigen::Matrix<double, 6, 1>> m_loadWrenches;  ///< held, about each body origin, G
   Rk2Scheme m_scheme;
   Rk2Work<Y> m_work;
   double m_t{0};

@@ -150,7 +150,8 @@ class World {
   void setExoCommand(const Vector5& u);
   void setHumanControls(const human::HumanControls& c);
   /// The force on load site `site` (WorldParams::loads) over the next period, in ground [N]; a
-  /// sensed site's load cell reads it at once (the truth snapshot's loadCells and tauInt).
+  /// sensed site's load cell reads it at once (the truth snapshot's loadCells and tauInt). Held as
+  /// the wrench about the body origin with the moment arm of the period's start (both engines).
   void setExternalForce(int site, const Vector3& force_G);
   /// Advances one control period and fills the truth snapshot of the new instant.
   StepStatus step();

@@ -338,6 +338,9 @@ void checkLimitAgainstUnlimitedRun(IntegratorKind kind, double accuracy, std::ui
 TEST(World, EvaluationLimitEndsTheRunWithAStatusAtThePredictedPeriod) {
   checkLimitAgainstUnlimitedRun(IntegratorKind::kRungeKuttaMerson, 1e-5, 123);
   checkLimitAgainstUnlimitedRun(IntegratorKind::kCvodeAdams, 1e-6, 400);
+  // The recursive engine's midpoint (2 evaluations per period): an odd limit falls inside a
+  // period, after its first evaluation, as for SUNDIALS.
+  checkLimitAgainstUnlimitedRun(IntegratorKind::kMidpoint, 1e-3, 123);
 }
 
 TEST(World, WithoutALimitReachedTheRunIsUnchanged) {
