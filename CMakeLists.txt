@@ -43,9 +43,12 @@ if(EXOZERO_NATIVE)
   # GCC 12's AVX-512 intrinsic headers start vectors from _mm512_undefined_*() and trip
   # -Wmaybe-uninitialized inside avx512fintrin.h wherever Eigen uses them (GCC bug 105593, fixed
   # in GCC 13): hundreds of warnings in system headers that are not ours. The portable build
-  # (scripts/sanitize.sh, scripts/tsan.sh) keeps the warning on for our code.
+  # (scripts/sanitize.sh, scripts/tsan.sh) keeps the warning on for our code. The same headers
+  # trip -Warray-bounds where Eigen runs a runtime-sized packet loop over a small fixed-size
+  # vector (a 5x5 decomposition's solve: the 8-wide load is guarded by the size and never runs);
+  # the portable build keeps that warning too, and AddressSanitizer checks the real bounds.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    add_compile_options(-Wno-maybe-uninitialized)
+    add_compile_options(-Wno-maybe-uninitialized -Wno-array-bounds)
   endif()
 endif()
 if(EXOZERO_SANITIZE)  # scripts/sanitize.sh

@@ -121,33 +121,123 @@ BoxQpResult solveBoxQp(const MatrixXd& H, const VectorXd& c, const MatrixXd& A, 
   return solveBoxQpImpl<MatrixXd, VectorXd>(H, c, A, lo, hi, x0, maxIterations);
 }
 
+namespace {
+
+constexpr int kNm = kNumMuscles, kNt = kNumTorqueActuators, kN = kNm + kNt;
+using VecN = Eigen::Matrix<double, kN, 1>;
+using MatA = Eigen::Matrix<double, kNumJoints, kN>;
+
+/// The active-set iteration of solveBoxQp (the same working-set rules, steps and tolerances) for
+/// the two static-optimisation problems, whose equality-constrained step on the free variables F
+/// has a closed form through the pseudo-inverse of the 5 x 10 matrix A_F (A with the bound
+/// variables' columns zeroed; a complete orthogonal decomposition, rank revealing, no squared
+/// condition number) instead of a dense (n_F + m)-square KKT factorisation:
+///  - phase 1, min |A x - tau|^2 (+ eps |x|^2): the step p_F = A_F^+ (tau - A x), the minimum-norm
+///    least-squares step the dense solve takes (it truncates the eps directions as round-off);
+///    bound multipliers mu = A'(A x - tau) + eps x;
+///  - phase 2, min |x|^2 s.t. A x = b: x_F* = A_F^+ (b - A_B x_B) (the minimum-norm point), and at
+///    a stationary point lambda = (A_F')^+ 2 x_F, mu = 2 x - A' lambda.
+/// `target(cod, mask, x, xStar)` gives the point the step goes to (x + p; cod holds A_F, mask is 1
+/// on the free variables) and `multipliers(cod, mask, x, mu)` the bound multipliers at a
+/// stationary point.
+template <class Target, class Multipliers>
+BoxQpResult activeSetOnBox(const MatA& A, const VecN& lo, const VecN& hi, const VecN& x0, double scale,
+                           int maxIterations, Target&& target, Multipliers&& multipliers) {
+  Eigen::CompleteOrthogonalDecomposition<MatA> cod;
+  BoxQpResult r;
+  VecN x = x0.cwiseMax(lo).cwiseMin(hi);
+  std::array<int, kN> ws{};
+  for (int i = 0; i < kN; ++i) ws[static_cast<std::size_t>(i)] = x[i] <= lo[i] ? -1 : (x[i] >= hi[i] ? 1 : 0);
+  VecN mask, xStar, mu, p;
+  for (r.iterations = 0; r.iterations < maxIterations; ++r.iterations) {
+    for (int i = 0; i < kN; ++i) mask[i] = ws[static_cast<std::size_t>(i)] == 0 ? 1.0 : 0.0;
+    cod.compute(A * mask.asDiagonal());
+    target(cod, mask, x, xStar);
+    p = mask.cwiseProduct(xStar - x);
+    if (p.cwiseAbs().maxCoeff() <= 1e-13 * (1.0 + x.cwiseAbs().maxCoeff())) {
+      multipliers(cod, mask, x, mu);
+      // Release the most violated bound (Dantzig); after kBlandAfter iterations the first
+      // violated one (Bland's rule), so that a degenerate problem cannot cycle.
+      constexpr int kBlandAfter = 50;
+      int worst = -1;
+      double worstVal = -1e-11 * scale;
+      for (int i = 0; i < kN; ++i) {
+        const int w = ws[static_cast<std::size_t>(i)];
+        const double v = w == -1 ? mu[i] : (w == 1 ? -mu[i] : 0.0);  // must be >= 0
+        if (w != 0 && v < worstVal) {
+          worstVal = v, worst = i;
+          if (r.iterations >= kBlandAfter) break;
+        }
+      }
+      if (worst < 0) {
+        r.converged = true;
+        break;
+      }
+      ws[static_cast<std::size_t>(worst)] = 0;
+      continue;
+    }
+    double alpha = 1.0;
+    int blocking = -1, blockSide = 0;
+    for (int i = 0; i < kN; ++i) {
+      if (mask[i] == 0) continue;
+      if (p[i] < 0) {
+        const double t = (lo[i] - x[i]) / p[i];
+        if (t < alpha) alpha = t, blocking = i, blockSide = -1;
+      } else if (p[i] > 0) {
+        const double t = (hi[i] - x[i]) / p[i];
+        if (t < alpha) alpha = t, blocking = i, blockSide = +1;
+      }
+    }
+    x += std::max(alpha, 0.0) * p;
+    if (blocking >= 0) {
+      x[blocking] = blockSide < 0 ? lo[blocking] : hi[blocking];
+      ws[static_cast<std::size_t>(blocking)] = blockSide;
+    }
+  }
+  r.x = x;
+  return r;
+}
+
+}  // namespace
+
 StaticOptimizationResult solveStaticOptimization(const StaticOptimizationInput& in,
                                                  double tol) {
-  constexpr int nm = kNumMuscles, nt = kNumTorqueActuators, n = nm + nt;
-  MatrixXd A = MatrixXd::Zero(kNumJoints, n);
+  constexpr int nm = kNm, nt = kNt, n = kN;
+  MatA A = MatA::Zero();
   for (int i = 0; i < nm; ++i) A.col(i) = in.moment_arms.row(i).transpose() * in.active_factor[i];
   for (int k = 0; k < nt; ++k) A(kTorqueActuatorDofs[static_cast<std::size_t>(k)], nm + k) = in.max_torque[k];
-  VectorXd lo(n), hi(n);
-  lo.head(nm).setZero();
-  hi.head(nm).setOnes();
-  lo.tail(nt).setConstant(-1.0);
-  hi.tail(nt).setOnes();
-  const VectorXd tau = in.torque;
+  VecN lo, hi;  // muscles in [0, 1], torque actuators in [-1, 1]
+  for (int i = 0; i < n; ++i) lo[i] = i < nm ? 0.0 : -1.0, hi[i] = 1.0;
+  const Vector5 tau = in.torque;
   for (int j = 0; j < kNumJoints; ++j)
     EXO_THROW_UNLESS(std::isfinite(tau[j]), "static optimisation: requested torque is not finite");
+  constexpr double eps = 1e-12;
+  using Cod = Eigen::CompleteOrthogonalDecomposition<MatA>;
 
-  // Phase 1: closest reachable torque (bounded least squares).
-  const MatrixXd H1 = A.transpose() * A + 1e-12 * MatrixXd::Identity(n, n);
-  const VectorXd c1 = -A.transpose() * tau;
-  const VectorXd start = in.warm_start.allFinite() ? VectorXd(in.warm_start) : VectorXd::Zero(n);
-  const BoxQpResult p1 = solveBoxQp(H1, c1, MatrixXd(0, n), lo, hi, start);
-  Vector5 residual = tau - A * p1.x;
+  // Phase 1: closest reachable torque (bounded least squares, H = A'A + eps I, c = -A' tau).
+  const VecN start = in.warm_start.allFinite() ? VecN(in.warm_start) : VecN::Zero();
+  const double scale1 = 1.0 + (A.transpose() * A + eps * Eigen::Matrix<double, n, n>::Identity()).cwiseAbs().maxCoeff();
+  const BoxQpResult p1 = activeSetOnBox(
+      A, lo, hi, start, scale1, 200,
+      [&](const Cod& cod, const VecN&, const VecN& x, VecN& xStar) { xStar = x + cod.solve(Vector5(tau - A * x)); },
+      [&](const Cod&, const VecN&, const VecN& x, VecN& mu) { mu = A.transpose() * (A * x - tau) + eps * x; });
+  const VecN x1 = p1.x;
+  Vector5 residual = tau - A * x1;
   StaticOptimizationResult out;
   out.reserves_used = residual.cwiseAbs().maxCoeff() > tol;
   // Phase 2: minimum sum of squared activations subject to A a = A a1 (the active-set steps
   // stay in the null space of A), from phase 1's point a1: the torque is tau when feasible,
   // otherwise the reachable torque closest to tau.
-  const BoxQpResult p2 = solveBoxQp(2.0 * MatrixXd::Identity(n, n), VectorXd::Zero(n), A, lo, hi, p1.x);
+  const Vector5 b = A * x1;
+  const BoxQpResult p2 = activeSetOnBox(
+      A, lo, hi, x1, 3.0, 200,
+      [&](const Cod& cod, const VecN& mask, const VecN& x, VecN& xStar) {
+        xStar = cod.solve(Vector5(b - A * (x - mask.cwiseProduct(x))));
+      },
+      [&](const Cod& cod, const VecN& mask, const VecN& x, VecN& mu) {
+        const Vector5 lambda = cod.transpose().solve(VecN(2.0 * mask.cwiseProduct(x)));
+        mu = 2.0 * x - A.transpose() * lambda;
+      });
   out.muscle_activation = p2.x.head(nm);
   out.torque_activation = p2.x.tail(nt);
   out.actuator_torque = A * p2.x;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "human_model/motor_control.h"
 #include "human_model/static_optimization.h"
@@ -102,6 +103,51 @@ TEST(StaticOptimization, ReproducesAFeasibleTorqueExactlyWithinBoundsWithoutRese
     EXPECT_LT((A * ref - in.torque).norm(), 1e-6);
     EXPECT_NEAR(x.squaredNorm(), ref.squaredNorm(), 1e-6 * ref.squaredNorm()) << "case " << c;
   }
+}
+
+TEST(StaticOptimization, StructuredStepsFollowTheDenseKktActiveSet) {
+  // solveStaticOptimization takes each active-set step in closed form through the 5x5 A_F A_F'
+  // (static_optimization.cpp); solveBoxQp factorises the dense KKT matrix. The same two phases
+  // through solveBoxQp must give the same activations: 400 requests at random postures of three
+  // subjects, a third of them beyond what the muscles can reach, cold and warm-started.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0;
+  int infeasible = 0, denseFailed = 0;
+  for (const char* name : {"male50", "female05", "stroke_moderate"}) {
+    const HumanParams p = makeSubject(name);
+    for (int n = 0; n < 133; ++n) {
+      const exo::Vector5 q = v5(0.6 + 0.6 * u(rng), 0.4 + 0.4 * u(rng), 0.5 * u(rng), 1.2 + 0.9 * u(rng), 0.6 * u(rng));
+      StaticOptimizationInput in = inputAt(p, q);
+      const double size = n % 3 == 0 ? 120.0 : 15.0;
+      in.torque = v5(size * u(rng), size * u(rng), 0.3 * size * u(rng), size * u(rng), 0.1 * size * u(rng));
+      if (n % 2) for (int i = 0; i < 10; ++i) in.warm_start[i] = i < kNumMuscles ? 0.5 + 0.5 * u(rng) : u(rng);
+      const StaticOptimizationResult r = solveStaticOptimization(in);
+      ASSERT_TRUE(r.converged) << name << " request " << n << " iterations " << r.iterations;
+      infeasible += r.reserves_used;
+      // The dense path.
+      const MatrixXd A = actuatorMatrix(in);
+      const VectorXd lo = bounds(false), hi = bounds(true);
+      const VectorXd start = n % 2 ? VectorXd(in.warm_start) : VectorXd::Zero(10);
+      const BoxQpResult p1 = solveBoxQp(A.transpose() * A + 1e-12 * MatrixXd::Identity(10, 10), -A.transpose() * in.torque,
+                                        MatrixXd(0, 10), lo, hi, start);
+      const BoxQpResult p2 = solveBoxQp(2.0 * MatrixXd::Identity(10, 10), VectorXd::Zero(10), A, lo, hi, p1.x);
+      if (!(p1.converged && p2.converged)) {  // the dense path cycled (seen once, phase 1): nothing to compare
+        ++denseFailed;
+        continue;
+      }
+      VectorXd x(10);
+      x << r.muscle_activation, r.torque_activation;
+      const double e = (x - p2.x).cwiseAbs().maxCoeff();
+      worst = std::max(worst, e);
+      EXPECT_LT(e, 1e-7) << name << " request " << n;
+      EXPECT_LT((r.actuator_torque - A * p2.x).cwiseAbs().maxCoeff(), 1e-6) << name << " request " << n;  // [N m]
+    }
+  }
+  std::printf("structured vs dense KKT: largest activation difference %.2e (%d of 399 requests need reserves; "
+              "the dense path did not converge on %d)\n", worst, infeasible, denseFailed);
+  EXPECT_GT(infeasible, 50);  // both regimes are exercised
+  EXPECT_LE(denseFailed, 10);  // the dense reference cycles on a few degenerate requests (ours switches to Bland's rule)
 }
 
 TEST(StaticOptimization, UsesReservesOnlyForWhatTheMusclesCannotSupply) {
