@@ -1,9 +1,10 @@
 #pragma once
 /// Recursive dynamics of a serial chain of N revolute joints, in Eigen only (no Simbody): body
 /// poses, inverse dynamics (recursive Newton-Euler), the joint-space mass matrix (composite
-/// rigid body), gravity and Coriolis torques, frame Jacobians. What an embedded controller runs
-/// for its own model (DESIGN.md section 10); Simbody stays the plant and the reference (tests
-/// compare every quantity with Simbody's to 1e-12).
+/// rigid body), gravity and Coriolis torques, frame Jacobians, body velocities, energies. What an
+/// embedded controller runs for its own model (DESIGN.md section 10), and what the world's
+/// recursive engine steps (coupling/plant.h); Simbody stays the reference (tests compare every
+/// quantity with Simbody's to 1e-12).
 ///
 /// Body i hangs from body i-1 (from the base frame for i = 0) by revolute joint i:
 ///   X_{P B_i}(q_i) = X_{P J_i} Rot(a_i, q_i) X_{J_i B_i},
