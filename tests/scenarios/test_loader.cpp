@@ -103,6 +103,9 @@ TEST(ScenarioLoader, MalformedFilesNameFileLineAndKey) {
       {"exo: {preset: seed-dh}\n", 1, "exo.preset", "anatomical"},
       {"paper_table:\n  rows:\n    pid: {ISE: 1, ITSE: 1, CE: 1, ACM: 1}\n", 3, "paper_table.rows.pid",
        "unknown controller 'pid'"},
+      {"integrator:\n  kind: rk-merson\n  dynamics: recursive\n", 3, "integrator.dynamics",
+       "heun or midpoint only, not rk-merson"},
+      {"integrator: {kind: midpoint, dynamics: mujoco}\n", 1, "integrator.dynamics", "expected one of"},
   };
   for (const Bad& b : cases) {
     try {
@@ -116,6 +119,12 @@ TEST(ScenarioLoader, MalformedFilesNameFileLineAndKey) {
       EXPECT_NE(msg.find(b.what), std::string::npos) << msg;
     }
   }
+}
+
+TEST(ScenarioLoader, DynamicsKeyChoosesTheEngine) {
+  EXPECT_EQ(loadScenarioString("duration: 1\n", "a.yaml").dynamics, "");  // by the integrator
+  EXPECT_EQ(loadScenarioString("integrator: {kind: midpoint, dynamics: simbody}\n", "b.yaml").dynamics, "simbody");
+  EXPECT_EQ(loadScenarioString("integrator: {kind: heun, dynamics: recursive}\n", "c.yaml").dynamics, "recursive");
 }
 
 TEST(ScenarioLoader, MissingFileIsAnError) {
