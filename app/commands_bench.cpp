@@ -225,13 +225,14 @@ double evaluationCost(scenarios::RunPlan p, coupling::Dynamics dynamics) {
   SimTK::State s = w.state();
   coupling::RecursivePlant::Y y = w.plant() ? w.plant()->y() : coupling::RecursivePlant::Y::Zero(), ydot;
   const int n = 4000;
-  double d = 0, best = 1e300;
+  double best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
     const double c0 = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
     for (int k = 0; k < n; ++k) {
-      d = -d + 1e-9;
+      const double d = k % 2 ? -1e-9 : 1e-9;  // every call a configuration other than the last
       if (w.plant()) {
-        y[0] += d;  // a new configuration: no cached kinematics
+        y[coupling::RecursivePlant::kQExo] += d;  // both chains: no cached kinematics
+        y[coupling::RecursivePlant::kQHuman] += d;
         w.plant()->calcDerivative(y, ydot);
       } else {
         s.updQ()[0] += d;  // invalidates Position and every later stage

@@ -106,8 +106,8 @@ TEST(StaticOptimization, ReproducesAFeasibleTorqueExactlyWithinBoundsWithoutRese
 }
 
 TEST(StaticOptimization, StructuredStepsFollowTheDenseKktActiveSet) {
-  // solveStaticOptimization takes each active-set step in closed form through the 5x5 A_F A_F'
-  // (static_optimization.cpp); solveBoxQp factorises the dense KKT matrix. The same two phases
+  // solveStaticOptimization takes each active-set step in closed form through the pseudo-inverse
+  // of A_F (static_optimization.cpp); solveBoxQp factorises the dense KKT matrix. The same two phases
   // through solveBoxQp must give the same activations: 400 requests at random postures of three
   // subjects, a third of them beyond what the muscles can reach, cold and warm-started.
   std::mt19937_64 rng(7);
