@@ -58,6 +58,7 @@ class SerialChain {
               const Eigen::Matrix3d& R_Gbase = Eigen::Matrix3d::Identity(),
               const Eigen::Vector3d& p_Gbase = Eigen::Vector3d::Zero())
       : m_j(joints), m_g(gravity_G), m_Rbase(R_Gbase), m_pbase(p_Gbase) {
+    for (std::size_t i = 0; i < m_j.size(); ++i) m_shape[i] = shapeOf(m_j[i]);
     clearScratch();
   }
 
@@ -219,12 +220,43 @@ class SerialChain {
     return c * Eigen::Matrix3d::Identity() + s * K + (1 - c) * a * a.transpose();
   }
 
+  /// A B for 3 x 3 matrices as three column combinations, which the compiler unrolls (Eigen's
+  /// lazy 3 x 3 product runs as a loop: a third of update()'s instructions went there).
+  static Eigen::Matrix3d mul(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+    Eigen::Matrix3d C;
+    for (int j = 0; j < 3; ++j) C.col(j) = A.col(0) * B(0, j) + A.col(1) * B(1, j) + A.col(2) * B(2, j);
+    return C;
+  }
+
   void clearScratch() {
     m_lastQ.setConstant(std::nan(""));
     m_o.fill(Eigen::Vector3d::Zero());
     m_z.fill(Eigen::Vector3d::Zero());
     m_c.fill(Eigen::Vector3d::Zero());
     m_I.fill(Eigen::Matrix3d::Zero());
+  }
+
+  /// What update() may skip for one joint (found once, at construction): a joint axis that is a
+  /// signed coordinate axis of J (every Simbody Pin: z; the shoulder gimbal: x, -y, z) turns two
+  /// columns of the joint frame instead of multiplying by a general rotation, and identity joint
+  /// or body frames (the gimbal's intermediate links) are not multiplied at all; nor is a
+  /// diagonal inertia as a full matrix (zero: the massless gimbal links). The results
+  /// equal the general formulas' to round-off (tests/core/test_serial_chain.cpp).
+  struct JointShape {
+    int axis{-1};         ///< 0, 1, 2: the joint axis is sign * e_axis of J; -1: a general axis
+    double sign{1};
+    bool identityPJ{false}, identityJB{false}, diagonalInertia{false}, zeroInertia{false};
+  };
+  static JointShape shapeOf(const RevoluteJointSpec& s) {
+    JointShape shape;
+    for (int k = 0; k < 3; ++k)
+      for (double sign : {1.0, -1.0})
+        if (s.axis == sign * Eigen::Vector3d::Unit(k)) shape.axis = k, shape.sign = sign;
+    shape.identityPJ = s.R_PJ == Eigen::Matrix3d::Identity();
+    shape.identityJB = s.R_JB == Eigen::Matrix3d::Identity();
+    shape.diagonalInertia = s.inertiaCom.isDiagonal(0);
+    shape.zeroInertia = s.inertiaCom.isZero(0);
+    return shape;
   }
 
   /// Poses, joint axes and points, COMs and inertias in G at q (kept for the last q).
@@ -235,15 +267,31 @@ class SerialChain {
     for (int i = 0; i < N; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       const RevoluteJointSpec& s = m_j[ui];
-      const Eigen::Matrix3d R_GJ0 = R * s.R_PJ;  // joint frame before turning
+      const JointShape& shape = m_shape[ui];
+      const Eigen::Matrix3d R_GJ0 = shape.identityPJ ? R : mul(R, s.R_PJ);  // joint frame before turning
       m_o[ui] = p + R * s.p_PJ;
-      m_z[ui] = R_GJ0 * s.axis;
-      const Eigen::Matrix3d R_GJ = R_GJ0 * rotation(s.axis, q[i]);
-      R = R_GJ * s.R_JB;
+      Eigen::Matrix3d R_GJ;
+      if (shape.axis >= 0) {
+        // Rot(sign e_k, q): e_a -> c e_a + s e_b and e_b -> -s e_a + c e_b, (k, a, b) cyclic.
+        const int k = shape.axis, a = (k + 1) % 3, b = (k + 2) % 3;
+        const double c = std::cos(q[i]), sn = shape.sign * std::sin(q[i]);
+        m_z[ui] = shape.sign * R_GJ0.col(k);
+        R_GJ.col(k) = R_GJ0.col(k);
+        R_GJ.col(a) = c * R_GJ0.col(a) + sn * R_GJ0.col(b);
+        R_GJ.col(b) = c * R_GJ0.col(b) - sn * R_GJ0.col(a);
+      } else {
+        m_z[ui] = R_GJ0 * s.axis;
+        R_GJ = mul(R_GJ0, rotation(s.axis, q[i]));
+      }
+      R = shape.identityJB ? R_GJ : mul(R_GJ, s.R_JB);
       p = m_o[ui] + R_GJ * s.p_JB;
       m_pose[ui] = {R, p};
       m_c[ui] = p + R * s.com;
-      m_I[ui] = R * s.inertiaCom * R.transpose();
+      if (shape.diagonalInertia) {
+        if (!shape.zeroInertia) m_I[ui] = mul(R * s.inertiaCom.diagonal().asDiagonal(), R.transpose());
+      } else {
+        m_I[ui] = mul(mul(R, s.inertiaCom), R.transpose());
+      }
     }
     m_lastQ = q;
   }
@@ -252,6 +300,7 @@ class SerialChain {
   Eigen::Vector3d m_g{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d m_Rbase{Eigen::Matrix3d::Identity()};
   Eigen::Vector3d m_pbase{Eigen::Vector3d::Zero()};
+  std::array<JointShape, N> m_shape{};
   // Scratch: kinematics of the last q.
   mutable VectorN m_lastQ{VectorN::Constant(std::nan(""))};
   mutable std::array<Pose, N> m_pose{};

@@ -178,5 +178,63 @@ TEST(SerialChain, GravityTorqueIsTheGradientOfTheGravityPotential) {
   }
 }
 
+TEST(SerialChain, CoordinateAxesAndIdentityFramesGiveTheGeneralFormulasResults) {
+  // The fast paths of the pose update (an axis +-e_k, identity joint or body frames, diagonal or
+  // zero inertias) against the same chain written with general axes: every joint conjugated by
+  // a random rotation Q (R_PJ Q, axis Q^T a, Q^T R_JB, Q^T p_JB) has the same body poses, but
+  // takes the general path. The mass matrix is also checked against the kinetic energy from
+  // the frame Jacobians and R I R^T formed here.
+  Rng rng = makeRng(29);
+  auto rv = [&](double s) { return Eigen::Vector3d(sampleUniform(rng, -s, s), sampleUniform(rng, -s, s), sampleUniform(rng, -s, s)); };
+  auto rot = [&] { return Eigen::AngleAxisd(sampleUniform(rng, -3, 3), rv(1).normalized()).toRotationMatrix(); };
+  std::array<RevoluteJointSpec, 6> fast;
+  for (int i = 0; i < 6; ++i) {
+    RevoluteJointSpec& s = fast[static_cast<std::size_t>(i)];
+    s.axis = (i % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(i / 2);  // +x, -x, +y, -y, +z, -z
+    if (i % 3 != 0) s.R_PJ = rot();
+    if (i % 2 != 0) s.R_JB = rot();
+    s.p_PJ = rv(0.3);
+    s.p_JB = rv(0.1);
+    if (i == 1) continue;  // a massless link
+    s.mass = sampleUniform(rng, 0.2, 3);
+    s.com = rv(0.2);
+    const Eigen::Matrix3d A = Eigen::Matrix3d::Random();
+    s.inertiaCom = i % 2 ? Eigen::Matrix3d(0.01 * (A * A.transpose() + Eigen::Matrix3d::Identity()))
+                         : Eigen::Matrix3d(rv(0.02).cwiseAbs().asDiagonal()) + 0.01 * Eigen::Matrix3d::Identity();
+    s.armature = sampleUniform(rng, 0, 0.05);
+  }
+  std::array<RevoluteJointSpec, 6> general = fast;
+  for (auto& s : general) {
+    const Eigen::Matrix3d Q = rot();
+    s.R_PJ = s.R_PJ * Q;
+    s.axis = Q.transpose() * s.axis;
+    s.R_JB = Q.transpose() * s.R_JB;
+    s.p_JB = Q.transpose() * s.p_JB;
+  }
+  const Eigen::Vector3d g(0.3, -9.8, 0.1);
+  const SerialChain<6> a(fast, g), b(general, g);
+  using V6 = Eigen::Matrix<double, 6, 1>;
+  for (int n = 0; n < 30; ++n) {
+    V6 q, qd, qdd;
+    for (int i = 0; i < 6; ++i) q[i] = sampleUniform(rng, -3, 3), qd[i] = sampleUniform(rng, -3, 3), qdd[i] = sampleUniform(rng, -9, 9);
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_LT((a.calcBodyPose(q, k).R - b.calcBodyPose(q, k).R).cwiseAbs().maxCoeff(), 1e-14);
+      EXPECT_LT((a.calcBodyPose(q, k).p - b.calcBodyPose(q, k).p).cwiseAbs().maxCoeff(), 1e-14);
+    }
+    EXPECT_LT((a.calcFrameJacobian(q, 5, fast[5].com) - b.calcFrameJacobian(q, 5, fast[5].com)).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((a.calcMassMatrix(q) - b.calcMassMatrix(q)).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_LT((a.calcInverseDynamics(q, qd, qdd) - b.calcInverseDynamics(q, qd, qdd)).cwiseAbs().maxCoeff(), 1e-12);
+    double T = 0;
+    for (int k = 0; k < 6; ++k) {
+      const auto& s = fast[static_cast<std::size_t>(k)];
+      const V6 V = a.calcFrameJacobian(q, k, s.com) * qd;
+      const Eigen::Matrix3d R = a.calcBodyPose(q, k).R;
+      T += 0.5 * s.mass * V.tail<3>().squaredNorm() + 0.5 * V.head<3>().dot(R * s.inertiaCom * R.transpose() * V.head<3>()) +
+           0.5 * s.armature * qd[k] * qd[k];
+    }
+    EXPECT_NEAR(a.calcKineticEnergy(q, qd), T, 1e-13 * std::max(1.0, T));
+  }
+}
+
 }  // namespace
 }  // namespace exo
