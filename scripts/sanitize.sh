@@ -18,4 +18,9 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/sanitizers/lsan.supp:print_suppressions=0"
 # Open MPI's launcher-less start-up probes the machine; it needs this under a sanitizer too.
 export OMPI_MCA_plm=isolated OMPI_MCA_btl_vader_single_copy_mechanism=none
-ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 3000 "$@"
+ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 3000 -LE mpi "$@"
+# The MPI cases (label mpi) on their own, with full malloc stacks: Open MPI's own leaks are suppressed by
+# library name (lsan.supp), and the fast unwinder stops at Open MPI's frame-pointer-less frames,
+# so without this their stacks would not show the library (slower, hence only here).
+ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" \
+  ctest --test-dir build-asan --output-on-failure -j1 --timeout 3000 -L mpi "$@"
