@@ -54,6 +54,12 @@ endif()
 if(EXOZERO_SANITIZE)  # scripts/sanitize.sh
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # With the instrumentation GCC 12 reports -Warray-bounds inside Simbody's Row.h / Rotation.h
+  # (its Mat33-as-Row casts in exo_builder.cpp, muscle_geometry.cpp and tests): false positives in
+  # system headers. Here AddressSanitizer checks every real bound at run time instead.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-array-bounds)
+  endif()
 endif()
 if(EXOZERO_TSAN)  # scripts/tsan.sh
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
