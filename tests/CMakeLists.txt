@@ -1,11 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # tests/<folder>/ mirrors the library folders; a folder joins once it has a CMakeLists.txt.
-foreach(folder IN LISTS EXOZERO_LIBRARY_FOLDERS ITEMS scenarios app e2e python)
+# fuzz/: the corpus replay (gcc, every build) and, with -DEXOZERO_FUZZ=ON, the libFuzzer targets.
+foreach(folder IN LISTS EXOZERO_LIBRARY_FOLDERS ITEMS scenarios app e2e python fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()
 endforeach()
-if(EXOZERO_FUZZ)
-  add_subdirectory(fuzz)  # libFuzzer targets, clang++ only (tests/fuzz/README.md)
-endif()

@@ -1,3 +1,15 @@
+# The corpus replay, in every build (gcc): each target's check (fuzz_<target>.cpp without its
+# libFuzzer entry point) run over every input of its corpus by one gtest per target.
+exozero_add_test(NAME test_fuzz_corpus
+  SOURCES test_fuzz_corpus.cpp fuzz_scenario_loader.cpp fuzz_subject_loader.cpp fuzz_exo_params.cpp
+          fuzz_training_config.cpp fuzz_policy_file.cpp fuzz_mesh_import.cpp
+  LIBS exozero_scenarios exozero_learning exozero_meshes)
+target_compile_definitions(test_fuzz_corpus PRIVATE EXOZERO_FUZZ_REPLAY
+                           EXOZERO_FUZZ_CORPORA="${CMAKE_CURRENT_SOURCE_DIR}")
+if(NOT EXOZERO_FUZZ)
+  return()
+endif()
+
 # libFuzzer targets on every loader, only with -DEXOZERO_FUZZ=ON and clang++ installed
 # (tests/fuzz/README.md). Each target's loader sources (CLANG_SOURCES) and its entry point are
 # compiled by clang++ with -fsanitize=fuzzer-no-link (coverage), then linked by the normal
