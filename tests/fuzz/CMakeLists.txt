@@ -26,6 +26,16 @@ if(NOT EXISTS "${fuzz_runtime}")
   message(FATAL_ERROR "EXOZERO_FUZZ: libFuzzer runtime not found at ${fuzz_runtime} (libclang-rt-14-dev)")
 endif()
 
+# The clang-built objects share Eigen types with the gcc-built libraries, so they must agree on
+# Eigen's alignment (EIGEN_MAX_ALIGN_BYTES follows the instruction set): with -march=native on one
+# side only, memory Eigen allocates aligned in one is freed as plain malloc memory in the other
+# (fuzz_policy_file: "double free or corruption" on its seed input). Eigen is a system header
+# (-isystem), as for gcc: its AVX-512 code has unused variables clang warns about.
+set(clang_arch "")
+if(EXOZERO_NATIVE)
+  set(clang_arch -march=native)
+endif()
+
 # exozero_add_fuzzer(NAME n [GCC_ENTRY] CLANG_SOURCES a.cpp... LIBS lib... CORPUS dir RUNS n)
 function(exozero_add_fuzzer)
   cmake_parse_arguments(F "GCC_ENTRY" "NAME;CORPUS;RUNS" "CLANG_SOURCES;LIBS" ${ARGN})
@@ -39,8 +49,8 @@ function(exozero_add_fuzzer)
     get_filename_component(stem ${src} NAME_WE)
     set(obj ${CMAKE_CURRENT_BINARY_DIR}/${F_NAME}_${stem}.o)
     add_custom_command(OUTPUT ${obj}
-      COMMAND ${EXOZERO_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer-no-link -Wall -Wextra
-              -I${PROJECT_SOURCE_DIR} -I${PROJECT_SOURCE_DIR}/tests/fuzz -I${EIGEN3_INCLUDE_DIR}
+      COMMAND ${EXOZERO_CLANGXX} -std=c++20 -O1 -g ${clang_arch} -fsanitize=fuzzer-no-link -Wall -Wextra
+              -I${PROJECT_SOURCE_DIR} -I${PROJECT_SOURCE_DIR}/tests/fuzz -isystem ${EIGEN3_INCLUDE_DIR}
               -DEXOZERO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" -c ${PROJECT_SOURCE_DIR}/${src} -o ${obj}
       DEPENDS ${PROJECT_SOURCE_DIR}/${src} IMPLICIT_DEPENDS CXX ${PROJECT_SOURCE_DIR}/${src}
       COMMENT "clang++ (libFuzzer coverage) ${src}")
