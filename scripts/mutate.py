@@ -19,6 +19,7 @@ import os
 import random
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -295,7 +296,7 @@ class Tree:
             if os.path.exists(dst) and filecmp_same(src, dst):
                 continue
             os.makedirs(os.path.dirname(dst), exist_ok=True)
-            shutil.copy2(src, dst)
+            shutil.copy(src, dst)  # a new mtime, so make rebuilds what a stopped run left mutated
         shared = os.path.join(os.path.dirname(REPO), "shared")
         link = os.path.join(self.root, "shared")
         if os.path.isdir(shared) and not os.path.exists(link):
@@ -363,7 +364,12 @@ def append_result(path, rec):
         os.fsync(f.fileno())
 
 
+def stop_on_signal(signum, _frame):
+    raise KeyboardInterrupt(f"signal {signum}")  # so the mutated file is restored (finally)
+
+
 def main():
+    signal.signal(signal.SIGTERM, stop_on_signal)
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sample", type=int, default=200, help="mutants to run (default 200)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the draw (default 1)")
