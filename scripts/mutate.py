@@ -258,13 +258,18 @@ def all_mutants(folders):
 
 
 def draw_order(pool, seed):
-    """Each folder's mutants in a seeded random order (the draw)."""
+    """Each folder's mutants in a seeded random order (the draw). Every folder's shuffle is
+    taken in the same sequence whichever folders are named, so a folder's draw does not depend
+    on the others (runs over disjoint folders can go side by side and be merged)."""
     rng = random.Random(seed)
     order = {}
-    for folder in sorted(pool):
-        ms = list(pool[folder])
+    for folder in sorted(FOLDERS):
+        ms = list(pool.get(folder, []))
+        if folder not in pool:
+            ms = [None] * len(all_mutants([folder])[folder])
         rng.shuffle(ms)
-        order[folder] = ms
+        if folder in pool:
+            order[folder] = ms
     return order
 
 
