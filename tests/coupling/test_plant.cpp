@@ -155,8 +155,13 @@ TEST(RecursivePlant, TrajectoryMatchesTheSimbodyEngineStepForStep) {
   for (IntegratorKind kind : {IntegratorKind::kMidpoint, IntegratorKind::kHeun}) {
     const auto a = runEngine(Dynamics::kRecursive, kind, 1500), b = runEngine(Dynamics::kSimbody, kind, 1500);
     ASSERT_EQ(a.size(), b.size());
-    double dq = 0, dtau = 0, dcell = 0, dke = 0;
+    double dq = 0, dtau = 0, dcell = 0, dke = 0, dv = 0, vmax = 0;
     for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].cuffVelocityG.size(), b[k].cuffVelocityG.size());
+      for (std::size_t c = 0; c < a[k].cuffVelocityG.size(); ++c) {
+        dv = std::max(dv, (a[k].cuffVelocityG[c] - b[k].cuffVelocityG[c]).cwiseAbs().maxCoeff());
+        vmax = std::max(vmax, b[k].cuffVelocityG[c].cwiseAbs().minCoeff());
+      }
       dq = std::max({dq, (a[k].exoQ - b[k].exoQ).cwiseAbs().maxCoeff(), (a[k].humanQ - b[k].humanQ).cwiseAbs().maxCoeff(),
                      (a[k].activations - b[k].activations).cwiseAbs().maxCoeff()});
       dtau = std::max(dtau, (a[k].tauInt - b[k].tauInt).cwiseAbs().maxCoeff());
@@ -165,12 +170,58 @@ TEST(RecursivePlant, TrajectoryMatchesTheSimbodyEngineStepForStep) {
       dke = std::max(dke, std::abs(a[k].kineticEnergy - b[k].kineticEnergy));
       ASSERT_EQ(a[k].t, b[k].t);
     }
-    std::printf("%s: max |dq| %.2e rad, |d tau_int| %.2e N m, |d load cell| %.2e, |d KE| %.2e J\n", toString(kind), dq,
-                dtau, dcell, dke);
+    std::printf("%s: max |dq| %.2e rad, |d tau_int| %.2e N m, |d load cell| %.2e, |d KE| %.2e J, |d cuff velocity| %.2e m/s\n",
+                toString(kind), dq, dtau, dcell, dke, dv);
     EXPECT_LT(dq, 1e-9);
     EXPECT_LT(dtau, 1e-7);
     EXPECT_LT(dcell, 1e-7);
     EXPECT_LT(dke, 1e-9);
+    // The cuffs' velocities (the apparent-impedance and cuff-power series), every axis of which
+    // moves during the reach (vmax: the largest smallest-axis speed).
+    EXPECT_LT(dv, 1e-9);  // measured 2.9e-11 m/s
+    EXPECT_GT(vmax, 1e-3);
+  }
+}
+
+TEST(World, EverySensedLoadSiteReadsItsOwnForceInItsLinkFrame) {
+  // Three sensed sites on three exo links after the straps' load cells, distinct forces: each
+  // virtual load cell reads [0; R_GL^T F] of its own site (R_GL from the Simbody state), both
+  // engines, and the straps' cells keep their own readings (equal to a world without the loads).
+  for (Dynamics d : {Dynamics::kRecursive, Dynamics::kSimbody}) {
+    WorldParams p = test::alignedWorld(test::neutralPosture());
+    p.integrator = {IntegratorKind::kMidpoint, 1e-3, d};
+    test::idealSensors(p);
+    const std::array<const char*, 3> links = {"exo_link2", "exo_link3", "exo_link4"};
+    const std::array<Vector3, 3> points = {Vector3(0.01, -0.1, 0.02), Vector3(-0.02, -0.12, 0.0), Vector3(0.0, -0.05, 0.03)};
+    const std::array<Vector3, 3> forces = {Vector3(4, -7, 2), Vector3(-3, 1, 9), Vector3(6, 5, -8)};
+    for (std::size_t j = 0; j < 3; ++j) {
+      ExternalLoadSite site = resolveLoadSite(p.exo, links[j], points[j]);
+      site.sensed = true;
+      p.loads.push_back(site);
+    }
+    World w(p);
+    w.reset(test::neutralPosture(), Vector5::Zero());
+    const std::size_t nStraps = w.straps().size();
+    ASSERT_GT(nStraps, 0u);
+    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), forces[j]);
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    const TruthSnapshot& tr = w.truth();
+    ASSERT_EQ(tr.loadCells.size(), nStraps + 3);
+    const SimTK::State& s = w.state();
+    for (std::size_t j = 0; j < 3; ++j) {
+      const int link = p.loads[j].exoLink;
+      const SimTK::Vec3 f = ~w.exo().link(link).getBodyRotation(s) * SimTK::Vec3(forces[j][0], forces[j][1], forces[j][2]);
+      const Vector6& cell = tr.loadCells[nStraps + j];
+      EXPECT_LT(cell.head<3>().norm(), 1e-15) << toString(d) << " site " << j;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(cell[3 + k], f[k], 1e-12) << toString(d) << " site " << j << " axis " << k;
+    }
+    // The straps' cells: as in the same world whose loads are zero, to what 1 ms of the loads
+    // moves the exo (a few micrometres against ~3 kN/m: <0.1 N), far below the site forces.
+    World w0(p);
+    w0.reset(test::neutralPosture(), Vector5::Zero());
+    ASSERT_EQ(w0.step(), StepStatus::kOk);
+    for (std::size_t c = 0; c < nStraps; ++c)
+      EXPECT_LT((tr.loadCells[c] - w0.truth().loadCells[c]).cwiseAbs().maxCoeff(), 0.1) << toString(d) << " strap " << c;
   }
 }
 
