@@ -42,7 +42,9 @@ TEST(World, TotalEnergyIsConservedWithDampingAndControlOff) {
 }
 
 /// 2 s of the default world, human holding the neutral posture under the paper's scenario-1
-/// disturbance on the hand, exo under itsmc; returns exo and human q at the end.
+/// disturbance on the hand with its steps moved from 2 s and 1 s to 1 s and 0.5 s (stepping at
+/// 2 s, the x component would never act in a 2 s run), exo under itsmc; returns exo and human q
+/// at the end.
 std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, double T = 2.0) {
   WorldParams p = alignedWorld(test::neutralPosture());
   p.integrator.kind = kind;
@@ -60,7 +62,7 @@ std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, doubl
     w.setExoCommand(ctrl->controller().update(obs));
     w.setHumanControls(human.update({t, w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
                                      w.human().getTorqueActivations(w.state())}));
-    w.setExternalForce(hand, Vector3(std::sin(t) * (t >= 2), 0.1 * std::cos(t) * (t >= 1), 0.2 * std::sin(t)));
+    w.setExternalForce(hand, Vector3(std::sin(t) * (t >= 1), 0.1 * std::cos(t) * (t >= 0.5), 0.2 * std::sin(t)));
     const StepStatus st = w.step();
     if (st != StepStatus::kOk) {
       ADD_FAILURE() << toString(kind) << ": " << w.statusMessage();
@@ -70,25 +72,28 @@ std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, doubl
   return {w.exoQ(), w.humanQ()};
 }
 
+// The bounds are about 10x each scheme's measured error. Within a 1 ms period the step is
+// capped by the period, so the Simbody schemes' errors hardly move with the accuracy (rk-merson
+// 7e-10 rad at 1e-5, 1.3e-9 at 9e-3): what the bounds tell apart is the method and its order.
 TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
   const auto ref = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-9);
   struct Case {
     IntegratorKind kind;
     double accuracy, tolerance;  // tolerance on max |q - q_ref| [rad] after 2 s
   };
-  for (const Case c : {Case{IntegratorKind::kRungeKuttaMerson, 1e-5, 1e-3},
-                       Case{IntegratorKind::kRungeKutta3, 1e-5, 1e-3},
-                       Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 1e-3},
-                       Case{IntegratorKind::kVerlet, 1e-5, 1e-3},
-                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2},
+  for (const Case c : {Case{IntegratorKind::kRungeKuttaMerson, 1e-5, 1e-8},     // measured 7.3e-10
+                       Case{IntegratorKind::kRungeKutta3, 1e-5, 1.5e-6},        // 1.2e-7
+                       Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 3e-8},   // 2.9e-9
+                       Case{IntegratorKind::kVerlet, 1e-5, 2.5e-5},             // 2.2e-6
+                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 6e-5},   // 5.6e-6
                        // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
-                       Case{IntegratorKind::kCvodeBdf, 1e-6, 1e-3},
-                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3},
-                       Case{IntegratorKind::kArkodeErk, 1e-6, 1e-3},
+                       Case{IntegratorKind::kCvodeBdf, 1e-6, 3e-6},             // 2.7e-7
+                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-6},           // 7.6e-8
+                       Case{IntegratorKind::kArkodeErk, 1e-6, 3e-9},            // 2.9e-10
                        // Fixed step, one per period, order 2.
-                       Case{IntegratorKind::kHeun, 1e-3, 1e-3},
-                       Case{IntegratorKind::kMidpoint, 1e-3, 1e-3},
-                       Case{IntegratorKind::kArkodeHeun, 1e-3, 1e-3}}) {
+                       Case{IntegratorKind::kHeun, 1e-3, 6e-6},                 // 6.0e-7
+                       Case{IntegratorKind::kMidpoint, 1e-3, 6e-6},             // 6.0e-7
+                       Case{IntegratorKind::kArkodeHeun, 1e-3, 6e-6}}) {        // 5.7e-7
     const auto r = runCoSim(c.kind, c.accuracy);
     const double err = std::max((r.first - ref.first).cwiseAbs().maxCoeff(),
                                 (r.second - ref.second).cwiseAbs().maxCoeff());
