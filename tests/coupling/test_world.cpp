@@ -273,22 +273,24 @@ TEST(World, HumanAloneHoldsAPostureUnderGravity) {
     ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
     worst = std::max(worst, (w.humanQ() - q0).cwiseAbs().maxCoeff());
   }
-  std::printf("human alone, 1 s hold from equilibrium: max joint deviation %.4f deg\n", worst * 180 / M_PI);
-  EXPECT_LT(worst, 0.1 * M_PI / 180);
-  // From zero activations the arm first sags under gravity, then the feedback brings it back.
+  std::printf("human alone, 1 s hold from equilibrium: max joint deviation %.2e rad\n", worst);
+  EXPECT_LT(worst, 1e-13);  // measured 3.5e-16 rad: the equilibrium is exact up to round-off
+  // From zero activations the arm first sags under gravity (peak at 0.07 s), then the feedback
+  // brings it back: the deviation over the last 0.5 s is a small fraction of the sag.
   w.reset(q0, Vector5::Zero());
   human.reset();
-  double sag = 0;
+  double sag = 0, late = 0;  // max deviation over the whole run, over t in (1, 1.5] s [rad]
   for (int k = 0; k < 1500; ++k) {
     w.setHumanControls(human.update({w.time(), w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
                                      w.human().getTorqueActivations(w.state())}));
     ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
-    sag = std::max(sag, (w.humanQ() - q0).cwiseAbs().maxCoeff());
+    const double d = (w.humanQ() - q0).cwiseAbs().maxCoeff();
+    sag = std::max(sag, d);
+    if (w.time() > 1.0 + 1e-9) late = std::max(late, d);
   }
-  const double final = (w.humanQ() - q0).cwiseAbs().maxCoeff();
-  std::printf("from zero activation: max sag %.3f deg, after 1.5 s %.3f deg\n", sag * 180 / M_PI, final * 180 / M_PI);
-  EXPECT_GT(sag, final);
-  EXPECT_LT(final, 1.0 * M_PI / 180);
+  std::printf("from zero activation: max sag %.3e rad, max deviation over the last 0.5 s %.3e rad\n", sag, late);
+  EXPECT_GT(sag, 1e-3);  // measured 2.3e-3 rad (0.134 deg)
+  EXPECT_LT(late, 3e-6);  // measured 2.7e-7 rad
 }
 
 }  // namespace
