@@ -23,8 +23,30 @@ Vector6 someWrench() {
   return w;
 }
 
+/// tau_int by virtual work, independent of the Jacobian: the wrench [torque; force] at the cuff
+/// origin, rotated to ground, does tau_i = m . omega_i + f . dp/dq_i per unit dq_i, with dp/dq_i
+/// and omega_i (skew(omega_i) = dR/dq_i R^T) by central differences of the forward kinematics.
+Vector5 calcVirtualWorkTorque(const NominalModel& kin, const Vector5& q, const std::string& cuff, const Vector6& w_C) {
+  const int link = kin.params().frames[static_cast<std::size_t>(kin.params().findFrame(cuff))].link;
+  const Matrix3 R = kin.calcLinkRotation(q, link);
+  const Vector3 m_G = R * w_C.head<3>(), f_G = R * w_C.tail<3>();
+  const double h = 1e-6;
+  Vector5 tau;
+  for (int i = 0; i < kNumJoints; ++i) {
+    Vector5 qp = q, qm = q;
+    qp[i] += h;
+    qm[i] -= h;
+    const Vector3 dp = (kin.calcFramePosition(qp, cuff) - kin.calcFramePosition(qm, cuff)) / (2 * h);
+    const Matrix3 W = (kin.calcLinkRotation(qp, link) - kin.calcLinkRotation(qm, link)) / (2 * h) * R.transpose();
+    const Vector3 omega(W(2, 1), W(0, 2), W(1, 0));
+    tau[i] = m_G.dot(omega) + f_G.dot(dp);
+  }
+  return tau;
+}
+
 TEST(Sensors, IdealPresetPassesTheTruthThrough) {
   const NominalModel kin(makeExoParams(KinematicPreset::kAnatomical));
+  double worst = 0;
   SensorModel m(idealSensors(), kCuff, kLink, kDt, 3);
   Vector5 q = test::neutralPosture();
   m.reset(q, Vector5::Zero(), {someWrench()});
@@ -34,7 +56,43 @@ TEST(Sensors, IdealPresetPassesTheTruthThrough) {
     const Observation o = m.measure(k * kDt, q, {w}, kin);
     EXPECT_EQ(o.q, q);
     EXPECT_EQ(o.cuffs[0].w_C, w);
-    EXPECT_EQ(o.tauInt, calcInteractionTorque(kin, q, kCuff, {w}));
+    const Vector5 expected = calcVirtualWorkTorque(kin, q, kCuff[0], w);
+    const double e = (o.tauInt - expected).cwiseAbs().maxCoeff() / expected.cwiseAbs().maxCoeff();
+    worst = std::max(worst, e);
+    EXPECT_LT(e, 3e-9) << k;  // measured 8.8e-11 relative: the central differences' round-off
+  }
+  std::printf("ideal sensors: tau_int vs virtual work, largest relative difference %.2e\n", worst);
+}
+
+// The same over the joint ranges of both presets, with every frame of the exo loaded at once
+// by random wrenches (the sum over cuffs).
+TEST(Sensors, InteractionTorqueIsTheVirtualWorkOfTheCuffWrenchesOverTheJointRanges) {
+  for (KinematicPreset preset : {KinematicPreset::kAnatomical, KinematicPreset::kSeedDh}) {
+    const ExoParams p = makeExoParams(preset);
+    const NominalModel kin(p);
+    std::vector<std::string> names;
+    for (const ExoFrameSpec& f : p.frames) names.push_back(f.name);
+    Rng rng = makeRng(21);
+    double worst = 0;
+    for (int n = 0; n < 200; ++n) {
+      Vector5 q;
+      for (int i = 0; i < kNumJoints; ++i)
+        q[i] = sampleUniform(rng, p.limits[static_cast<std::size_t>(i)].lower, p.limits[static_cast<std::size_t>(i)].upper);
+      std::vector<Vector6> w;
+      Vector5 expected = Vector5::Zero();
+      for (const std::string& c : names) {
+        Vector6 wc;
+        for (int i = 0; i < 6; ++i) wc[i] = sampleUniform(rng, -1, 1) * (i < 3 ? 0.5 : 20.0);  // [N m], [N]
+        w.push_back(wc);
+        expected += calcVirtualWorkTorque(kin, q, c, wc);
+      }
+      const double e = (calcInteractionTorque(kin, q, names, w) - expected).cwiseAbs().maxCoeff() /
+                       expected.cwiseAbs().maxCoeff();
+      worst = std::max(worst, e);
+      EXPECT_LT(e, 1e-8) << toString(preset) << " at " << q.transpose();  // measured 8.1e-10 (seed-dh)
+    }
+    std::printf("%s: tau_int vs virtual work over the joint ranges, largest relative difference %.2e\n",
+                toString(preset), worst);
   }
 }
 
