@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <array>
 #include <map>
@@ -233,11 +234,18 @@ TEST(MuscleStrength, MaxIsometricElbowFlexionOfMale50IsInThePublishedRangeAndSca
 }
 
 // Cross-check of the parameter table against OpenSim's arm26.osim (CC BY 3.0), parsed here
-// with plain text matching, independent of the library.
+// with plain text matching, independent of the library. A clone without the shared reference
+// skips it; under CI (environment variable CI set, other than "0" or "false") a missing
+// reference fails, so that CI cannot pass without the cross-check.
 TEST(Arm26, MuscleParametersMatchTheReferenceModelFile) {
   const std::string path = std::string(EXOZERO_SHARED_REFERENCE_DIR) + "/arm26.osim";
   std::ifstream in(path);
-  if (!in) GTEST_SKIP() << "reference model not found at " << path << "; cross-check skipped";
+  if (!in) {
+    const char* ci = std::getenv("CI");
+    if (ci && *ci && std::string(ci) != "0" && std::string(ci) != "false")
+      FAIL() << "reference model not found at " << path << " (CI=" << ci << ": the cross-check must run)";
+    GTEST_SKIP() << "reference model not found at " << path << "; cross-check skipped";
+  }
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
