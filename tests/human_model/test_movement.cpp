@@ -159,23 +159,63 @@ TEST(ImpairedSubjects, PresetsApplyTheirWeaknessRangeAndSpasticity) {
   EXPECT_THROW(applyImpairment(p, none), exo::Error);  // no elbow motion left
 }
 
-// The population sampler's impairment: with probability 1 every subject is weaker and has
-// narrower ranges; with probability 0 subjects are exactly those drawn without the option.
+// The population sampler's impairment (human_model/README.md, "Population sampler"): with
+// probability 1 every subject gets a severity s ~ U[0, 1], each muscle group's strength
+// U[1 - 0.6 s, 1 - 0.2 s] (strictly weaker for s > 0), ranges narrowed by s times
+// stroke_moderate's narrowing (flexion 0.9, abduction 0.4, external rotation 0.7, elbow 0.26,
+// supination 0.6 rad) and the elbow flexors spastic for s > 0.5. The elbow's lost extension
+// gives s; every other change is checked against it. The draws before the impairment's are
+// those of the sampler without it.
 TEST(ImpairedSubjects, PopulationSamplerDrawsImpairmentsAndLeavesOthersUnchanged) {
   PopulationParams all;
   all.impairment_probability = 1.0;
   const PopulationSampler healthy(11), impaired(11, all);
   int spastic = 0;
+  double sMin = 1, sMax = 0;
   for (std::uint64_t i = 0; i < 40; ++i) {
     const HumanParams a = healthy.sample(i), b = impaired.sample(i);
+    SCOPED_TRACE(i);
     EXPECT_EQ(a.body_mass, b.body_mass);  // same draws before the impairment's
-    EXPECT_LE(b.torque_actuators[1].max_torque, a.torque_actuators[1].max_torque);
-    EXPECT_LE(b.muscles[4].max_isometric_force, a.muscles[4].max_isometric_force);
-    EXPECT_LE(b.joints[0].upper, a.joints[0].upper);
-    EXPECT_GE(b.joints[3].lower, a.joints[3].lower);
+    const double s = (b.joints[3].lower - a.joints[3].lower) / 0.26;
+    ASSERT_GT(s, 0.0);
+    ASSERT_LT(s, 1.0);
+    sMin = std::min(sMin, s), sMax = std::max(sMax, s);
+    EXPECT_NEAR(b.joints[0].upper, a.joints[0].upper - 0.9 * s, 1e-12);
+    EXPECT_NEAR(b.joints[1].upper, a.joints[1].upper - 0.4 * s, 1e-12);
+    EXPECT_NEAR(b.joints[2].lower, a.joints[2].lower + 0.7 * s, 1e-12);
+    EXPECT_NEAR(b.joints[4].lower, a.joints[4].lower + 0.6 * s, 1e-12);
+    for (int j = 0; j < exo::kNumJoints; ++j) {  // only one end of each range moves
+      const bool upperMoves = j < 2;
+      EXPECT_EQ(upperMoves ? b.joints[static_cast<std::size_t>(j)].lower : b.joints[static_cast<std::size_t>(j)].upper,
+                upperMoves ? a.joints[static_cast<std::size_t>(j)].lower : a.joints[static_cast<std::size_t>(j)].upper) << j;
+    }
+    // Strength ratio of each group: the four torque actuators and the two muscle groups.
+    std::vector<double> ratios;
+    for (int k = 0; k < 4; ++k)
+      ratios.push_back(b.torque_actuators[static_cast<std::size_t>(k)].max_torque /
+                       a.torque_actuators[static_cast<std::size_t>(k)].max_torque);
+    for (int m = 0; m < kNumMuscles; ++m) {
+      const double r = b.muscles[static_cast<std::size_t>(m)].max_isometric_force /
+                       a.muscles[static_cast<std::size_t>(m)].max_isometric_force;
+      if (m % 3) EXPECT_NEAR(r, ratios.back(), 1e-12) << "muscle " << m << ": one factor per group";
+      else ratios.push_back(r);
+    }
+    for (double r : ratios) {
+      EXPECT_LT(r, 1.0);  // strictly weaker
+      EXPECT_GE(r, 1 - 0.6 * s - 1e-12);
+      EXPECT_LE(r, 1 - 0.2 * s + 1e-12);
+    }
+    EXPECT_EQ(b.reflex.enabled, s > 0.5);
+    if (s > 0.5) {
+      EXPECT_TRUE(b.reflex.muscles[0] && b.reflex.muscles[1] && b.reflex.muscles[2]);  // the elbow flexors
+      EXPECT_FALSE(b.reflex.muscles[3] || b.reflex.muscles[4] || b.reflex.muscles[5]);
+    }
     spastic += b.reflex.enabled;
     EXPECT_FALSE(a.reflex.enabled);
   }
+  std::printf("40 impaired subjects: severity %.3f..%.3f, %d spastic\n", sMin, sMax, spastic);
+  EXPECT_LT(sMin, 0.1);  // the draws cover the severity range
+  EXPECT_GT(sMax, 0.9);
   EXPECT_GT(spastic, 10);  // severity > 0.5 for about half
   EXPECT_LT(spastic, 30);
 }
