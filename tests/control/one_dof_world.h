@@ -51,7 +51,7 @@ class OneDofModel final : public ExoDynamics {
 
 struct OneDofResult {
   double rmsTauInt{0};   ///< over t in [2, T] [N·m]
-  double maxAbsQe{0};
+  double maxAbsDeflection{0};  ///< max |q_h - q_e| over t in [2, T]: the exo staying with the arm [rad]
   double rmsTracking{0};  ///< human tracking error [rad]
   bool finite{true};
 };
@@ -119,7 +119,7 @@ inline OneDofResult runOneDof(const OneDofPlant& p, control::Controller* control
       r.finite = false;
       return r;
     }
-    r.maxAbsQe = std::max(r.maxAbsQe, std::abs(qe));
+    if (t >= 2.0) r.maxAbsDeflection = std::max(r.maxAbsDeflection, std::abs(qh - qe));
   }
   r.rmsTauInt = std::sqrt(sumTau / std::max(n, 1));
   r.rmsTracking = std::sqrt(sumErr / std::max(n, 1));

@@ -46,8 +46,9 @@ TEST(ClosedLoop1Dof, ItsmcStaysStableForNominalMassErrorsOfBothSigns) {
     const auto r = runOneDof(plant, &itsmc, 10.0);
     SCOPED_TRACE(e);
     ASSERT_TRUE(r.finite);
-    std::printf("mass error %+.2f: rms tau_int %.4f N m, max |q| %.3f rad\n", e, r.rmsTauInt, r.maxAbsQe);
-    EXPECT_LT(r.maxAbsQe, 2.0);
+    std::printf("mass error %+.2f: rms tau_int %.4f N m, max |q_h - q_e| %.3e rad\n", e, r.rmsTauInt, r.maxAbsDeflection);
+    // Stable: the exo stays with the arm through its 0.4 rad swings (no growing oscillation).
+    EXPECT_LT(r.maxAbsDeflection, 1.5e-2);  // measured 1.1e-3 to 1.5e-3 rad
     EXPECT_LT(r.rmsTauInt, 0.5 * gRms);
   }
 }
@@ -80,9 +81,9 @@ TEST(ClosedLoop1Dof, ItsmcWithKappaHalfStaysStableForMassErrorsOfBothSigns) {
     const auto r0 = runOneDof(plant, &without, 10.0);
     SCOPED_TRACE(e);
     ASSERT_TRUE(r.finite);
-    std::printf("kappa 0.5, mass error %+.2f: rms tau_int %.4f N m (kappa 0: %.4f), max |q| %.3f rad\n", e,
-                r.rmsTauInt, r0.rmsTauInt, r.maxAbsQe);
-    EXPECT_LT(r.maxAbsQe, 2.0);
+    std::printf("kappa 0.5, mass error %+.2f: rms tau_int %.4f N m (kappa 0: %.4f), max |q_h - q_e| %.3e rad\n", e,
+                r.rmsTauInt, r0.rmsTauInt, r.maxAbsDeflection);
+    EXPECT_LT(r.maxAbsDeflection, 1.5e-2);  // measured 1.8e-5 to 1.3e-3 rad; kappa 0.9: 0.078-0.095
     EXPECT_LT(r.rmsTauInt, 0.5 * gRms);
     EXPECT_GT(std::abs(r.rmsTauInt - r0.rmsTauInt), 1e-6);
   }
