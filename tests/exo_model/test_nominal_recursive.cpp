@@ -60,14 +60,38 @@ TEST(NominalRecursive, AgreesWithSimbodyOnTheSeedDhExo) {
   checkBackendsAgree(KinematicPreset::kSeedDh, errorsOf(-0.3, 0.2, {1, 1, 1, 1, 1}), 4);
 }
 
+// reflectedInertia = false removes exactly the rotors: against the same exo with them, M loses
+// diag(J_r N^2) (computed here from the actuator table), inverse dynamics loses J_r N^2 q'', and
+// G and C q' do not change. Both backends, both presets, random states over the joint ranges.
 TEST(NominalRecursive, WithoutReflectedInertiaTheArmatureIsZero) {
-  ExoParams p = makeExoParams(KinematicPreset::kAnatomical);
-  p.reflectedInertia = false;
-  const NominalModel eigen(p, {}, NominalBackend::kRecursive);
-  const NominalModel simbody(p, {}, NominalBackend::kSimbody);
-  Rng rng = makeRng(5);
-  const Vector5 q = test::randomQ(p, rng);
-  EXPECT_LT(relError(eigen.calcMassMatrix(q), simbody.calcMassMatrix(q)), 1e-12);
+  gWorst = 0;
+  for (KinematicPreset preset : {KinematicPreset::kAnatomical, KinematicPreset::kSeedDh}) {
+    ExoParams on = makeExoParams(preset);
+    ASSERT_TRUE(on.reflectedInertia);
+    ExoParams off = on;
+    off.reflectedInertia = false;
+    Vector5 D;
+    for (int i = 0; i < kNumJoints; ++i) {
+      const ActuatorParams& a = on.actuators[static_cast<std::size_t>(i)];
+      D[i] = a.rotorInertia * a.gearRatio * a.gearRatio;
+    }
+    std::printf("%s: J_r N^2 = %.4g %.4g %.4g %.4g %.4g kg m^2\n", toString(preset), D[0], D[1], D[2], D[3], D[4]);
+    ASSERT_GT(D.minCoeff(), 1e-3);  // 0.0025-0.021 kg m^2: far above the checks' 1e-14
+    for (NominalBackend backend : {NominalBackend::kRecursive, NominalBackend::kSimbody}) {
+      const NominalModel withRotors(on, {}, backend), without(off, {}, backend);
+      Rng rng = makeRng(5);
+      for (int n = 0; n < 40; ++n) {
+        const Vector5 q = test::randomQ(on, rng), qd = test::randomVector(rng, 3.0), qdd = test::randomVector(rng, 20.0);
+        const Matrix5 expectedM = withRotors.calcMassMatrix(q) - Matrix5(D.asDiagonal());
+        const Vector5 expectedId = withRotors.calcInverseDynamics(q, qd, qdd) - D.cwiseProduct(qdd);
+        EXPECT_LT(relError(without.calcMassMatrix(q), expectedM), 1e-14) << toString(backend);
+        EXPECT_LT(relError(without.calcInverseDynamics(q, qd, qdd), expectedId), 1e-14) << toString(backend);
+        EXPECT_LT(relError(without.calcGravity(q), withRotors.calcGravity(q)), 1e-14) << toString(backend);
+        EXPECT_LT(relError(without.calcCoriolis(q, qd), withRotors.calcCoriolis(q, qd)), 1e-14) << toString(backend);
+      }
+    }
+  }
+  std::printf("with and without the rotors: largest relative difference %.2e\n", gWorst);
 }
 
 }  // namespace
