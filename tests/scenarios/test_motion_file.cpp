@@ -59,10 +59,13 @@ TEST(MotionFile, ReadsACsvFileWithAColumnMapInRadians) {
 }
 
 // Zero-phase 2nd-order Butterworth forwards and backwards: gain |H|^2 = 1 / (1 + (f/fc)^4) for
-// the bilinear design pre-warped at fc (exactly 1/2 at the cut-off), no phase shift.
+// the bilinear design pre-warped at fc (exactly 1/2 at the cut-off), no phase shift. Frequencies
+// from 0.5 to 40 Hz (gain 1 to 5e-4), each a whole number of periods over the 2 s of the middle;
+// the gain relative to the expected one, the phase in rad.
 TEST(MotionFile, LowPassHasTheButterworthGainAndNoPhaseShift) {
   const double dt = 0.002, fc = 6.0;
-  for (double f : {1.0, 6.0, 20.0}) {
+  double worstGain = 0, worstPhase = 0;
+  for (double f : {0.5, 1.0, 2.0, 3.0, 4.5, 6.0, 8.0, 10.0, 13.0, 16.5, 20.0, 25.0, 32.0, 40.0}) {
     std::vector<exo::Vector5> x;
     for (int k = 0; k < 3000; ++k) {
       exo::Vector5 v = exo::Vector5::Zero();
@@ -80,9 +83,14 @@ TEST(MotionFile, LowPassHasTheButterworthGainAndNoPhaseShift) {
     s *= 2.0 / (b - a);
     c *= 2.0 / (b - a);
     const double wd = std::tan(kPi * f * dt) / std::tan(kPi * fc * dt);  // pre-warped ratio
-    EXPECT_NEAR(std::hypot(s, c), 1.0 / (1.0 + std::pow(wd, 4)), 5e-3) << f << " Hz";
-    EXPECT_LT(std::abs(c), 5e-3) << "phase at " << f << " Hz";
+    const double gain = 1.0 / (1.0 + std::pow(wd, 4));
+    const double gainError = std::abs(std::hypot(s, c) / gain - 1.0), phase = std::abs(std::atan2(c, s));
+    worstGain = std::max(worstGain, gainError);
+    worstPhase = std::max(worstPhase, phase);
+    EXPECT_LT(gainError, 1e-12) << f << " Hz";   // measured up to 3.5e-14 (0.5 Hz)
+    EXPECT_LT(phase, 1e-13) << "phase at " << f << " Hz";  // measured up to 7.3e-15 rad (40 Hz)
   }
+  std::printf("low-pass: largest relative gain error %.2e, largest phase %.2e rad\n", worstGain, worstPhase);
 }
 
 TEST(MotionFile, MalformedFilesGiveOneLineNamingTheFileAndLine) {
