@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 
 #include "control/registry.h"
@@ -229,11 +230,16 @@ TEST(Summary, StatesEveryEffectiveParameterTheTuningRecordAndTheResolvedSettings
   const Scenario s = loadScenarioString(
       "name: short\nduration: 0.3\nsubject: male50\ntask: [{hold: 0.3}]\n"
       "disturbances: [{body: human_hand, force: ['0', '-5*step(t-0.1)', '0']}]\n"
-      "controllers: [{name: itsmc, params: {alpha1: 1.5}}, passivity]\n",
+      "controllers: [{name: itsmc, params: {alpha1: 1.5}}, passivity, {name: gravity, safety: {cuff_force_limit: 1}}]\n"
+      // Thresholds inside the stresses this run reaches (peaks 60-330 Pa pressure, 3-35 Pa shear):
+      // the times above are neither 0 nor the whole run.
+      "comfort: {pressure_discomfort: 50, pressure_pain: 200, shear_discomfort: 5, shear_pain: 20}\n",
       "short.yaml");
   CompareOptions opt;
   opt.threads = 2;
-  const json sum = runCompare(s, opt, nullptr).summary;
+  opt.keepRuns = true;
+  const CompareReport report = runCompare(s, opt, nullptr);
+  const json& sum = report.summary;
   for (const char* name : {"itsmc", "passivity"}) {
     const json& c = sum["controllers"][name];
     const control::ControllerInfo& info = control::findControllerInfo(name);
@@ -274,7 +280,78 @@ TEST(Summary, StatesEveryEffectiveParameterTheTuningRecordAndTheResolvedSettings
   EXPECT_EQ(sum["scenario"]["sensors"]["load_cell"]["force_noise"].get<double>(), s.sensors.loadCell.forceNoiseSd);
   EXPECT_EQ(sum["scenario"]["sensors"]["load_cell"]["delay"].get<double>(), s.sensors.loadCell.delay);
   EXPECT_EQ(sum["scenario"]["nominal_model_errors"]["mass"].get<double>(), defaultNominalModelErrors().massError);
-  EXPECT_TRUE(sum["protective_stops"]["count"].is_number_integer());
+  // The protective stops: gravity's 1 N cuff force limit stops it, the others finish.
+  std::vector<std::string> stopped;
+  for (const RunResult& r : report.runs)
+    if (r.status == "safety_stop") stopped.push_back(r.controller);
+  EXPECT_EQ(stopped, std::vector<std::string>({"gravity"}));
+  EXPECT_EQ(sum["protective_stops"]["count"].get<int>(), 1);
+  EXPECT_EQ(sum["protective_stops"]["controllers"], json::array({"gravity"}));
+  EXPECT_EQ(sum["controllers"]["gravity"]["status"], "safety_stop");
+  // The cuff metrics recomputed from the recorded series: pressure per sample from the cuff-frame
+  // force and the contact patch (transverse force / (width x diameter)), shear bounded below by
+  // its axial-force part, then RMS (trapezoidal), peak and the times above the thresholds (left
+  // rectangles) against the summary [kPa, s]; the null-space force's RMS and peak [N].
+  EXPECT_EQ(s.comfort.pressureDiscomfort, 50.0);
+  EXPECT_EQ(s.comfort.shearPain, 20.0);
+  auto rmsOf = [](const std::vector<double>& t, const std::vector<double>& x) {
+    double ise = 0;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) ise += 0.5 * (t[k + 1] - t[k]) * (x[k] * x[k] + x[k + 1] * x[k + 1]);
+    return std::sqrt(ise / (t.back() - t.front()));
+  };
+  auto timeAbove = [](const std::vector<double>& t, const std::vector<double>& x, double threshold) {
+    double above = 0;
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) above += x[k] > threshold ? t[k + 1] - t[k] : 0.0;
+    return above;
+  };
+  int partial = 0;  // (cuff, threshold) pairs with 0 < time above < T: the check bites there
+  for (const RunResult& r : report.runs) {
+    if (r.controller == "human_only" || r.status != "ok") continue;
+    SCOPED_TRACE(r.controller);
+    const RunSeries& se = r.series;
+    const json& c = sum["controllers"][r.controller];
+    const double T = se.t.back() - se.t.front();
+    ASSERT_EQ(se.nullSpaceForce.size(), se.t.size());
+    const double nullRms = rmsOf(se.t, se.nullSpaceForce);
+    std::printf("%s: null-space force RMS %.4f N, peak %.4f N\n", r.controller.c_str(), nullRms,
+                *std::max_element(se.nullSpaceForce.begin(), se.nullSpaceForce.end()));
+    EXPECT_NEAR(c["null_space_force"]["rms"].get<double>(), nullRms, 1e-12 * nullRms);
+    EXPECT_EQ(c["null_space_force"]["peak"].get<double>(), *std::max_element(se.nullSpaceForce.begin(), se.nullSpaceForce.end()));
+    EXPECT_GT(nullRms, 0.03);  // measured 0.31-0.34 N: the cuffs sit off the joint axes (placement offsets)
+    ASSERT_EQ(se.cuffNames.size(), 3u);
+    for (std::size_t cu = 0; cu < se.cuffNames.size(); ++cu) {
+      const std::string& name = se.cuffNames[cu];
+      const auto strap = std::find_if(s.straps.begin(), s.straps.end(), [&](const auto& x) { return x.name == name; });
+      ASSERT_NE(strap, s.straps.end()) << name;
+      const double w = strap->contactWidth, d = strap->contactDiameter;
+      std::vector<double> pressure;
+      for (std::size_t k = 0; k < se.t.size(); ++k) {
+        const Vector3& f = se.cuffForce[cu][k];
+        pressure.push_back(std::hypot(f.x(), f.z()) / (w * d));
+        EXPECT_NEAR(se.cuffPressure[cu][k], pressure.back(), 1e-12 * std::max(1.0, pressure.back())) << name << " " << k;
+        EXPECT_GE(se.cuffShear[cu][k], std::abs(f.y()) / (w * M_PI * d) * (1 - 1e-12)) << name << " " << k;
+      }
+      const json& pj = c["cuffs"][name]["pressure"];
+      const json& sj = c["cuffs"][name]["shear"];
+      const double peak = *std::max_element(pressure.begin(), pressure.end());
+      EXPECT_NEAR(pj["peak"].get<double>(), peak / 1000, 1e-12 * peak) << name;
+      EXPECT_NEAR(pj["rms"].get<double>(), rmsOf(se.t, pressure) / 1000, 1e-12 * peak) << name;
+      EXPECT_DOUBLE_EQ(pj["time_above_discomfort"].get<double>(), timeAbove(se.t, pressure, 50.0)) << name;
+      EXPECT_DOUBLE_EQ(pj["time_above_pain"].get<double>(), timeAbove(se.t, pressure, 200.0)) << name;
+      const double shearPeak = *std::max_element(se.cuffShear[cu].begin(), se.cuffShear[cu].end());
+      EXPECT_NEAR(sj["peak"].get<double>(), shearPeak / 1000, 1e-12 * shearPeak) << name;
+      EXPECT_NEAR(sj["rms"].get<double>(), rmsOf(se.t, se.cuffShear[cu]) / 1000, 1e-12 * shearPeak) << name;
+      EXPECT_DOUBLE_EQ(sj["time_above_discomfort"].get<double>(), timeAbove(se.t, se.cuffShear[cu], 5.0)) << name;
+      EXPECT_DOUBLE_EQ(sj["time_above_pain"].get<double>(), timeAbove(se.t, se.cuffShear[cu], 20.0)) << name;
+      for (const json* x : {&pj, &sj})
+        for (const char* key : {"time_above_discomfort", "time_above_pain"}) {
+          const double v = (*x)[key].get<double>();
+          partial += v > 0 && v < T;
+        }
+    }
+  }
+  std::printf("(cuff, threshold) pairs with a time above strictly inside (0, T): %d of 24\n", partial);
+  EXPECT_GE(partial, 6);
 }
 
 }  // namespace
