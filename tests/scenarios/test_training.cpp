@@ -408,33 +408,122 @@ TEST(ShippedPolicy, LoadsWithTheDefaultAitsmcPinsAndCompareUsesIt) {
   EXPECT_GT(hi - lo, 0.01 * p.k1[0]);
 }
 
+/// Exact two-sided Wilcoxon signed-rank p-value by enumerating the 2^n sign patterns of the
+/// ranks 1..n (no zeros, no ties: the caller checks), independent of core/statistics.
+double exactSignedRankP(const std::vector<double>& d) {
+  const std::size_t n = d.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return std::abs(d[a]) < std::abs(d[b]); });
+  int w = 0;  // W+ of the data
+  for (std::size_t r = 0; r < n; ++r)
+    if (d[order[r]] > 0) w += static_cast<int>(r + 1);
+  long below = 0, above = 0;
+  for (unsigned signs = 0; signs < (1u << n); ++signs) {
+    int wp = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      if ((signs >> r) & 1u) wp += static_cast<int>(r + 1);
+    below += wp <= w;
+    above += wp >= w;
+  }
+  return std::min(1.0, 2.0 * static_cast<double>(std::min(below, above)) / static_cast<double>(1u << n));
+}
+
+/// The exact percentile-bootstrap interval of the mean: all n^n equally likely resamples of n
+/// values (the distribution the evaluation's 10 000 random resamples estimate), its (1 -
+/// level)/2 and (1 + level)/2 quantiles by linear interpolation between order statistics.
+std::pair<double, double> exactBootstrapInterval(const std::vector<double>& x, double level) {
+  const std::size_t n = x.size();
+  std::size_t total = 1;
+  for (std::size_t i = 0; i < n; ++i) total *= n;
+  std::vector<double> means;
+  means.reserve(total);
+  for (std::size_t code = 0; code < total; ++code) {
+    double sum = 0;
+    for (std::size_t i = 0, c = code; i < n; ++i, c /= n) sum += x[c % n];
+    means.push_back(sum / static_cast<double>(n));
+  }
+  std::sort(means.begin(), means.end());
+  auto quantile = [&](double q) {
+    const double pos = q * static_cast<double>(total - 1);
+    const auto lo = static_cast<std::size_t>(pos);
+    return means[lo] + (pos - static_cast<double>(lo)) * (means[std::min(lo + 1, total - 1)] - means[lo]);
+  };
+  return {quantile(0.5 * (1 - level)), quantile(0.5 * (1 + level))};
+}
+
 TEST(Evaluate, PairedTableAgreesWithTheSingleRunsAndResumes) {
   const fs::path dir = freshDir("evaluate");
   EvaluateOptions o;
   o.scenarios = {scenarioFile("paper_scenario1.yaml")};
-  o.sampledSubjects = 1;
+  o.sampledSubjects = 6;
   o.presets = false;
-  o.controllers = {"itsmc", "aitsmc"};
+  o.controllers = {"itsmc", "aitsmc", "passivity"};
   o.duration = 0.3;
   o.threads = 2;
   o.out = dir / "eval";
   const EvaluateReport a = runEvaluate(o, nullptr);
   const auto& sc = a.summary["scenarios"]["paper_scenario1"];
-  // Independent: the same subject run directly.
+  // Independent: the first subject run directly.
   Scenario s = loadScenario(scenarioFile("paper_scenario1.yaml"));
   s.subjectParams = human::PopulationSampler(o.seed).sample(0);
   const RunResult itsmc = runController(s, findControllerSpec(s, "itsmc"), 0.3);
   const double ise = calcErrorMetrics(itsmc.series.t, itsmc.series.tauTrue).ise;
-  EXPECT_EQ(sc["controllers"]["itsmc"]["ISE"]["mean"].get<double>(), ise);
-  const double diff = sc["paired"]["itsmc"]["ISE"]["diff_mean"].get<double>();
-  EXPECT_DOUBLE_EQ(diff, sc["controllers"]["aitsmc"]["ISE"]["mean"].get<double>() - ise);
-  EXPECT_EQ(sc["wins"]["itsmc"].get<int>() + sc["wins"]["aitsmc"].get<int>(), 1);
-  // Issue 16 item 6: with one paired subject the bootstrap interval is the difference itself and
-  // the exact two-sided signed-rank p-value is 1 (one sign pattern of two on each side).
-  EXPECT_EQ(sc["paired"]["itsmc"]["ISE"]["ci95"], nlohmann::json::array({diff, diff}));
-  EXPECT_EQ(sc["paired"]["itsmc"]["ISE"]["wilcoxon_p"].get<double>(), 1.0);
-  EXPECT_TRUE(sc["paired"]["itsmc"]["ISE"]["wilcoxon_exact"].get<bool>());
-  EXPECT_EQ(sc["paired"]["itsmc"]["cuff_rms"]["finished"]["ci95"].size(), 2u);
+  EXPECT_EQ(sc["controllers"]["itsmc"]["ISE"]["values"][0].get<double>(), ise);
+  EXPECT_EQ(sc["wins"]["itsmc"].get<int>() + sc["wins"]["aitsmc"].get<int>() + sc["wins"]["passivity"].get<int>(), 6);
+  // The paired statistics (aitsmc - other) of every paired metric, recomputed from the
+  // per-subject values. Most pairs have one sign on all 6 subjects (p = 2 / 2^6 whatever the
+  // ranks); passivity's CE has both (measured 3 of 6), where the ranks decide p.
+  int mixedSigns = 0;
+  for (const char* other : {"itsmc", "passivity"}) {
+    for (const char* m : {"ISE", "CE", "chattering", "cuff_rms"}) {
+      SCOPED_TRACE(std::string(other) + " " + m);
+      const auto& va = sc["controllers"]["aitsmc"][m]["values"];
+      const auto& vi = sc["controllers"][other][m]["values"];
+      ASSERT_EQ(va.size(), 6u);
+      ASSERT_EQ(vi.size(), 6u);
+      std::vector<double> d;
+      int aitsmcLower = 0;
+      for (std::size_t i = 0; i < 6; ++i) {
+        ASSERT_TRUE(va[i].is_number() && vi[i].is_number()) << i;
+        d.push_back(va[i].get<double>() - vi[i].get<double>());
+        aitsmcLower += d.back() < 0;
+      }
+      for (std::size_t i = 0; i < 6; ++i)
+        for (std::size_t j = 0; j < i; ++j) ASSERT_NE(std::abs(d[i]), std::abs(d[j])) << "ties: the exact test would not apply";
+      double mean = 0, sd = 0;
+      for (double x : d) mean += x / 6;
+      for (double x : d) sd += (x - mean) * (x - mean) / 6;
+      sd = std::sqrt(sd);  // the plug-in SD: sd / sqrt(n) is the bootstrap's standard error of the mean
+      mixedSigns += aitsmcLower > 0 && aitsmcLower < 6;
+      const auto& pj = sc["paired"][other][m];
+      EXPECT_NEAR(pj["diff_mean"].get<double>(), mean, 1e-12 * std::abs(mean));
+      EXPECT_EQ(pj["n"].get<int>(), 6);
+      EXPECT_EQ(pj["aitsmc_lower"].get<int>(), aitsmcLower);
+      const double p = exactSignedRankP(d);
+      EXPECT_NEAR(pj["wilcoxon_p"].get<double>(), p, 1e-12);
+      EXPECT_TRUE(pj["wilcoxon_exact"].get<bool>());
+      // The 10 000-resample interval against the exact bootstrap distribution (6^6 resamples): a
+      // quantile's Monte Carlo error is sqrt(q (1 - q) / 10^4) / density, about 0.03 of the
+      // standard error sd / sqrt(6) at q = 0.025 for a normal shape; the bound is 0.2 of it.
+      const auto [lo, hi] = exactBootstrapInterval(d, 0.95);
+      const double se = sd / std::sqrt(6.0);
+      ASSERT_EQ(pj["ci95"].size(), 2u);
+      std::printf("%-9s %-10s aitsmc - other: mean %+.4e (aitsmc lower on %d of 6), Wilcoxon p %.6f (enumerated %.6f), "
+                  "ci95 [%+.4e, %+.4e] (exact [%+.4e, %+.4e]: off by %.3f and %.3f standard errors)\n",
+                  other, m, mean, aitsmcLower, pj["wilcoxon_p"].get<double>(), p, pj["ci95"][0].get<double>(),
+                  pj["ci95"][1].get<double>(), lo, hi, (pj["ci95"][0].get<double>() - lo) / se,
+                  (pj["ci95"][1].get<double>() - hi) / se);
+      EXPECT_NEAR(pj["ci95"][0].get<double>(), lo, 0.2 * se);
+      EXPECT_NEAR(pj["ci95"][1].get<double>(), hi, 0.2 * se);
+      // Every subject finished both runs: the "finished" statistics are the same.
+      EXPECT_EQ(pj["finished"]["ci95"], pj["ci95"]);
+      EXPECT_EQ(pj["finished"]["wilcoxon_p"], pj["wilcoxon_p"]);
+    }
+  }
+  EXPECT_GE(mixedSigns, 1);
+  // The enumeration itself on a textbook case: W+ = 19 of 21, P(W+ >= 19) = 3 / 64.
+  EXPECT_DOUBLE_EQ(exactSignedRankP({1, -2, 3, 4, 5, 6}), 6.0 / 64);
   // A rerun finds every job on disk and gives the same summary.
   const EvaluateReport b = runEvaluate(o, nullptr);
   EXPECT_EQ(a.summary["scenarios"].dump(), b.summary["scenarios"].dump());
@@ -489,6 +578,8 @@ TEST(ScenarioPolicyKey, BadPolicyEntriesAreOneLineErrorsWithTheLine) {
   const Scenario s = loadScenarioString("controllers:\n  - {name: aitsmc, policy: fixed}\n", "mem.yaml");
   const RunResult r = runController(s, s.controllers.at(0), 0.05);
   EXPECT_NE(r.gainSource.find("fixed"), std::string::npos) << r.gainSource;
+  ASSERT_EQ(r.series.gainK1.size(), r.series.t.size());  // one per control instant
+  ASSERT_GT(r.series.gainK1.size(), 0u);
   for (const auto& k : r.series.gainK1) EXPECT_EQ(k[0], control::ItsmcParams{}.k1[0]);
 }
 
