@@ -88,11 +88,20 @@ TEST(Sweep, AnInterruptedSweepResumesToTheSameNumbers) {
 
 TEST(Sweep, FrequencySweepSetsEverySinusoidSegment) {
   const Scenario s = shortScenario();
-  const Scenario j = makeJobScenario(s, subjects(1)[0], 2.5);
-  for (const auto& seg : j.task)
-    if (seg.kind == TaskSegment::Kind::kSinusoid) {
-      EXPECT_EQ(seg.frequency, 2.5);
-    }
+  // Two sinusoid segments around a hold: both get the frequency, the hold keeps its zero.
+  Scenario several = s;
+  ASSERT_EQ(several.task.size(), 1u);
+  ASSERT_EQ(several.task[0].kind, TaskSegment::Kind::kSinusoid);
+  several.task.push_back(TaskSegment{});  // a hold
+  several.task.push_back(several.task[0]);
+  several.task[2].joint = 0;
+  const Scenario j = makeJobScenario(several, subjects(1)[0], 2.5);
+  ASSERT_EQ(j.task.size(), 3u);
+  EXPECT_EQ(j.task[0].frequency, 2.5);
+  EXPECT_EQ(j.task[1].kind, TaskSegment::Kind::kHold);
+  EXPECT_EQ(j.task[1].frequency, 0.0);
+  EXPECT_EQ(j.task[2].frequency, 2.5);
+  EXPECT_EQ(j.task[2].joint, 0);
   SweepOptions opt;
   opt.frequencies = {1.0, 2.0};
   const auto jobs = runSweep(s, subjects(1), opt);
