@@ -116,7 +116,6 @@ TEST(Tune, SmcEndToEndObjectiveBudgetProvenanceThreadsAndResume) {
   ASSERT_TRUE(ra.complete);
   EXPECT_EQ(ra.evaluations, 12);
   EXPECT_EQ(ra.simulated, 12);
-  EXPECT_LE(ra.bestObjective, ra.startObjective);
 
   // The state holds every evaluated point: exactly the budget.
   const json state = json::parse(readFile(a / "tune_state.json"));
@@ -138,6 +137,23 @@ TEST(Tune, SmcEndToEndObjectiveBudgetProvenanceThreadsAndResume) {
     }
     EXPECT_NEAR(ra.startObjective, J / 2, 1e-12 * J);
   }
+  // The best point's parameters, run here, cost the best objective: tuned.json holds the point
+  // that scored it.
+  {
+    double J = 0;
+    const Scenario base = loadScenario(oa.scenarios[0]);
+    const human::PopulationSampler sampler(1000);
+    for (std::uint64_t i = 0; i < 2; ++i) {
+      const RunResult r = runController(withSubject(base, sampler.sample(i)), ControllerSpec{"smc", ra.best, {}, {}}, 0.5);
+      ASSERT_EQ(r.status, "ok") << "subject " << i;
+      J += calcErrorMetrics(r.series.t, r.series.tauTrue).ise + 1e-3 * calcControlEnergy(r.series.t, r.series.uApplied) +
+           1e-3 * calcChatteringIndex(r.series.t, r.series.uCommand);
+    }
+    std::printf("tune smc: start J %.6e, best J %.6e, best re-run %.6e\n", ra.startObjective, ra.bestObjective, J / 2);
+    EXPECT_NEAR(ra.bestObjective, J / 2, 1e-12 * J);
+  }
+  // The search found a lower point than the start (measured 0.6822 against 0.6894: 1.05 % lower).
+  EXPECT_LT(ra.bestObjective, 0.999 * ra.startObjective);
   // Every point's J is the mean of its runs' costs, and the best is the lowest.
   double lowest = INFINITY;
   for (const json& p : state["points"]) {
