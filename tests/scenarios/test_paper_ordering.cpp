@@ -33,16 +33,24 @@ nlohmann::json runAll(const char* file, const std::vector<std::string>& controll
   return c;
 }
 
+// The orderings with margins: gravity compensation cuts the unpowered ISE by more than 20x
+// (measured 120-170x), and every force controller cuts gravity's by more than 2.5x (ISE below
+// 0.4 of gravity's; measured 0.087-0.20, the largest passivity's on scenario 1).
 void checkOrdering(const char* file) {
-  const nlohmann::json c =
-      runAll(file, {"none", "gravity", "smc", "itsmc", "passivity", "aitsmc"}, {}, "realistic");
-  EXPECT_GT(c["none"]["ISE"].get<double>(), c["gravity"]["ISE"].get<double>()) << file;
-  for (const char* name : {"smc", "itsmc", "passivity", "aitsmc"})
-    EXPECT_GT(c["gravity"]["ISE"].get<double>(), c[name]["ISE"].get<double>()) << file << " " << name;
+  auto ise = [](const nlohmann::json& c, const char* name) { return c[name]["ISE"].get<double>(); };
+  const nlohmann::json c = runAll(file, {"none", "gravity", "smc", "itsmc", "passivity", "aitsmc"}, {}, "realistic");
   const nlohmann::json i =
       runAll(file, {"none", "gravity", "smc"}, {"sensors=ideal", "nominal_model_errors=ideal"}, "ideal");
-  EXPECT_GT(i["none"]["ISE"].get<double>(), i["gravity"]["ISE"].get<double>()) << file;
-  EXPECT_GT(i["gravity"]["ISE"].get<double>(), i["smc"]["ISE"].get<double>()) << file;
+  for (const nlohmann::json* w : {&c, &i}) {
+    const char* label = w == &c ? "realistic" : "ideal";
+    std::printf("%s %s: none / gravity %.1f\n", file, label, ise(*w, "none") / ise(*w, "gravity"));
+    EXPECT_GT(ise(*w, "none"), 20.0 * ise(*w, "gravity")) << file << " " << label;
+    for (const char* name : {"smc", "itsmc", "passivity", "aitsmc"}) {
+      if (!w->contains(name)) continue;
+      std::printf("%s %s: %s / gravity %.3f\n", file, label, name, ise(*w, name) / ise(*w, "gravity"));
+      EXPECT_LT(ise(*w, name), 0.4 * ise(*w, "gravity")) << file << " " << label << " " << name;
+    }
+  }
 }
 
 TEST(PaperScenarios, Scenario1OrdersNoneGravitySmcByIse) { checkOrdering("paper_scenario1.yaml"); }
