@@ -1,12 +1,14 @@
-// parallelFor: every index exactly once whatever the thread count, and a failure is rethrown
-// on the calling thread after every worker has ended.
+// parallelFor: every index exactly once whatever the thread count, on as many threads as asked,
+// and a failure is rethrown on the calling thread after every worker has ended.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <set>
 #include <thread>
-#include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <vector>
 
@@ -24,14 +26,31 @@ TEST(ParallelFor, EveryIndexRunsExactlyOnceForAnyThreadCount) {
   }
 }
 
-TEST(ParallelFor, ResultsDoNotDependOnTheThreadCount) {
-  auto run = [](int threads) {
-    std::vector<double> out(257);
-    exo::parallelFor(out.size(), threads, [&](std::size_t i) { out[i] = std::sqrt(static_cast<double>(i)) * 1.5; });
-    return out;
-  };
-  EXPECT_EQ(run(1), run(2));
-  EXPECT_EQ(run(1), run(5));
+// The thread count is honoured: with `threads` workers (at most n), the first `workers` bodies
+// run at the same time on that many distinct threads, the calling thread one of them. Each of
+// them waits until all have arrived, so a pool smaller than asked (or a serial loop) leaves the
+// wait unmet; the 60 s deadline only keeps such a failure from hanging the suite.
+TEST(ParallelFor, RunsOnTheRequestedNumberOfThreadsTheCallerIncluded) {
+  const std::size_t n = 6;
+  for (int threads : {1, 2, 3, 8}) {
+    const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(threads), n);
+    std::mutex m;
+    std::condition_variable cv;
+    std::size_t arrived = 0;
+    bool allMet = true;
+    std::set<std::thread::id> ids;
+    exo::parallelFor(n, threads, [&](std::size_t i) {
+      std::unique_lock<std::mutex> lock(m);
+      ids.insert(std::this_thread::get_id());
+      if (i >= workers) return;
+      ++arrived;
+      cv.notify_all();
+      allMet &= cv.wait_for(lock, std::chrono::seconds(60), [&] { return arrived == workers; });
+    });
+    EXPECT_TRUE(allMet) << threads << " threads: the first " << workers << " bodies did not run together";
+    EXPECT_EQ(ids.size(), workers) << threads << " threads";
+    EXPECT_EQ(ids.count(std::this_thread::get_id()), 1u) << threads << " threads";
+  }
 }
 
 TEST(ParallelFor, AFailureIsRethrownAndStopsHandingOutWork) {
