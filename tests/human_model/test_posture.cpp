@@ -17,14 +17,18 @@ using exo::Vector5;
 
 namespace {
 
-// Published ranges (human_model/README.md, "Impedance"), widened by about 2x so that the test
-// checks the order of magnitude at every posture, not one study's mean:
+// Published ranges (human_model/README.md, "Impedance"), widened so that the test checks the
+// order of magnitude at every posture, not one study's mean:
 // - joint stiffness of shoulder and elbow in posture: ~10-16 N m/rad relaxed (Shadmehr &
 //   Mussa-Ivaldi 1994), rising linearly with the joint torque to ~40-60 N m/rad (Gomi & Osu
-//   1998; Tee et al. 2004), elbow 25 N m/rad during tracking (Viviani et al. 1976);
+//   1998; Tee et al. 2004), elbow 25 N m/rad during tracking (Viviani et al. 1976). Widened
+//   exactly 2x, to 5-120 N m/rad, at male50's size, and scaled by the subject's arm inertia
+//   relative to male50's, body mass x height^2: the motor controller's feedback stiffness is
+//   M(p) w^2 (FeedbackParams). Measured over the grid: male50 7.3-89 N m/rad; female05 (scale
+//   0.52) 3.8-46, window 2.6-63; male95 (1.54) 11.7-127, window 7.7-185;
 // - hand endpoint stiffness: a few hundred N/m relaxed, ellipse axes ~100-800 N/m (Mussa-Ivaldi,
 //   Hogan & Bizzi 1985), rising several-fold with voluntary force (Perreault et al. 2001).
-constexpr double kJointStiffnessMin = 3.0, kJointStiffnessMax = 150.0;  // [N m/rad]
+constexpr double kJointStiffnessMin = 5.0, kJointStiffnessMax = 120.0;  // [N m/rad] at male50's size
 constexpr double kEndpointStiffnessMin = 30.0, kEndpointStiffnessMax = 3000.0;  // [N/m]
 // Perturbations of the size the experiments used (~1 deg, 5-8 mm at the hand): the short-range
 // stiffness partly yields over them.
@@ -83,12 +87,14 @@ class PostureStatics : public ::testing::TestWithParam<SubjectCase> {};  // no c
 
 TEST_P(PostureStatics, StaticLoopIsStableWithHumanStiffnessAtEveryPosture) {
   const HumanParams& p = GetParam().params;
+  const HumanParams ref = makeSubject("male50");
+  const double size = p.body_mass * p.height * p.height / (ref.body_mass * ref.height * ref.height);
   for (const Vector5& q : test::workspaceGrid(p, 50)) {
     const StaticImpedance z = calcStaticImpedance(p, q);
     EXPECT_GT(z.loop_eigenvalues[0].real(), 0.0) << q.transpose();
     for (int j : {0, 1, 3}) {  // shoulder flexion, abduction, elbow
-      EXPECT_GT(z.joint_stiffness(j, j), kJointStiffnessMin) << j << " at " << q.transpose();
-      EXPECT_LT(z.joint_stiffness(j, j), kJointStiffnessMax) << j << " at " << q.transpose();
+      EXPECT_GT(z.joint_stiffness(j, j), kJointStiffnessMin * size) << j << " at " << q.transpose();
+      EXPECT_LT(z.joint_stiffness(j, j), kJointStiffnessMax * size) << j << " at " << q.transpose();
     }
     // Endpoint stiffness where it is finite: towards a straight elbow the arm becomes singular
     // and its stiffness along the arm grows without bound (as a person's does); the published
