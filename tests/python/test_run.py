@@ -37,6 +37,14 @@ class RunEqualsCli(unittest.TestCase):
             ours = [fmt.format(v) for v in series[name]]
             self.assertEqual(ours, cells, name)
 
+    def check_gains_vary(self, run):
+        self.assertIn("PPO policy", run["metrics"]["gain_source"])
+        series, fixed = run["series"], run["metrics"]["params"]
+        for gain, share in (("k1", 0.05), ("k3", 0.01)):
+            g = np.asarray(series["gain_" + gain + "_elbow_flexion"])
+            self.assertEqual(len(g), len(series["t"]), gain)
+            self.assertGreater(g.max() - g.min(), share * fixed[gain][3], gain)
+
     def test_one_controller_metrics_and_series_equal_the_cli(self):
         r = exozero.run(SCENARIO1, controller="itsmc", duration=0.4)
         summary, files = cli_compare_out(SCENARIO1, "--controllers", "itsmc", "--duration", "0.4")
@@ -61,8 +69,10 @@ class RunEqualsCli(unittest.TestCase):
             self.check_series_against_csv(res[name]["series"], files[name + ".csv"])
         self.assertTrue(same_json(res["human_only"]["metrics"], summary["human_only"]))
         self.check_series_against_csv(res["human_only"]["series"], files["human_only.csv"])
-        # aitsmc ran its gain policy: the gains are recorded and vary.
-        self.assertIn("gain_k1_elbow_flexion", res["aitsmc"]["series"])
+        # aitsmc ran its gain policy: the gains are recorded, one per control instant, and vary
+        # over the run: K1 spans more than 5 % of the fixed K1* (measured 13 %), K3 more than 1 %
+        # of K3* (measured 4.5 %).
+        self.check_gains_vary(res["aitsmc"])
         # The override took effect: without it the numbers differ.
         plain = exozero.run(SCENARIO2, controller="smc", duration=0.3, overrides={"seed": 7})
         self.assertNotEqual(plain["metrics"]["ISE"], res["smc"]["metrics"]["ISE"])
