@@ -4,9 +4,11 @@
 
 #include <array>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -187,6 +189,51 @@ TEST(Cli, SweepResumesToTheSameSummaryAndAnalyzeReadsIt) {
   std::filesystem::remove_all(out);
 }
 
+/// Columns of a CSV the program writes, by name without the unit ("cuff_forearm_fx [N]" ->
+/// "cuff_forearm_fx").
+std::map<std::string, std::vector<double>> readCsvColumns(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::istringstream header(line);
+  for (std::string h; std::getline(header, h, ',');) names.push_back(h.substr(0, h.find(' ')));
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) cols[names[i]].push_back(std::stod(cell));
+  }
+  return cols;
+}
+
+/// hf_share as the analysis documents it, by a direct DFT (independent of the program's radix-2
+/// FFT): the one-sided power of the Hann-windowed, mean-removed x, zero-padded to a power of two,
+/// above the cut-off over every bin above 0 Hz.
+double powerShareAbove(const std::vector<double>& x, double dt, double cutoffHz) {
+  const std::size_t n = x.size();
+  std::size_t m = 1;
+  while (m < n) m <<= 1;
+  double mean = 0;
+  for (double v : x) mean += v / static_cast<double>(n);
+  std::vector<double> y(n);
+  for (std::size_t k = 0; k < n; ++k)
+    y[k] = 0.5 * (1 - std::cos(2 * M_PI * static_cast<double>(k) / static_cast<double>(n - 1))) * (x[k] - mean);
+  double total = 0, above = 0;
+  for (std::size_t i = 1; i <= m / 2; ++i) {
+    double re = 0, im = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double a = 2 * M_PI * static_cast<double>((i * k) % m) / static_cast<double>(m);
+      re += y[k] * std::cos(a);
+      im -= y[k] * std::sin(a);
+    }
+    const double power = re * re + im * im;
+    total += power;
+    if (static_cast<double>(i) / (static_cast<double>(m) * dt) > cutoffHz) above += power;
+  }
+  return above / total;
+}
+
 TEST(Cli, AnalyzeOfARunAgreesWithItsSummary) {
   const std::string out = ::testing::TempDir() + "exozero_cli_analyze";
   std::filesystem::remove_all(out);
@@ -195,12 +242,25 @@ TEST(Cli, AnalyzeOfARunAgreesWithItsSummary) {
   ASSERT_EQ(a.status, 0) << a.out;
   const auto j = nlohmann::json::parse(a.out);
   const auto s = nlohmann::json::parse(readText(out + "/summary.json"));
+  const auto csv = readCsvColumns(readText(out + "/none.csv"));
+  const std::vector<double>& t = csv.at("t");
+  ASSERT_EQ(t.size(), 1201u);  // 1.2 s at 1 ms
   for (const char* c : {"upper_arm", "forearm", "handle"}) {
     // The CSV keeps 9 significant digits; the summary the full doubles.
     const double rms = s["controllers"]["none"]["cuffs"][c]["rms"].get<double>();
     EXPECT_NEAR(j["controllers"]["none"][c]["rms"].get<double>(), rms, 1e-7 * rms) << c;
     EXPECT_NEAR(j["controllers"]["none"][c]["peak"].get<double>(), s["controllers"]["none"]["cuffs"][c]["peak"].get<double>(), 1e-6) << c;
-    EXPECT_GE(j["controllers"]["none"][c]["hf_share"].get<double>(), 0.0);
+    // hf_share from the run's CSV (9 significant digits), by the direct DFT above.
+    std::vector<double> mag;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      mag.push_back(std::sqrt(std::pow(csv.at(std::string("cuff_") + c + "_fx")[k], 2) +
+                              std::pow(csv.at(std::string("cuff_") + c + "_fy")[k], 2) +
+                              std::pow(csv.at(std::string("cuff_") + c + "_fz")[k], 2)));
+    const double share = powerShareAbove(mag, (t.back() - t.front()) / static_cast<double>(t.size() - 1), 3.0);
+    std::printf("%s: hf_share %.9f, direct DFT of the CSV %.9f, difference %.2e\n", c, j["controllers"]["none"][c]["hf_share"].get<double>(), share, j["controllers"]["none"][c]["hf_share"].get<double>() - share);
+    EXPECT_GT(share, 0.05) << c;  // measured 0.19-0.37: a share, neither 0 nor 1
+    EXPECT_LT(share, 0.95) << c;
+    EXPECT_NEAR(j["controllers"]["none"][c]["hf_share"].get<double>(), share, 1e-13) << c;  // measured 1e-15 to 5e-15
   }
   EXPECT_EQ(j["threshold"], 5.0);
   EXPECT_TRUE(std::filesystem::exists(out + "/analysis/analysis.json"));
@@ -222,15 +282,38 @@ TEST(Cli, BenchWorldJsonReportsTheDefaultWorldEveryConfigurationAndMersonsStages
   EXPECT_GT(j["default_realtime_factor"].get<double>(), 0.0);
   EXPECT_GT(j["default_realtime_factor_wall"].get<double>(), 0.0);
   EXPECT_GE(j["default_metric_error"].get<double>(), 0.0);
-  EXPECT_LT(j["default_metric_error"].get<double>(), 1e-2);
+  EXPECT_LT(j["default_metric_error"].get<double>(), 5e-3);  // measured 5.5e-4
   for (const char* c : {"none", "gravity", "itsmc"})
     EXPECT_EQ(j["default_metrics"][c]["default"].size(), 4u) << c;  // ISE + three cuffs' RMS
   ASSERT_GE(j["configurations"].size(), 8u);
+  // max |q - q_ref| after 0.05 s against Simbody dynamics with RK-Merson at 1e-9, per
+  // configuration: about 10x the measured error (in the comments). The motor command held over
+  // 5 or 10 ms is a modelling lever, not an integration error: it must show, above the 1 ms
+  // command's error, and stay within 1e-2 rad.
+  const std::map<std::string, double> bound = {
+      {"full world/rk-merson", 3e-6},                     // 2.8e-7
+      {"full world/rk3", 5e-5},                           // 5.3e-6
+      {"full world/verlet", 2e-4},                        // 1.8e-5
+      {"full world/semi-explicit-euler2", 5e-3},          // 4.6e-4
+      {"full world/heun", 6e-5},                          // 5.6e-6
+      {"full world, Simbody dynamics/heun", 6e-5},        // 5.6e-6
+      {"full world/midpoint", 6e-5},                      // 6.0e-6
+      {"full world, Simbody dynamics/midpoint", 6e-5},    // 6.0e-6
+      {"full world/arkode-heun", 8e-4},                   // 7.3e-5
+      {"full world, Simbody nominal/midpoint", 6e-5},     // 6.0e-6
+      {"full world, motor command every 5 ms/midpoint", 1e-2},   // 2.0e-3
+      {"full world, motor command every 10 ms/midpoint", 1e-2},  // 3.5e-3
+      {"exo alone (F_e at the handle)/midpoint", 3e-5}};  // 2.3e-6
+  std::map<std::string, double> err;
   bool sawMerson = false, sawMidpoint = false;
   for (const auto& c : j["configurations"]) {
     EXPECT_EQ(c["status"], "ok") << c["configuration"];
     EXPECT_GT(c["realtime_factor_cpu"].get<double>(), 0.0);
-    EXPECT_LT(c["error_rad"].get<double>(), 1e-2) << c["configuration"];
+    const std::string key = c["configuration"].get<std::string>() + "/" + c["integrator"].get<std::string>();
+    err[key] = c["error_rad"].get<double>();
+    const auto b = bound.find(key);
+    if (b == bound.end()) ADD_FAILURE() << "no error bound for configuration " << key;
+    else EXPECT_LT(err[key], b->second) << key;
     if (c["integrator"] == "rk-merson" && c["accuracy"] == 1e-5 && c["strap_stiffness"] == "scenario") {
       sawMerson = true;
       EXPECT_GE(c["steps_per_period"].get<double>(), 1.0);
@@ -244,6 +327,11 @@ TEST(Cli, BenchWorldJsonReportsTheDefaultWorldEveryConfigurationAndMersonsStages
   }
   EXPECT_TRUE(sawMerson);
   EXPECT_TRUE(sawMidpoint);
+  EXPECT_EQ(err.size(), bound.size());
+  const double every1 = err["full world/midpoint"], every5 = err["full world, motor command every 5 ms/midpoint"],
+               every10 = err["full world, motor command every 10 ms/midpoint"];
+  EXPECT_GT(every5, 10 * every1);  // measured 2.0e-3 against 6.0e-6
+  EXPECT_GT(every10, every5);      // measured 3.5e-3
   EXPECT_GT(j["simbody_floor"]["cpu_us_per_evaluation"].get<double>(), 0.0);
   ASSERT_EQ(j["thread_scaling"].size(), 2u);
   EXPECT_EQ(j["thread_scaling"][1]["threads"], 2);
