@@ -42,7 +42,9 @@ TEST(World, TotalEnergyIsConservedWithDampingAndControlOff) {
 }
 
 /// 2 s of the default world, human holding the neutral posture under the paper's scenario-1
-/// disturbance on the hand, exo under itsmc; returns exo and human q at the end.
+/// disturbance on the hand with its steps moved from 2 s and 1 s to 1 s and 0.5 s (stepping at
+/// 2 s, the x component would never act in a 2 s run), exo under itsmc; returns exo and human q
+/// at the end.
 std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, double T = 2.0) {
   WorldParams p = alignedWorld(test::neutralPosture());
   p.integrator.kind = kind;
@@ -60,7 +62,7 @@ std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, doubl
     w.setExoCommand(ctrl->controller().update(obs));
     w.setHumanControls(human.update({t, w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
                                      w.human().getTorqueActivations(w.state())}));
-    w.setExternalForce(hand, Vector3(std::sin(t) * (t >= 2), 0.1 * std::cos(t) * (t >= 1), 0.2 * std::sin(t)));
+    w.setExternalForce(hand, Vector3(std::sin(t) * (t >= 1), 0.1 * std::cos(t) * (t >= 0.5), 0.2 * std::sin(t)));
     const StepStatus st = w.step();
     if (st != StepStatus::kOk) {
       ADD_FAILURE() << toString(kind) << ": " << w.statusMessage();
@@ -70,25 +72,28 @@ std::pair<Vector5, Vector5> runCoSim(IntegratorKind kind, double accuracy, doubl
   return {w.exoQ(), w.humanQ()};
 }
 
+// The bounds are about 10x each scheme's measured error. Within a 1 ms period the step is
+// capped by the period, so the Simbody schemes' errors hardly move with the accuracy (rk-merson
+// 7e-10 rad at 1e-5, 1.3e-9 at 9e-3): what the bounds tell apart is the method and its order.
 TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
   const auto ref = runCoSim(IntegratorKind::kRungeKuttaMerson, 1e-9);
   struct Case {
     IntegratorKind kind;
     double accuracy, tolerance;  // tolerance on max |q - q_ref| [rad] after 2 s
   };
-  for (const Case c : {Case{IntegratorKind::kRungeKuttaMerson, 1e-5, 1e-3},
-                       Case{IntegratorKind::kRungeKutta3, 1e-5, 1e-3},
-                       Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 1e-3},
-                       Case{IntegratorKind::kVerlet, 1e-5, 1e-3},
-                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2},
+  for (const Case c : {Case{IntegratorKind::kRungeKuttaMerson, 1e-5, 1e-8},     // measured 7.3e-10
+                       Case{IntegratorKind::kRungeKutta3, 1e-5, 1.5e-6},        // 1.2e-7
+                       Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 3e-8},   // 2.9e-9
+                       Case{IntegratorKind::kVerlet, 1e-5, 2.5e-5},             // 2.2e-6
+                       Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 6e-5},   // 5.6e-6
                        // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
-                       Case{IntegratorKind::kCvodeBdf, 1e-6, 1e-3},
-                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3},
-                       Case{IntegratorKind::kArkodeErk, 1e-6, 1e-3},
+                       Case{IntegratorKind::kCvodeBdf, 1e-6, 3e-6},             // 2.7e-7
+                       Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-6},           // 7.6e-8
+                       Case{IntegratorKind::kArkodeErk, 1e-6, 3e-9},            // 2.9e-10
                        // Fixed step, one per period, order 2.
-                       Case{IntegratorKind::kHeun, 1e-3, 1e-3},
-                       Case{IntegratorKind::kMidpoint, 1e-3, 1e-3},
-                       Case{IntegratorKind::kArkodeHeun, 1e-3, 1e-3}}) {
+                       Case{IntegratorKind::kHeun, 1e-3, 6e-6},                 // 6.0e-7
+                       Case{IntegratorKind::kMidpoint, 1e-3, 6e-6},             // 6.0e-7
+                       Case{IntegratorKind::kArkodeHeun, 1e-3, 6e-6}}) {        // 5.7e-7
     const auto r = runCoSim(c.kind, c.accuracy);
     const double err = std::max((r.first - ref.first).cwiseAbs().maxCoeff(),
                                 (r.second - ref.second).cwiseAbs().maxCoeff());
@@ -268,22 +273,24 @@ TEST(World, HumanAloneHoldsAPostureUnderGravity) {
     ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
     worst = std::max(worst, (w.humanQ() - q0).cwiseAbs().maxCoeff());
   }
-  std::printf("human alone, 1 s hold from equilibrium: max joint deviation %.4f deg\n", worst * 180 / M_PI);
-  EXPECT_LT(worst, 0.1 * M_PI / 180);
-  // From zero activations the arm first sags under gravity, then the feedback brings it back.
+  std::printf("human alone, 1 s hold from equilibrium: max joint deviation %.2e rad\n", worst);
+  EXPECT_LT(worst, 1e-13);  // measured 3.5e-16 rad: the equilibrium is exact up to round-off
+  // From zero activations the arm first sags under gravity (peak at 0.07 s), then the feedback
+  // brings it back: the deviation over the last 0.5 s is a small fraction of the sag.
   w.reset(q0, Vector5::Zero());
   human.reset();
-  double sag = 0;
+  double sag = 0, late = 0;  // max deviation over the whole run, over t in (1, 1.5] s [rad]
   for (int k = 0; k < 1500; ++k) {
     w.setHumanControls(human.update({w.time(), w.humanQ(), w.humanQDot(), w.human().getMuscleActivations(w.state()),
                                      w.human().getTorqueActivations(w.state())}));
     ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
-    sag = std::max(sag, (w.humanQ() - q0).cwiseAbs().maxCoeff());
+    const double d = (w.humanQ() - q0).cwiseAbs().maxCoeff();
+    sag = std::max(sag, d);
+    if (w.time() > 1.0 + 1e-9) late = std::max(late, d);
   }
-  const double final = (w.humanQ() - q0).cwiseAbs().maxCoeff();
-  std::printf("from zero activation: max sag %.3f deg, after 1.5 s %.3f deg\n", sag * 180 / M_PI, final * 180 / M_PI);
-  EXPECT_GT(sag, final);
-  EXPECT_LT(final, 1.0 * M_PI / 180);
+  std::printf("from zero activation: max sag %.3e rad, max deviation over the last 0.5 s %.3e rad\n", sag, late);
+  EXPECT_GT(sag, 1e-3);  // measured 2.3e-3 rad (0.134 deg)
+  EXPECT_LT(late, 3e-6);  // measured 2.7e-7 rad
 }
 
 }  // namespace
