@@ -183,6 +183,25 @@ TEST(RecursivePlant, TrajectoryMatchesTheSimbodyEngineStepForStep) {
   }
 }
 
+TEST(World, ALoadAtAnExoFrameActsAtThatFramesOriginPlusTheGivenPoint) {
+  // "exo_handle" and "exo_end_effector" name frames on a link; the given point is an offset from
+  // the frame's origin in link axes, so the site is on the frame's link at p_L + point.
+  for (KinematicPreset preset : {KinematicPreset::kAnatomical, KinematicPreset::kSeedDh}) {
+    const ExoParams exo = makeExoParams(preset, 0.3, 0.27);
+    for (const char* name : {"exo_handle", "exo_end_effector"}) {
+      const int f = exo.findFrame(std::string(name) == "exo_handle" && exo.findFrame("handle") >= 0 ? "handle" : "end_effector");
+      ASSERT_GE(f, 0) << name;
+      const ExoFrameSpec& spec = exo.frames[static_cast<std::size_t>(f)];
+      for (const Vector3& point : {Vector3(0.01, -0.02, 0.03), Vector3(-0.05, 0.0, 0.004)}) {
+        const ExternalLoadSite site = resolveLoadSite(exo, name, point);
+        EXPECT_EQ(site.body, LoadBody::kExoLink);
+        EXPECT_EQ(site.exoLink, spec.link) << name;
+        for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(site.point[k], spec.p_L[k] + point[k]) << name << " axis " << k;
+      }
+    }
+  }
+}
+
 TEST(World, EverySensedLoadSiteReadsItsOwnForceInItsLinkFrame) {
   // Three sensed sites on three exo links after the straps' load cells, distinct forces: each
   // virtual load cell reads [0; R_GL^T F] of its own site (R_GL from the Simbody state), both

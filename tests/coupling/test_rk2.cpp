@@ -113,5 +113,33 @@ TEST(Rk2, GlobalErrorFallsAsTheAccuracyTightens) {
   }
 }
 
+TEST(Rk2, EachStageSeesItsOwnTime) {
+  // y' = a + b t: both pairs are exact for a derivative linear in time, provided the second
+  // stage is evaluated at t0 + c h: y(t1) = y(t0) + a h + b (t1^2 - t0^2) / 2.
+  for (const Rk2Scheme base : {Rk2Scheme{1.0, 0.5, 1e-3, "heun"}, Rk2Scheme{0.5, 1.0, 1e-3, "midpoint"}}) {
+    for (double t0 : {0.0, 0.37, 2.5}) {
+      for (double h : {1e-3, 0.05, 0.4}) {
+        Rk2Scheme s = base;
+        s.accuracy = 1e6;  // one step: the error estimate is not what this checks
+        Vec y(2);
+        y << 1.0, -3.0;
+        Rk2Work<Vec> w;
+        w.y0 = w.y1 = w.k1 = w.k2 = w.ytmp = Vec::Zero(2);
+        const auto rhs = [](double t, const Vec&, Vec& ydot) {
+          ydot.resize(2);
+          ydot << 2.0 + 3.0 * t, -1.0 + 0.5 * t;
+        };
+        double t = t0;
+        std::uint64_t evals = 0, steps = 0;
+        ASSERT_TRUE(rk2Advance(s, t0 + h, t, y, w, rhs, [] { return false; }, evals, steps));
+        const double t1 = t0 + h, q = 0.5 * (t1 * t1 - t0 * t0);
+        EXPECT_NEAR(y[0], 1.0 + 2.0 * h + 3.0 * q, 1e-14) << s.name << " t0 " << t0 << " h " << h;
+        EXPECT_NEAR(y[1], -3.0 - 1.0 * h + 0.5 * q, 1e-14) << s.name << " t0 " << t0 << " h " << h;
+        EXPECT_EQ(steps, 1u);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace exo::coupling
