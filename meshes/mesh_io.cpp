@@ -6,14 +6,18 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <optional>
+#include <string_view>
 #include <vector>
 #include <sstream>
 
@@ -180,24 +184,182 @@ class PlyBodyReader {
   std::string_view line_;
 };
 
+constexpr const char* kPlyTypeNames =
+    "char, uchar, short, ushort, int, uint, float, double or their sized aliases int8, uint8, int16, uint16, int32, "
+    "uint32, float32, float64";
+constexpr const char* kPlyIntegerTypeNames =
+    "an integer type: char, uchar, short, ushort, int, uint, int8, uint8, int16, uint16, int32 or uint32";
+
+/// Header text for a message, in quotes: at most 60 bytes, bytes outside printable ASCII as \xNN.
+std::string quotedText(std::string_view s) {
+  std::string out = "'";
+  for (std::size_t i = 0; i < s.size() && i < 60; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f) out += static_cast<char>(c);
+    else out += fmt::format("\\x{:02x}", c);
+  }
+  return out + (s.size() > 60 ? "...'" : "'");
+}
+
+/// The words of a PLY header line, split at spaces and tabs as assimp does.
+std::vector<std::string_view> plyWords(std::string_view line) {
+  std::vector<std::string_view> words;
+  for (std::size_t b = line.find_first_not_of(" \t"); b != std::string_view::npos; b = line.find_first_not_of(" \t", b)) {
+    const std::size_t e = std::min(line.find_first_of(" \t", b), line.size());
+    words.push_back(line.substr(b, e - b));
+    b = e;
+  }
+  return words;
+}
+
+/// A PLY header as the body check and assimp both read it.
+struct PlyHeader {
+  std::string format;  ///< ascii, binary_little_endian or binary_big_endian
+  std::vector<PlyElement> elements;
+  std::size_t bodyStart{0};  ///< byte offset of the body in the file
+};
+
+/// Parses the PLY header at the start of `head` (the file's first bytes; `wholeFile` if that is all
+/// of it), by the format's grammar (Turk, "The PLY polygon file format", 1994): a line "ply", a line
+/// "format ascii|binary_little_endian|binary_big_endian 1.0", then "element NAME COUNT" lines, each
+/// followed by its "property TYPE NAME" or "property list COUNT_TYPE ITEM_TYPE NAME" lines, comment
+/// and obj_info lines, and a line "end_header". Anything else is refused with its line number, as
+/// Debian's assimp 5.2 reads such headers otherwise than the body check would: it drops a property
+/// of a type it does not know and every property after it (then reads the body shifted and aborts
+/// in its triangulation; found by fuzz_mesh_import), drops the properties after a comment, obj_info
+/// or blank line inside an element, reads an element it has no name for as empty (or with the
+/// count its name starts with), and loops for ever on "end_headerX". Before the first element,
+/// blank and free-text lines are skipped, as by assimp: Blender 2.47 wrote one (PLY/Wuson.ply in
+/// assimp-testmodels).
+PlyHeader parsePlyHeader(const std::string& name, std::string_view head, bool wholeFile) {
+  std::vector<std::string_view> lines;
+  PlyHeader h;
+  bool ended = false;
+  for (std::size_t pos = 0; pos < head.size() && !ended;) {
+    const std::size_t nl = head.find('\n', pos);
+    if (nl == std::string_view::npos && !wholeFile) break;  // a line cut at the end of the head
+    const std::size_t end = nl == std::string_view::npos ? head.size() : nl;
+    std::string_view line = head.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF
+    lines.push_back(line);
+    pos = h.bodyStart = end == head.size() ? end : end + 1;
+    const std::vector<std::string_view> words = plyWords(line);
+    ended = !words.empty() && words[0] == "end_header";
+  }
+  // Without end_header, Debian's assimp 5.2 loops for ever or crashes (segfault) on the header
+  // (found by fuzz_mesh_import): refuse before assimp reads the file.
+  EXO_THROW_UNLESS(ended, "{}: PLY header has no end_header line in its first {} bytes", name, head.size());
+
+  const auto where = [&](std::size_t i) { return fmt::format("{}: PLY header line {}", name, i + 1); };
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    for (const char c : lines[i])
+      EXO_THROW_UNLESS(static_cast<unsigned char>(c) >= 0x20 || c == '\t',
+                       "{}: control character {} (expected text lines ending in LF or CRLF)", where(i),
+                       quotedText(std::string_view(&c, 1)));
+  const auto typeSize = [&](std::string_view type, std::size_t i, const char* what, bool integerOnly) {
+    bool integer = false;
+    const int size = plyTypeSize(std::string(type), &integer);
+    EXO_THROW_UNLESS(size > 0, "{}: unknown {} {} (expected {})", where(i), what, quotedText(type),
+                     integerOnly ? kPlyIntegerTypeNames : kPlyTypeNames);
+    EXO_THROW_UNLESS(integer || !integerOnly, "{}: {} {} is not an integer type (expected {})", where(i), what,
+                     quotedText(type), kPlyIntegerTypeNames);
+    return size;
+  };
+
+  const std::vector<std::string_view> magic = plyWords(lines[0]);
+  EXO_THROW_UNLESS(magic.size() == 1 && magic[0] == "ply", "{}: expected 'ply', got {}", where(0), quotedText(lines[0]));
+  const std::vector<std::string_view> format = plyWords(lines[1]);  // lines[0] is not the end_header
+  EXO_THROW_UNLESS(format.size() == 3 && format[0] == "format" && format[2] == "1.0" &&
+                       (format[1] == "ascii" || format[1] == "binary_little_endian" ||
+                        format[1] == "binary_big_endian"),
+                   "{}: expected 'format ascii 1.0', 'format binary_little_endian 1.0' or 'format "
+                   "binary_big_endian 1.0', got {}",
+                   where(1), quotedText(lines[1]));
+  h.format = std::string(format[1]);
+  std::vector<std::size_t> elementLines;
+  std::size_t propertiesEnded = 0;  // the line after the last element's properties (0: none yet)
+  for (std::size_t i = 2; i + 1 < lines.size(); ++i) {
+    const std::vector<std::string_view> w = plyWords(lines[i]);
+    const std::string_view keyword = w.empty() ? std::string_view() : w[0];
+    if (keyword == "element") {
+      EXO_THROW_UNLESS(w.size() == 3, "{}: expected 'element NAME COUNT', got {}", where(i), quotedText(lines[i]));
+      long long count = -1;
+      const auto [end, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
+      EXO_THROW_UNLESS(ec == std::errc() && end == w[2].data() + w[2].size() && count >= 0,
+                       "{}: element {} count {} is not an integer from 0 to {}", where(i), quotedText(w[1]),
+                       quotedText(w[2]), std::numeric_limits<long long>::max());
+      for (std::size_t k = 0; k < h.elements.size(); ++k)
+        EXO_THROW_UNLESS(h.elements[k].name != w[1], "{}: a second element {} (line {} declares the first)", where(i),
+                         quotedText(w[1]), elementLines[k] + 1);
+      h.elements.push_back({std::string(w[1]), count, {}});
+      elementLines.push_back(i);
+      propertiesEnded = 0;
+      continue;
+    }
+    if (keyword == "property") {
+      EXO_THROW_UNLESS(!h.elements.empty(), "{}: 'property' before any 'element' line", where(i));
+      EXO_THROW_UNLESS(propertiesEnded == 0,
+                       "{}: 'property' after line {} {} in element {} (assimp 5.2 ends an element's properties at "
+                       "the first line of another kind and drops the rest)",
+                       where(i), propertiesEnded + 1, quotedText(lines[propertiesEnded]),
+                       quotedText(h.elements.back().name));
+      const bool list = w.size() > 1 && w[1] == "list";
+      EXO_THROW_UNLESS(w.size() == (list ? 5u : 3u),
+                       "{}: expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME', got {}",
+                       where(i), quotedText(lines[i]));
+      PlyProperty p;
+      p.name = std::string(w.back());
+      p.type = std::string(w[list ? 3 : 1]);
+      if (list) {
+        p.countType = std::string(w[2]);
+        typeSize(p.countType, i, "list count type", true);
+        typeSize(p.type, i, "list item type", false);
+      } else {
+        typeSize(p.type, i, "property type", false);
+      }
+      h.elements.back().properties.push_back(p);
+      continue;
+    }
+    if (!h.elements.empty() && propertiesEnded == 0) propertiesEnded = i;
+    if (keyword == "comment" || keyword == "obj_info") continue;
+    EXO_THROW_UNLESS(h.elements.empty(),
+                     "{}: expected 'element', 'property', 'comment', 'obj_info' or 'end_header', got {}", where(i),
+                     quotedText(lines[i]));
+    EXO_THROW_UNLESS(keyword != "format", "{}: a second format line", where(i));
+  }
+  EXO_THROW_UNLESS(plyWords(lines.back()).size() == 1, "{}: expected 'end_header' alone on its line, got {}",
+                   where(lines.size() - 1), quotedText(lines.back()));
+
+  // assimp 5.2 knows these elements; it reads any other one as having as many instances as its name's
+  // leading digits say (none: 0), which shifts the elements after it.
+  static const std::array<const char*, 5> kAssimpElements{"vertex", "face", "tristrips", "edge", "material"};
+  for (std::size_t k = 0; k < h.elements.size(); ++k) {
+    const PlyElement& e = h.elements[k];
+    if (std::find(kAssimpElements.begin(), kAssimpElements.end(), e.name) != kAssimpElements.end()) continue;
+    EXO_THROW_UNLESS(!std::isdigit(static_cast<unsigned char>(e.name[0])),
+                     "{}: element name {} starts with a digit (assimp 5.2 reads it as the element's count)",
+                     where(elementLines[k]), quotedText(e.name));
+    for (std::size_t j = k + 1; j < h.elements.size() && e.count > 0; ++j)
+      EXO_THROW_UNLESS(h.elements[j].count == 0,
+                       "{}: element {} has {} instances before element {}: assimp 5.2 reads an element other than "
+                       "vertex, face, tristrips, edge or material as empty, and so would read its body as the next "
+                       "element's (declare it last)",
+                       where(elementLines[k]), quotedText(e.name), e.count, quotedText(h.elements[j].name));
+  }
+  return h;
+}
+
 /// Checks a PLY body against its header before assimp reads it: every declared element instance
 /// is there with one value of its type per property (a list: a count in range, then that many
 /// values; ASCII: one instance per line, nothing left over on it), face vertex indices are below
 /// the vertex count, no face has an empty index list and every tristrips instance has a run of 3
 /// indices. Debian's assimp 5.2 aborts on a face without indices or a strip without a triangle
 /// (ai_assert in its triangulation; found by fuzz_mesh_import) and silently reads short lines as
-/// zeros. Bodies with a type this check does not know are left to assimp.
+/// zeros. The header is one parsePlyHeader accepted: known types, integer list counts.
 void precheckPlyBody(const fs::path& path, std::uintmax_t offset, const std::string& format,
                      const std::vector<PlyElement>& elements) {
   const std::string name = path.string();
   const bool ascii = format == "ascii";
-  if (!ascii && format != "binary_little_endian" && format != "binary_big_endian") return;
-  for (const PlyElement& e : elements)
-    for (const PlyProperty& p : e.properties) {
-      bool integer = false;
-      if (plyTypeSize(p.type) == 0) return;
-      if (!p.countType.empty() && (plyTypeSize(p.countType, &integer) == 0 || !integer)) return;
-    }
   std::ifstream in(path, std::ios::binary);
   EXO_THROW_UNLESS(in.good(), "{}: cannot open", name);
   in.seekg(static_cast<std::streamoff>(offset));
@@ -272,39 +434,13 @@ void precheckDeclaredCounts(const fs::path& path, std::uintmax_t size, std::size
   std::string first;
   lines >> first;
   if (first.rfind("ply", 0) == 0 || lowerExtension(path) == ".ply") {  // assimp takes "ply-" for PLY too
-    std::string line, format;
-    std::vector<PlyElement> elements;
-    bool ended = false;
-    while (std::getline(lines, line) && !(ended = line.rfind("end_header", 0) == 0)) {
-      std::istringstream ls(line);
-      std::string keyword, element;
-      if (!(ls >> keyword)) continue;
-      if (keyword == "format") {
-        ls >> format;
-        continue;
-      }
-      if (keyword == "property") {
-        PlyProperty p;
-        ls >> p.type;
-        if (p.type == "list") ls >> p.countType >> p.type;
-        ls >> p.name;
-        if (!elements.empty()) elements.back().properties.push_back(p);
-        continue;
-      }
-      long long count = -1;
-      if (!(ls >> element >> count) || keyword != "element") continue;
-      EXO_THROW_UNLESS(count >= 0, "{}: PLY element '{}' has a negative count", name, element);
-      if (element == "vertex") check("vertices", count, maxVertices);
-      else if (element == "face") check("faces", count, maxTriangles);
-      else check(("'" + element + "' elements").c_str(), count, size);
-      elements.push_back({element, count, {}});
+    const PlyHeader h = parsePlyHeader(name, head, head.size() == size);
+    for (const PlyElement& e : h.elements) {
+      if (e.name == "vertex") check("vertices", e.count, maxVertices);
+      else if (e.name == "face") check("faces", e.count, maxTriangles);
+      else check((quotedText(e.name) + " elements").c_str(), e.count, size);
     }
-    // Without end_header, Debian's assimp 5.2 loops for ever or crashes (segfault) on the header
-    // (found by fuzz_mesh_import): refuse before assimp reads the file.
-    EXO_THROW_UNLESS(ended, "{}: PLY header has no end_header line in its first {} bytes", name, head.size());
-    const std::streamoff bodyStart = lines.tellg();  // -1 when end_header ends the file
-    precheckPlyBody(path, bodyStart < 0 ? head.size() : static_cast<std::uintmax_t>(bodyStart), format,
-                    elements);
+    precheckPlyBody(path, h.bodyStart, h.format, h.elements);
   } else if (first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0) {
     // "[ST][C][N][4][n]OFF", then (after # comments) "vertices faces edges".
     long long counts[2] = {-1, -1};

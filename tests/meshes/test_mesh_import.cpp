@@ -401,6 +401,191 @@ TEST(MeshImport, PlyBodiesThatDoNotMatchTheirHeaderAreRefusedBeforeAssimpReadsTh
   fs::remove_all(d);
 }
 
+/// Value types of a PLY tetrahedron file: x, y, z of the vertices, then the face list's count and
+/// index types.
+struct PlyTypes {
+  std::string vertex{"float"}, count{"uchar"}, index{"int"};
+};
+
+/// One value of a PLY body, encoded as `type` (ASCII: text and a space).
+std::string plyValue(const std::string& format, const std::string& type, double v) {
+  if (format == "ascii") return fmt::format("{} ", v);
+  std::string b;
+  const auto put = [&](auto x) { b.assign(reinterpret_cast<const char*>(&x), sizeof x); };
+  if (type == "char" || type == "int8") put(static_cast<std::int8_t>(v));
+  else if (type == "uchar" || type == "uint8") put(static_cast<std::uint8_t>(v));
+  else if (type == "short" || type == "int16") put(static_cast<std::int16_t>(v));
+  else if (type == "ushort" || type == "uint16") put(static_cast<std::uint16_t>(v));
+  else if (type == "int" || type == "int32") put(static_cast<std::int32_t>(v));
+  else if (type == "uint" || type == "uint32") put(static_cast<std::uint32_t>(v));
+  else if (type == "float" || type == "float32") put(static_cast<float>(v));
+  else if (type == "double" || type == "float64") put(v);
+  else ADD_FAILURE() << "no PLY type " << type;
+  if (format == "binary_big_endian") std::reverse(b.begin(), b.end());  // little-endian hosts
+  return b;
+}
+
+constexpr double kTetraVertices[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+constexpr int kTetraFaces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+
+/// The unit tetrahedron above as a PLY file in `format` with the value types `t`: header lines
+/// 1-9 are ply, format, element vertex 4, x, y, z, element face 4, the index list, end_header.
+std::string plyTetra(const std::string& format, const PlyTypes& t = {}) {
+  std::string s = fmt::format("ply\nformat {} 1.0\nelement vertex 4\nproperty {} x\nproperty {} y\nproperty {} z\n"
+                              "element face 4\nproperty list {} {} vertex_indices\nend_header\n",
+                              format, t.vertex, t.vertex, t.vertex, t.count, t.index);
+  const auto endInstance = [&] {
+    if (format == "ascii") s.back() = '\n';
+  };
+  for (const auto& v : kTetraVertices) {
+    for (double c : v) s += plyValue(format, t.vertex, c);
+    endInstance();
+  }
+  for (const auto& f : kTetraFaces) {
+    s += plyValue(format, t.count, 3);
+    for (int i : f) s += plyValue(format, t.index, i);
+    endInstance();
+  }
+  return s;
+}
+
+/// `s` with the first `from` replaced by `to`.
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? s : s.replace(at, from.size(), to);
+}
+
+TEST(MeshImport, PlyHeadersWithUnknownTypesOrMalformedLinesAreRefusedBeforeAssimpReadsThem) {
+  // Found by fuzz_mesh_import: this ASCII PLY (its corpus input without the format byte) declares
+  // "property flo\x95t y"; Debian's assimp 5.2 drops the property and every one after it in the
+  // element, reads the body shifted and aborts (ai_assert in its triangulation).
+  const fs::path d = freshDir("ply_header");
+  const std::string crash =
+      readFile(fs::path(EXOZERO_SOURCE_DIR) / "tests/fuzz/corpus_mesh/regression_ply_unknown_property_type_crash");
+  writeFileAtomically(d / "crash.ply", crash.substr(1));
+  const std::string types = "(expected char, uchar, short, ushort, int, uint, float, double or their sized aliases "
+                            "int8, uint8, int16, uint16, int32, uint32, float32, float64)";
+  EXPECT_EQ(errorOf([&] { loadMesh(d / "crash.ply"); }),
+            (d / "crash.ply").string() + ": PLY header line 5: unknown property type 'flo\\x95t' " + types);
+  // Each header defect in a tetrahedron whose body is right for the header without it (ASCII and
+  // binary): {text replaced, replacement, the message after "FILE: PLY header"}.
+  const std::string integers = "(expected an integer type: char, uchar, short, ushort, int, uint, int8, uint8, int16, "
+                               "uint16, int32 or uint32)";
+  const std::string propertyForms = "expected 'property TYPE NAME' or 'property list COUNT_TYPE ITEM_TYPE NAME', got ";
+  const std::vector<std::array<std::string, 3>> cases{
+      {"property float y", "property flo\x95t y", " line 5: unknown property type 'flo\\x95t' " + types},
+      {"property float y", "property real y", " line 5: unknown property type 'real' " + types},
+      {"property float y", "property Float y", " line 5: unknown property type 'Float' " + types},
+      {"property float y", "property double64 y", " line 5: unknown property type 'double64' " + types},
+      {"list uchar int", "list uchar16 int", " line 8: unknown list count type 'uchar16' " + integers},
+      {"list uchar int", "list float int", " line 8: list count type 'float' is not an integer type " + integers},
+      {"list uchar int", "list uchar integer", " line 8: unknown list item type 'integer' " + types},
+      {"property float z", "property float", " line 6: " + propertyForms + "'property float'"},
+      {"property float z", "property z", " line 6: " + propertyForms + "'property z'"},
+      {"property float z", "property float z w", " line 6: " + propertyForms + "'property float z w'"},
+      {"list uchar int vertex_indices", "list uchar vertex_indices",
+       " line 8: " + propertyForms + "'property list uchar vertex_indices'"},
+      {"list uchar int vertex_indices", "list uchar int",
+       " line 8: " + propertyForms + "'property list uchar int'"},
+      {"element vertex 4", "element vertex", " line 3: expected 'element NAME COUNT', got 'element vertex'"},
+      {"element vertex 4", "element vertex 4x", " line 3: element 'vertex' count '4x' is not an integer from 0 to "
+                                                "9223372036854775807"},
+      {"element vertex 4", "element vertex -4", " line 3: element 'vertex' count '-4' is not an integer"},
+      {"element face 4\n", "element face 4\nelement vertex 0\n",
+       " line 8: a second element 'vertex' (line 3 declares the first)"},
+      {"element vertex 4\n", "element scan 2\nproperty uchar a\nelement vertex 4\n",
+       " line 3: element 'scan' has 2 instances before element 'vertex': assimp 5.2 reads an element other than "
+       "vertex, face, tristrips, edge or material as empty"},
+      {"element vertex 4\n", "element 0scan 0\nelement vertex 4\n",
+       " line 3: element name '0scan' starts with a digit"},
+      {"property float y\n", "comment second\nproperty float y\n",
+       " line 6: 'property' after line 5 'comment second' in element 'vertex' (assimp 5.2 ends an element's "
+       "properties at the first line of another kind and drops the rest)"},
+      {"property float y\n", "obj_info scanner 2\nproperty float y\n",
+       " line 6: 'property' after line 5 'obj_info scanner 2' in element 'vertex'"},
+      {"property float y\n", "\nproperty float y\n",
+       " line 5: expected 'element', 'property', 'comment', 'obj_info' or 'end_header', got ''"},
+      {"element face 4\n", "elment face 4\n",
+       " line 7: expected 'element', 'property', 'comment', 'obj_info' or 'end_header', got 'elment face 4'"},
+      {"element vertex 4\n", "property float w\nelement vertex 4\n", " line 3: 'property' before any 'element' line"},
+      {"property float y", "property float\ry", " line 5: control character '\\x0d'"},
+      {"ply\n", "PLY\n", " line 1: expected 'ply', got 'PLY'"},
+      {"1.0\n", "2.0\n", " line 2: expected 'format ascii 1.0', 'format binary_little_endian 1.0' or 'format "
+                         "binary_big_endian 1.0', got 'format "},
+      {"end_header\n", "end_header vertex\n", " line 9: expected 'end_header' alone on its line, got 'end_header "
+                                              "vertex'"},
+      {"end_header\n", "end_headerX\n", " has no end_header line"},  // assimp 5.2 reads the body as header for ever
+  };
+  int n = 0;
+  for (const char* format : {"ascii", "binary_little_endian"})
+    for (const auto& [from, to, expected] : cases) {
+      const std::string f = fmt::format("case{}.ply", n++);
+      writeFileAtomically(d / f, replaced(plyTetra(format), from, to));
+      SCOPED_TRACE(format + (": " + to));
+      const std::string msg = errorOf([&] { loadMesh(d / f); });
+      expectContains(msg, (d / f).string() + ": PLY header" + expected);
+      EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+    }
+  // Valid headers load to the tetrahedron written: every format, the sized type names and the
+  // classic ones, comment and obj_info lines after an element's properties, tabs, and before the
+  // first element free text (assimp skips it; Blender 2.47 wrote such a line: PLY/Wuson.ply in
+  // assimp-testmodels); an element assimp does not know, declared last.
+  const std::vector<PlyTypes> valid{{"float32", "uint8", "int32"},  {"float64", "uint16", "uint32"},
+                                    {"double", "ushort", "uint"},   {"float32", "int8", "int16"},
+                                    {"float64", "int32", "uint8"},  {"float", "char", "short"},
+                                    {"float32", "uint32", "ushort"}};
+  for (const char* format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
+    std::vector<std::string> files;
+    for (const PlyTypes& t : valid) files.push_back(plyTetra(format, t));
+    files.push_back(replaced(replaced(plyTetra(format), "element vertex", "obj_info scanner 2\ncomment a\nCreated by "
+                                                                          "Blender3D 247\nelement vertex"),
+                             "property float y", "property\tfloat \ty"));
+    files.push_back(replaced(replaced(plyTetra(format), "element face", "comment\tbetween\nobj_info b\nelement face"),
+                             "end_header", "comment last\nend_header"));
+    files.push_back(replaced(plyTetra(format), "end_header\n", "element scan 2\nproperty uchar a\nend_header\n") +
+                    plyValue(format, "uchar", 7) + (format == std::string("ascii") ? "\n" : "") +
+                    plyValue(format, "uchar", 8) + (format == std::string("ascii") ? "\n" : ""));
+    for (const std::string& file : files) {
+      SCOPED_TRACE(format + (": " + file.substr(0, file.find("end_header"))));
+      writeFileAtomically(d / "valid.ply", file);
+      const ImportedMesh m = loadMesh(d / "valid.ply");
+      ASSERT_EQ(m.mesh.vertices.size(), 4u);
+      ASSERT_EQ(m.mesh.triangles.size(), 4u);
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(m.mesh.vertices[i], Vector3(kTetraVertices[i][0], kTetraVertices[i][1], kTetraVertices[i][2]));
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.triangles[i][k], static_cast<std::uint32_t>(kTetraFaces[i][k]));
+      }
+    }
+  }
+  fs::remove_all(d);
+}
+
+TEST(RealMeshes, AssimpPlyModelsPassTheHeaderCheck) {
+  // Every PLY of assimp-testmodels: the meshes load (Wuson.ply with Blender 2.47's free-text line
+  // before its first element, cube.ply with the sized type names), the point cloud has no
+  // triangles, and the two broken ones are refused for their bodies: issue623.ply declares a list
+  // its vertex lines do not have, pond.0.ply is 69 bytes shorter than its 70051 vertices.
+  REQUIRE_TEST_MODEL(dir, "PLY");
+  const std::vector<std::pair<const char*, const char*>> cases{
+      {"Wuson.ply", "no throw"},
+      {"cube.ply", "no throw"},
+      {"cube_binary.ply", "no throw"},
+      {"cube_uv.ply", "no throw"},
+      {"float-color.ply", "no throw"},
+      {"points.ply", "points.ply: contains no triangles"},
+      {"issue623.ply", "issue623.ply: PLY vertex 0: 'vertex_indices' list count is missing or not of type uchar"},
+      {"pond.0.ply", "pond.0.ply: PLY body ends inside vertex 70048 of 70051"},
+  };
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".ply";
+  EXPECT_EQ(n, static_cast<int>(cases.size())) << "a PLY model this test does not know";
+  for (const auto& [file, expected] : cases) {
+    SCOPED_TRACE(file);
+    expectContains(errorOf([&] { loadMesh(dir / file); }), expected);
+  }
+}
+
 TEST(RealMeshes, AssimpInvalidModelsGiveOneLineErrorsAndNoCrash) {
   REQUIRE_TEST_MODEL(dir, "invalid");
   int n = 0;
