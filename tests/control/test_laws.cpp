@@ -213,5 +213,37 @@ TEST(ControlLaws, ScheduleInterpolatesBetweenKnots) {
   EXPECT_EQ(s.decide(f).k1[0], 3.0);
 }
 
+TEST(ControlLaws, ScheduleIsPiecewiseLinearInEveryGainAndJointOverItsWholeSpan) {
+  // Four knots with distinct per-joint K1, K2, K3; 400 times from before the first knot to after
+  // the last against g_a + (g_b - g_a) (t - t_a) / (t_b - t_a), the interval found by a scan.
+  const std::vector<double> times = {0.2, 0.5, 1.4, 2.0};
+  std::vector<Gains> knots(times.size());
+  for (std::size_t k = 0; k < knots.size(); ++k)
+    for (int j = 0; j < 5; ++j) {
+      knots[k].k1[j] = 0.5 + 0.3 * static_cast<double>(k) + 0.07 * j * (k % 2 ? -1.0 : 1.0);
+      knots[k].k2[j] = 2.0 - 0.4 * static_cast<double>(k) + 0.05 * j;
+      knots[k].k3[j] = 1.1 + 0.2 * static_cast<double>((k * 3) % 4) + 0.01 * j;
+    }
+  ScheduleGainPolicy s(times, knots);
+  for (int n = 0; n < 400; ++n) {
+    PolicyFrame f;
+    f.t = -0.1 + 2.4 * n / 399.0;
+    const Gains g = s.decide(f);
+    for (int j = 0; j < 5; ++j) {
+      const auto expect = [&](auto member) {
+        if (f.t <= times.front()) return (knots.front().*member)[j];
+        if (f.t >= times.back()) return (knots.back().*member)[j];
+        std::size_t a = 0;
+        while (times[a + 1] < f.t) ++a;
+        const double ga = (knots[a].*member)[j], gb = (knots[a + 1].*member)[j];
+        return ga + (gb - ga) * (f.t - times[a]) / (times[a + 1] - times[a]);
+      };
+      EXPECT_NEAR(g.k1[j], expect(&Gains::k1), 1e-14) << "t " << f.t << " joint " << j;
+      EXPECT_NEAR(g.k2[j], expect(&Gains::k2), 1e-14) << "t " << f.t << " joint " << j;
+      EXPECT_NEAR(g.k3[j], expect(&Gains::k3), 1e-14) << "t " << f.t << " joint " << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace exo::control
