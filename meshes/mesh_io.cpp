@@ -413,10 +413,190 @@ void precheckPlyBody(const fs::path& path, std::uintmax_t offset, const std::str
   }
 }
 
+/// The variant an OFF keyword "[ST][C][N][4][n]OFF" names (Geomview's OFF format, as Debian's
+/// assimp 5.2 reads it): texture coordinates, colours, normals, a homogeneous coordinate, and a
+/// dimension line; nullopt if `word` is not such a keyword.
+struct OffVariant {
+  bool texCoords{false}, colors{false}, normals{false}, homogeneous{false}, dimension{false};
+};
+std::optional<OffVariant> parseOffKeyword(std::string_view word) {
+  OffVariant v;
+  const auto take = [&](std::string_view prefix) {
+    if (word.substr(0, prefix.size()) != prefix) return false;
+    word.remove_prefix(prefix.size());
+    return true;
+  };
+  v.texCoords = take("ST");
+  v.colors = take("C");
+  v.normals = take("N");
+  v.homogeneous = take("4");
+  v.dimension = take("n");
+  if (word != "OFF") return std::nullopt;
+  return v;
+}
+
+/// A decimal number as both strtod and assimp's fast_atoreal_move read it alike:
+/// [+-](digits[.[digits]] | .digits)[(e|E)[+-]digits]; no nan, inf, hex or decimal comma.
+std::optional<double> parseOffNumber(std::string_view t) {
+  std::size_t i = t.empty() || (t[0] != '+' && t[0] != '-') ? 0 : 1;
+  const auto digits = [&] {
+    const std::size_t b = i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+    return i - b;
+  };
+  const std::size_t whole = digits();
+  std::size_t fraction = 0;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    fraction = digits();
+  }
+  if (whole == 0 && fraction == 0) return std::nullopt;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    if (digits() == 0) return std::nullopt;
+  }
+  if (i != t.size()) return std::nullopt;
+  const double v = std::strtod(std::string(t).c_str(), nullptr);
+  if (!std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// A count or vertex index: decimal digits only, as assimp's strtoul10 reads them.
+std::optional<unsigned long long> parseOffInteger(std::string_view t) {
+  unsigned long long v = 0;
+  if (t.empty() || !std::isdigit(static_cast<unsigned char>(t[0]))) return std::nullopt;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+/// Checks a whole OFF file by the format's grammar (Geomview, "OFF files") as Debian's assimp 5.2
+/// reads it, before assimp does, and refuses with the line anything else: assimp takes a NUL or
+/// form feed for a line end, skips blank lines but reads whitespace-only and comment lines inside
+/// the body as data, splits lines longer than its 4096-byte buffer, clamps out-of-range vertex
+/// indices, drops faces of 0 or more than 9 vertices, and aborts in its triangulation when the
+/// body ends early (found by fuzz_mesh_import: NUL bytes before the edge count). The grammar:
+/// blank and # comment lines; the keyword [ST][C][N][4][n]OFF alone on its line; for nOFF a line
+/// with the dimension 1 to 3; a line "vertices faces edges"; one line per vertex with its
+/// coordinates [w] [nx ny nz] [r g b a] [s t] (assimp 5.2 reads four colour values); one line per
+/// face "n i_1 ... i_n" with at most 4 colour values after it; then blank and comment lines only.
+/// Every line is text: printable characters and tabs, ending in LF or CRLF; # starts a comment.
+void precheckOff(const std::string& name, std::string_view text,
+                 const std::function<void(const char*, unsigned long long)>& checkCount) {
+  std::size_t pos = 0, lineNo = 0;
+  std::string_view line;    // the current line without its comment
+  std::vector<std::string_view> words;
+  std::string_view raw;     // the current line as written, for messages
+  const auto where = [&] { return fmt::format("{}: OFF line {}", name, lineNo); };
+  // The next line, split into words; false at the end of the file.
+  const auto next = [&] {
+    if (pos >= text.size()) return false;
+    const std::size_t nl = std::min(text.find('\n', pos), text.size());
+    raw = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++lineNo;
+    if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);  // CRLF
+    for (const char c : raw)
+      EXO_THROW_UNLESS((static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) || c == '\t',
+                       "{}: control character {} (expected text lines ending in LF or CRLF)", where(),
+                       quotedText(std::string_view(&c, 1)));
+    line = raw.substr(0, raw.find('#'));
+    words = plyWords(line);
+    return true;
+  };
+  // The next line with words, skipping blank and comment lines (as assimp does in the header).
+  const auto nextData = [&](const std::string& expected) {
+    while (true) {
+      EXO_THROW_UNLESS(next(), "{}: OFF file ends at line {}, expected {}", name, lineNo, expected);
+      if (!words.empty()) return;
+    }
+  };
+
+  const char* keywordForms = "the keyword [ST][C][N][4][n]OFF (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...) alone on its line";
+  nextData(keywordForms);
+  const std::optional<OffVariant> variant = words.size() == 1 ? parseOffKeyword(words[0]) : std::nullopt;
+  EXO_THROW_UNLESS(variant.has_value(), "{}: expected {}, got {}", where(), keywordForms, quotedText(raw));
+  unsigned long long dimensions = 3;
+  if (variant->dimension) {
+    nextData("the nOFF dimension line");
+    const auto d = words.size() == 1 ? parseOffInteger(words[0]) : std::nullopt;
+    EXO_THROW_UNLESS(d.has_value() && *d >= 1 && *d <= 3,
+                     "{}: expected the nOFF dimension 1, 2 or 3 alone on its line, got {}", where(), quotedText(raw));
+    dimensions = *d;
+  }
+  nextData("the counts line 'vertices faces edges'");
+  std::array<unsigned long long, 3> counts{};
+  bool countsOk = words.size() == 3;
+  for (std::size_t k = 0; countsOk && k < 3; ++k) {
+    const auto c = parseOffInteger(words[k]);
+    countsOk = c.has_value();
+    if (countsOk) counts[k] = *c;
+  }
+  EXO_THROW_UNLESS(countsOk, "{}: expected the counts 'vertices faces edges' (three integers from 0 to {}), got {}",
+                   where(), std::numeric_limits<unsigned long long>::max(), quotedText(raw));
+  checkCount("vertices", counts[0]);
+  checkCount("faces", counts[1]);
+  EXO_THROW_UNLESS(counts[0] > 0 && counts[1] > 0, "{}: declares {} vertices and {} faces (expected at least one of "
+                   "each)", where(), counts[0], counts[1]);
+
+  // Body lines: assimp reads one line per vertex and face, skipping empty lines only.
+  const auto nextBody = [&](const std::string& what) {
+    do EXO_THROW_UNLESS(next(), "{}: OFF file ends at line {}, before {}", name, lineNo, what);
+    while (raw.empty());
+    EXO_THROW_UNLESS(raw.size() < 4096, "{} ({}): {} bytes long (assimp 5.2 reads at most 4095 bytes a line)", where(),
+                     what, raw.size());
+    EXO_THROW_UNLESS(!words.empty(), "{} ({}): expected numbers, got {} (assimp 5.2 reads a comment or white-space "
+                     "line here as data)", where(), what, quotedText(raw));
+  };
+  const std::size_t perVertex = dimensions + (variant->homogeneous ? 1 : 0) + (variant->normals ? 3 : 0) +
+                                (variant->colors ? 4 : 0) + (variant->texCoords ? 2 : 0);
+  const std::string vertexForm = fmt::format(
+      "{}{}{}{}{}", dimensions == 1 ? "x" : dimensions == 2 ? "x y" : "x y z", variant->homogeneous ? " w" : "",
+      variant->normals ? " nx ny nz" : "", variant->colors ? " r g b a" : "", variant->texCoords ? " s t" : "");
+  bool firstBodyLine = true;
+  for (unsigned long long v = 0; v < counts[0]; ++v) {
+    const std::string what = fmt::format("vertex {} of {}", v, counts[0]);
+    if (firstBodyLine) {  // before the first vertex assimp still skips blank and comment lines
+      nextData(what);
+      firstBodyLine = false;
+      EXO_THROW_UNLESS(raw.size() < 4096, "{} ({}): {} bytes long (assimp 5.2 reads at most 4095 bytes a line)",
+                       where(), what, raw.size());
+    } else {
+      nextBody(what);
+    }
+    bool ok = words.size() == perVertex;
+    for (std::size_t k = 0; ok && k < perVertex; ++k) ok = parseOffNumber(words[k]).has_value();
+    EXO_THROW_UNLESS(ok, "{} ({}): expected the {} numbers '{}', got {}", where(), what, perVertex, vertexForm,
+                     quotedText(raw));
+    if (variant->homogeneous)
+      EXO_THROW_UNLESS(*parseOffNumber(words[dimensions]) != 0, "{} ({}): homogeneous coordinate w is 0", where(), what);
+  }
+  for (unsigned long long f = 0; f < counts[1]; ++f) {
+    const std::string what = fmt::format("face {} of {}", f, counts[1]);
+    nextBody(what);
+    const auto n = parseOffInteger(words[0]);
+    EXO_THROW_UNLESS(n.has_value() && *n >= 1 && *n <= 9, "{} ({}): expected a vertex count from 1 to 9 (assimp 5.2 "
+                     "drops larger faces), got {}", where(), what, quotedText(words[0]));
+    bool ok = words.size() >= 1 + *n && words.size() <= 1 + *n + 4;
+    for (std::size_t k = 1; ok && k <= *n; ++k) {
+      const auto i = parseOffInteger(words[k]);
+      ok = i.has_value() && *i < counts[0];
+    }
+    for (std::size_t k = 1 + *n; ok && k < words.size(); ++k) ok = parseOffNumber(words[k]).has_value();
+    EXO_THROW_UNLESS(ok, "{} ({}): expected {} vertex indices from 0 to {} and at most 4 colour values, got {}",
+                     where(), what, *n, counts[0] - 1, quotedText(raw));
+  }
+  while (next())
+    EXO_THROW_UNLESS(words.empty(), "{}: expected only blank or comment lines after the {} faces, got {}", where(),
+                     counts[1], quotedText(raw));
+}
+
 /// Counts declared in PLY and OFF headers make assimp allocate before it reads the body, so a
 /// few-byte file can ask for gigabytes: check them against the limits and the file size first.
 /// Every declared element needs at least one byte of the body.
-void precheckDeclaredCounts(const fs::path& path, std::uintmax_t size, std::size_t maxTriangles) {
+void precheckDeclaredCounts(const fs::path& path, std::uintmax_t size, std::size_t maxTriangles,
+                            const Assimp::Importer& importer) {
   std::ifstream in(path, std::ios::binary);
   EXO_THROW_UNLESS(in.good(), "{}: cannot open", path.string());
   std::string head(65536, '\0');
@@ -441,57 +621,19 @@ void precheckDeclaredCounts(const fs::path& path, std::uintmax_t size, std::size
       else check((quotedText(e.name) + " elements").c_str(), e.count, size);
     }
     precheckPlyBody(path, h.bodyStart, h.format, h.elements);
-  } else if (first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0) {
-    // "[ST][C][N][4][n]OFF", then (after # comments) "vertices faces edges".
-    long long counts[2] = {-1, -1};
-    std::string token;
-    int got = 0;
-    while (got < 2 && lines >> token) {
-      if (token[0] == '#') {
-        std::getline(lines, token);
-        continue;
-      }
-      try {
-        counts[got++] = std::stoll(token);
-      } catch (const std::exception&) {
-        return;  // not an OFF header we understand: leave it to assimp
-      }
+  } else if (lowerExtension(path) == ".off" ||
+             (parseOffKeyword(first).has_value() && !importer.IsExtensionSupported(lowerExtension(path)))) {
+    // assimp picks its OFF reader by the extension, or by the content when no reader claims the
+    // extension: check the whole file (size <= maxFileBytes) by the OFF grammar.
+    std::string text = head;
+    if (head.size() < size) {
+      in.clear();
+      in.seekg(0);
+      text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
-    if (got == 2) {
-      EXO_THROW_UNLESS(counts[0] >= 0 && counts[1] >= 0, "{}: OFF header has a negative count", name);
-      check("vertices", counts[0], maxVertices);
-      check("faces", counts[1], maxTriangles);
-      // A plain OFF body read in full (when the head holds the whole file): assimp 5.2 crashes
-      // (segfault) on faces with missing or non-numeric indices (found by fuzz_mesh_import).
-      if (first == "OFF" && head.size() == size) {
-        std::string edges;
-        lines >> edges;
-        auto number = [&](const char* what, long long k) {
-          std::string t;
-          EXO_THROW_UNLESS(static_cast<bool>(lines >> t), "{}: OFF body ends inside {} {}", name, what, k);
-          char* end = nullptr;
-          const double v = std::strtod(t.c_str(), &end);
-          EXO_THROW_UNLESS(end == t.c_str() + t.size() && std::isfinite(v), "{}: OFF {} {}: expected a number, got '{}'",
-                           name, what, k, t);
-          return v;
-        };
-        for (long long v = 0; v < counts[0]; ++v)
-          for (int c = 0; c < 3; ++c) number("vertex", v);
-        std::getline(lines, token);  // the rest of the last vertex line
-        for (long long f = 0; f < counts[1]; ++f) {
-          std::string line;
-          EXO_THROW_UNLESS(static_cast<bool>(std::getline(lines, line)), "{}: OFF body ends before face {}", name, f);
-          std::istringstream ls(line);
-          long long n = -1;
-          EXO_THROW_UNLESS(static_cast<bool>(ls >> n) && n >= 1 && n <= 1000, "{}: OFF face {}: expected a vertex count in [1, 1000]", name, f);
-          for (long long k = 0; k < n; ++k) {
-            long long i = -1;
-            EXO_THROW_UNLESS(static_cast<bool>(ls >> i) && i >= 0 && i < counts[0],
-                             "{}: OFF face {}: expected {} vertex indices below {}", name, f, n, counts[0]);
-          }
-        }
-      }
-    }
+    precheckOff(name, text, [&](const char* what, unsigned long long count) {
+      check(what, count, what == std::string_view("faces") ? maxTriangles : maxVertices);
+    });
   }
 }
 
@@ -525,9 +667,9 @@ ImportedMesh loadMesh(const fs::path& path, const MeshImportParams& params) {
   EXO_THROW_UNLESS(size <= params.maxFileBytes, "{}: file is {} bytes, more than the limit {}",
                    name, size, params.maxFileBytes);
   if (lowerExtension(path) == ".stl") precheckBinaryStl(path, size, params.maxTriangles);
-  precheckDeclaredCounts(path, size, params.maxTriangles);
-
   Assimp::Importer importer;
+  precheckDeclaredCounts(path, size, params.maxTriangles, importer);
+
   // Triangulate polygons; keep positions only (no welding here: validation welds by position).
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_Triangulate);

@@ -90,7 +90,7 @@ TEST(FuzzCorpus, PolicyFileCorpusEndsInACleanErrorOrAValidResult) {
 }
 
 TEST(FuzzCorpus, MeshImportCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_mesh", exo::fuzz::checkMeshImport), 14);
+  expectShippedCorpus(replayCorpus("corpus_mesh", exo::fuzz::checkMeshImport), 15);
 }
 
 }  // namespace

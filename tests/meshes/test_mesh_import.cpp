@@ -307,7 +307,8 @@ TEST(MeshImport, PlyHeaderWithoutEndHeaderIsRefusedBeforeAssimpReadsIt) {
   // assimp 5.2; its first face has two indices where it declares three.
   const std::string crash = readFile(fs::path(EXOZERO_SOURCE_DIR) / "tests/fuzz/corpus_mesh/regression_off_bad_face_crash");
   writeFileAtomically(d / "face.off", crash.substr(1));
-  expectContains(errorOf([&] { loadMesh(d / "face.off"); }), "face.off: OFF face 0: expected 3 vertex indices below 4");
+  expectContains(errorOf([&] { loadMesh(d / "face.off"); }),
+                 "face.off: OFF line 7 (face 0 of 4): expected 3 vertex indices from 0 to 3");
   // With end_header the same declarations reach assimp and give its one-line error.
   writeFileAtomically(d / "ended.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nend_header\n");
   EXPECT_EQ(errorOf([&] { loadMesh(d / "ended.ply"); }).find("end_header line"), std::string::npos);
@@ -559,6 +560,169 @@ TEST(MeshImport, PlyHeadersWithUnknownTypesOrMalformedLinesAreRefusedBeforeAssim
     }
   }
   fs::remove_all(d);
+}
+
+/// The tetrahedron of kTetraVertices and kTetraFaces as a plain OFF file.
+std::string offTetra() {
+  std::string s = "OFF\n4 4 6\n";
+  for (const auto& v : kTetraVertices) s += fmt::format("{} {} {}\n", v[0], v[1], v[2]);
+  for (const auto& f : kTetraFaces) s += fmt::format("3 {} {} {}\n", f[0], f[1], f[2]);
+  return s;
+}
+
+TEST(MeshImport, OffFilesAreParsedByTheirGrammarAndRefusedNamingTheLineBeforeAssimpReadsThem) {
+  // Found by fuzz_mesh_import: this plain OFF (its corpus input without the format byte) has 92
+  // NUL bytes between its counts "4 4 " and its edge count; Debian's assimp 5.2 takes a NUL for
+  // a line end, misreads the body and aborts (ai_assert in its triangulation).
+  const fs::path d = freshDir("off_grammar");
+  const std::string crash =
+      readFile(fs::path(EXOZERO_SOURCE_DIR) / "tests/fuzz/corpus_mesh/regression_off_nul_bytes_crash");
+  writeFileAtomically(d / "crash.off", crash.substr(1));
+  EXPECT_EQ(errorOf([&] { loadMesh(d / "crash.off"); }),
+            (d / "crash.off").string() + ": OFF line 2: control character '\\x00' (expected text lines ending in LF "
+                                         "or CRLF)");
+  const std::string tetra = offTetra();  // lines 3-6 vertices, 7-10 faces
+  const std::string counts = "expected the counts 'vertices faces edges' (three integers from 0 to "
+                             "18446744073709551615), got ";
+  const std::string keyword = "expected the keyword [ST][C][N][4][n]OFF (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...) "
+                              "alone on its line, got ";
+  struct Case {
+    std::string from, to, expected;
+  };
+  const std::vector<Case> cases{
+      {"4 4 6", "4 4 \f6", " line 2: control character '\\x0c'"},
+      {"1 0 0", "1 0\x01 0", " line 4: control character '\\x01'"},
+      {"1 0 0\n", "1 0 0\r0 1 0\n", " line 4: control character '\\x0d'"},  // a lone CR: assimp's line end
+      {"3 0 1 3", "3 0 1\x7f 3", " line 8: control character '\\x7f'"},
+      {"OFF", "OFX", " line 1: " + keyword + "'OFX'"},
+      {"OFF", "off", " line 1: " + keyword + "'off'"},
+      {"OFF", "CNOFFX", " line 1: " + keyword + "'CNOFFX'"},
+      {"OFF\n", "OFF 4 4 6\n# counts on the keyword line\n", " line 1: " + keyword + "'OFF 4 4 6'"},
+      {"4 4 6", "4 4", " line 2: " + counts + "'4 4'"},  // assimp would read the edge count from line 3
+      {"4 4 6", "4 4 6 1", " line 2: " + counts + "'4 4 6 1'"},
+      {"4 4 6", "4 four 6", " line 2: " + counts + "'4 four 6'"},
+      {"4 4 6", "4 -4 6", " line 2: " + counts + "'4 -4 6'"},
+      {"4 4 6", "4 4.0 6", " line 2: " + counts + "'4 4.0 6'"},
+      {"4 4 6", "0 4 6", " line 2: declares 0 vertices and 4 faces (expected at least one of each)"},
+      {"4 4 6", "4 5 6", " file ends at line 10, before face 4 of 5"},
+      {"4 4 6", "5 4 6", " line 7 (vertex 4 of 5): expected the 3 numbers 'x y z', got '3 0 2 1'"},
+      {"4 4 6", "3 4 6", " line 6 (face 0 of 4): expected a vertex count from 1 to 9"},
+      {"4 4 6", "4 3 6", " line 10: expected only blank or comment lines after the 3 faces, got '3 1 2 3'"},
+      {"1 0 0", "1 0", " line 4 (vertex 1 of 4): expected the 3 numbers 'x y z', got '1 0'"},
+      {"1 0 0", "1 0 0 0", " line 4 (vertex 1 of 4): expected the 3 numbers 'x y z', got '1 0 0 0'"},
+      {"1 0 0", "1 0 zero", " line 4 (vertex 1 of 4): expected the 3 numbers 'x y z', got '1 0 zero'"},
+      {"1 0 0", "1 0,5 0", " line 4 (vertex 1 of 4): expected the 3 numbers"},  // assimp reads 0,5 as 0.5
+      {"1 0 0", "1 nan 0", " line 4 (vertex 1 of 4): expected the 3 numbers"},
+      {"1 0 0", "1 1e999 0", " line 4 (vertex 1 of 4): expected the 3 numbers"},
+      {"1 0 0", "1 0x1 0", " line 4 (vertex 1 of 4): expected the 3 numbers"},
+      {"1 0 0\n", "1 0 0\n# a comment assimp reads as a vertex\n",
+       " line 5 (vertex 2 of 4): expected numbers, got '# a comment assimp reads as a vertex' (assimp 5.2 reads a "
+       "comment or white-space line here as data)"},
+      {"1 0 0\n", "1 0 0\n  \t\n", " line 5 (vertex 2 of 4): expected numbers, got '  \\x09'"},
+      {"1 0 0", "1 0 0 " + std::string(4100, ' '), " line 4 (vertex 1 of 4): 4106 bytes long (assimp 5.2 reads at "
+                                                   "most 4095 bytes a line)"},
+      {"3 0 1 3", "3 0 1 4", " line 8 (face 1 of 4): expected 3 vertex indices from 0 to 3 and at most 4 colour "
+                             "values, got '3 0 1 4'"},  // assimp clamps 4 to 3
+      {"3 0 1 3", "3 0 1", " line 8 (face 1 of 4): expected 3 vertex indices from 0 to 3"},
+      {"3 0 1 3", "3 0 -1 3", " line 8 (face 1 of 4): expected 3 vertex indices from 0 to 3"},
+      {"3 0 1 3", "3 0 1.0 3", " line 8 (face 1 of 4): expected 3 vertex indices from 0 to 3"},
+      {"3 0 1 3", "3 0 1 3 1 1 1 1 1", " line 8 (face 1 of 4): expected 3 vertex indices from 0 to 3 and at most 4 "
+                                       "colour values"},
+      {"3 0 1 3", "0", " line 8 (face 1 of 4): expected a vertex count from 1 to 9 (assimp 5.2 drops larger faces), "
+                       "got '0'"},
+      {"3 0 1 3", "10 0 1 2 3 0 1 2 3 0 1", " line 8 (face 1 of 4): expected a vertex count from 1 to 9"},
+      {"3 0 1 3", "three 0 1 3", " line 8 (face 1 of 4): expected a vertex count from 1 to 9"},
+      {"3 1 2 3\n", "3 1 2 3\n0 0 0\n", " line 11: expected only blank or comment lines after the 4 faces"},
+      {"3 0 1 3\n", "3 0 1 3\n\t\n", " line 9 (face 2 of 4): expected numbers, got '\\x09'"},
+  };
+  int n = 0;
+  for (const auto& [from, to, expected] : cases) {
+    const std::string f = fmt::format("case{}.off", n++);
+    writeFileAtomically(d / f, replaced(tetra, from, to));
+    SCOPED_TRACE(to.substr(0, 60));
+    const std::string msg = errorOf([&] { loadMesh(d / f); });
+    expectContains(msg, (d / f).string() + ": OFF" + expected);
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+  // Variants assimp 5.2 reads, refused when their vertex lines do not match the keyword.
+  const std::vector<Case> variants{
+      {"OFF\n", "COFF\n", " line 3 (vertex 0 of 4): expected the 7 numbers 'x y z r g b a', got '0 0 0'"},
+      {"OFF\n", "NOFF\n", " line 3 (vertex 0 of 4): expected the 6 numbers 'x y z nx ny nz', got '0 0 0'"},
+      {"OFF\n", "4OFF\n", " line 3 (vertex 0 of 4): expected the 4 numbers 'x y z w', got '0 0 0'"},
+      {"OFF\n", "STOFF\n", " line 3 (vertex 0 of 4): expected the 5 numbers 'x y z s t', got '0 0 0'"},
+      {"OFF\n", "nOFF\n", " line 2: expected the nOFF dimension 1, 2 or 3 alone on its line, got '4 4 6'"},
+      {"OFF\n", "nOFF\n4\n", " line 2: expected the nOFF dimension 1, 2 or 3 alone on its line, got '4'"},
+      {"OFF\n4 4 6\n0 0 0\n", "4OFF\n4 4 6\n0 0 0 0\n", " line 3 (vertex 0 of 4): homogeneous coordinate w is 0"},
+  };
+  for (const auto& [from, to, expected] : variants) {
+    const std::string f = fmt::format("case{}.off", n++);
+    writeFileAtomically(d / f, replaced(tetra, from, to));
+    SCOPED_TRACE(to);
+    const std::string msg = errorOf([&] { loadMesh(d / f); });
+    expectContains(msg, (d / f).string() + ": OFF" + expected);
+  }
+
+  // Valid files load to the tetrahedron written: comments and blank lines in the header, before
+  // the first vertex and after the last face, trailing comments, CRLF, tabs, signs and exponents,
+  // face colours, and the COFF, NOFF, 4OFF, STOFF, nOFF and STCN4nOFF variants.
+  const auto everyLine = [](std::string s, const std::string& add) {  // `add` at the end of each line
+    for (std::size_t at = s.find('\n'); at != std::string::npos; at = s.find('\n', at + add.size() + 1))
+      s.insert(at, add);
+    return s;
+  };
+  const auto vertexLines = [](const std::function<std::string(const double*)>& line) {
+    std::string s;
+    for (const auto& v : kTetraVertices) s += line(v) + "\n";
+    return s;
+  };
+  const std::string faces = tetra.substr(tetra.find("3 0 2 1"));
+  std::vector<std::string> files{
+      tetra,
+      "# made by hand\n\n  OFF # keyword\n# counts next\n\n4 4 6 # v f e\n\n# vertices\n" + tetra.substr(10) +
+          "\n# end\n\n",
+      everyLine(tetra, "\r"),
+      replaced(replaced(replaced(tetra, "1 0 0", "+1.0e0\t-0.\t.0E+1"), "0 0 1", "0 0 1 # top"), "3 1 2 3",
+               "3 1 2 3 0.5 0.5 0.5 1"),
+      "COFF\n4 4 6\n" + vertexLines([](const double* v) { return fmt::format("{} {} {} 255 0 0 255", v[0], v[1], v[2]); }) +
+          faces,
+      "NOFF\n4 4 6\n" + vertexLines([](const double* v) { return fmt::format("{} {} {} 0 0 1", v[0], v[1], v[2]); }) +
+          faces,
+      "4OFF\n4 4 6\n" + vertexLines([](const double* v) { return fmt::format("{} {} {} 0.5", v[0] / 2, v[1] / 2, v[2] / 2); }) +
+          faces,
+      "STOFF\n4 4 6\n" + vertexLines([](const double* v) { return fmt::format("{} {} {} 0.25 0.75", v[0], v[1], v[2]); }) +
+          faces,
+      "nOFF\n3\n4 4 6\n" + tetra.substr(10),
+      "STCN4nOFF\n3\n4 4 6\n" + vertexLines([](const double* v) {
+        return fmt::format("{} {} {} 2 0 0 1 0.1 0.2 0.3 1 0.5 0.5", 2 * v[0], 2 * v[1], 2 * v[2]);
+      }) + faces,
+  };
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file.substr(0, 40));
+    writeFileAtomically(d / "valid.off", file);
+    const ImportedMesh m = loadMesh(d / "valid.off");
+    ASSERT_EQ(m.mesh.vertices.size(), 4u);
+    ASSERT_EQ(m.mesh.triangles.size(), 4u);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(m.mesh.vertices[i], Vector3(kTetraVertices[i][0], kTetraVertices[i][1], kTetraVertices[i][2]));
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.triangles[i][k], static_cast<std::uint32_t>(kTetraFaces[i][k]));
+    }
+  }
+  fs::remove_all(d);
+}
+
+TEST(RealMeshes, AssimpOffModelsPassTheOffCheck) {
+  // Every OFF of assimp-testmodels: Cube.off (quads) and Wuson.off (triangles) load with the
+  // counts their headers declare; invalid.off has two counts on its count line and a lone CR.
+  REQUIRE_TEST_MODEL(dir, "OFF");
+  EXPECT_EQ(loadMesh(dir / "Cube.off").mesh.triangles.size(), 12u);
+  const ImportedMesh wuson = loadMesh(dir / "Wuson.off");
+  EXPECT_EQ(wuson.mesh.vertices.size(), 3205u);
+  EXPECT_EQ(wuson.mesh.triangles.size(), 3732u);
+  expectContains(errorOf([&] { loadMesh(dir / "invalid.off"); }),
+                 "invalid.off: OFF line 2: expected the counts 'vertices faces edges'");
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".off";
+  EXPECT_EQ(n, 3) << "an OFF model this test does not know";
 }
 
 TEST(RealMeshes, AssimpPlyModelsPassTheHeaderCheck) {
