@@ -181,6 +181,56 @@ class CountingPolicy final : public GainPolicy {
   PolicyFrame last;
 };
 
+TEST(ControlLaws, IntegralsDoNotWindUpWhileSaturatedTheOtherWay) {
+  // The mirror of the test above: G at -9.9 N m, E = -5, the command saturated at -10 in the
+  // direction E pushes; only the first step integrates.
+  const ConstantModel m(Vector5::Constant(-9.9));
+  ItsmcParams p;
+  p.k1 = Vector5::Constant(0.1);
+  p.k2 = Vector5::Constant(0.1);
+  p.k3 = Vector5::Constant(1.01);
+  p.s0.setConstant(1.0);
+  p.boundaryLayer.setConstant(0.5);
+  p.kappa = 0.0;
+  ItsmcController c(p, makeSetup(m));
+  for (int k = 0; k < 2000; ++k) c.update(obsWith(Vector5::Constant(-5.0)));
+  const double integral = -(p.alpha1 * 5.0 * 0.001 + p.alpha2 * std::pow(5.0, p.gamma) * 0.001);
+  for (int j = 0; j < 5; ++j) EXPECT_NEAR(c.diagnostics().uEq[j] + 9.9, integral, 1e-12) << j;
+  const Vector5 u = c.update(obsWith(Vector5::Constant(5.0)));
+  const double usw = (0.1 + 1.0 * (std::pow(1.01, 5.0) - 1.0)) + 0.1 * std::sqrt(5.0);
+  EXPECT_NEAR(u[0], -9.9 + usw, 1e-12);
+}
+
+TEST(ControlLaws, PreviewFrameIsExactlyTheFrameThePolicyIsGiven) {
+  // Training observes the frame previewFrame() forms before the step; the deployed policy gets the
+  // one update() forms. Over 300 steps of a varying error with both integrals active, every
+  // policy call's frame equals the preview taken just before, to the last bit.
+  const ConstantModel m(Vector5::Constant(0.3));
+  auto policy = std::make_shared<CountingPolicy>();
+  ItsmcParams p;
+  ItsmcController c(p, makeSetup(m), policy);
+  int compared = 0;
+  for (int k = 0; k < 300; ++k) {
+    Vector5 E;
+    for (int j = 0; j < 5; ++j) E[j] = 2.0 * std::sin(0.05 * k + j) + 2.5 + 0.3 * j;
+    Observation o = obsWith(E, Vector5::Constant(0.01 * k));
+    o.t = k * 0.001;
+    const PolicyFrame preview = c.previewFrame(o);
+    const int before = policy->calls;
+    c.update(o);
+    if (policy->calls == before) continue;
+    ++compared;
+    for (int j = 0; j < 5; ++j) {
+      EXPECT_EQ(policy->last.s[j], preview.s[j]) << "step " << k << " joint " << j;
+      EXPECT_EQ(policy->last.E[j], preview.E[j]) << "step " << k << " joint " << j;
+      EXPECT_NE(preview.s[j], preview.E[j]) << "step " << k << ": the integrals must contribute";
+    }
+    EXPECT_EQ(policy->last.t, preview.t);
+  }
+  EXPECT_EQ(compared, 30);
+}
+
+
 TEST(ControlLaws, AitsmcAsksThePolicyEveryPolicyPeriodAndClampsItsGains) {
   const ConstantModel m(Vector5::Zero());
   auto policy = std::make_shared<CountingPolicy>();
