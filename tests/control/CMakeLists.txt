@@ -1,5 +1,5 @@
 exozero_add_test(NAME test_control
-  SOURCES test_laws.cpp test_closed_loop.cpp test_registry.cpp test_tuned_defaults.cpp test_parameter_docs.cpp
+  SOURCES test_laws.cpp test_closed_loop.cpp test_registry.cpp test_tuned_defaults.cpp test_parameter_docs.cpp test_passivity_law.cpp
   LIBS exozero_control nlohmann_json::nlohmann_json)
 target_precompile_headers(test_control REUSE_FROM exozero_exo_model)
 
