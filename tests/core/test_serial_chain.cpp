@@ -110,6 +110,35 @@ TEST(SerialChain, NewtonEulerAgreesWithTheCompositeBodyMassMatrix) {
   }
 }
 
+TEST(SerialChain, VelocityTermsAreTheChristoffelFormOfTheMassMatrix) {
+  // Lagrange: c_i(q, q') = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k, with dM/dq by central
+  // differences (h = 1e-5) of the composite-body mass matrix, which never sees a velocity: an
+  // independent check of every velocity term of the Newton-Euler pass (gyroscopic ones included).
+  Rng rng = makeRng(17);
+  const auto chain = randomChain(rng);
+  const double h = 1e-5;
+  double worst = 0;
+  for (int n = 0; n < 20; ++n) {
+    Eigen::Vector4d q, qd;
+    for (int i = 0; i < 4; ++i) q[i] = sampleUniform(rng, -3, 3), qd[i] = sampleUniform(rng, -3, 3);
+    std::array<Eigen::Matrix4d, 4> dM;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector4d e = h * Eigen::Vector4d::Unit(k);
+      dM[static_cast<std::size_t>(k)] = (chain.calcMassMatrix(q + e) - chain.calcMassMatrix(q - e)) / (2 * h);
+    }
+    Eigen::Vector4d c = Eigen::Vector4d::Zero();
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k)
+          c[i] += (dM[static_cast<std::size_t>(k)](i, j) - 0.5 * dM[static_cast<std::size_t>(i)](j, k)) * qd[j] * qd[k];
+    const Eigen::Vector4d got = chain.calcCoriolis(q, qd);
+    const double e = (got - c).cwiseAbs().maxCoeff() / std::max(1.0, c.cwiseAbs().maxCoeff());
+    worst = std::max(worst, e);
+    EXPECT_LT(e, 1e-8) << "sample " << n << "\n" << got.transpose() << "\n" << c.transpose();  // measured 2.9e-10
+  }
+  std::printf("largest relative difference from the Christoffel form: %.2e\n", worst);
+}
+
 TEST(SerialChain, KineticEnergyIsHalfQdotMQdot) {
   // 1/2 q'^T M q' against the sum over bodies of 1/2 m |v_c|^2 + 1/2 w^T I w, with v_c and w
   // from the frame Jacobians (the armature excluded).
