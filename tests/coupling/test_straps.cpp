@@ -37,6 +37,43 @@ TEST(Strap, ExponentialAndFreePlayCuffsGiveNoNaNAtZeroDeflection) {
   }
 }
 
+TEST(Strap, EachCuffAxisForceIsMinusTheGradientOfItsDocumentedPotential) {
+  // strap.h: v_i = 1/2 k_i d_i^2 (linear) or k_i x0^2 (e^(d_i/x0) - 1 - d_i/x0) (exponential),
+  // d_i = max(|x_i| - play, 0). The force law at zero velocity against -dv_i/dx_i by central
+  // differences of those formulas (written here), over a grid of deflections on both sides of
+  // the free play, and the tangent stiffness at rest equal to k_i for both models.
+  for (StrapModel model : {StrapModel::kLinear, StrapModel::kExponential}) {
+    for (double play : {0.0, 0.004}) {
+      StrapParams sp;
+      sp.model = model;
+      sp.freePlay = play;
+      sp.exponentialScale = 0.008;
+      const auto potential = [&](int i, double x) {
+        const double d = std::max(std::abs(x) - play, 0.0), k = sp.stiffness[i], x0 = sp.exponentialScale;
+        return model == StrapModel::kLinear ? 0.5 * k * d * d : k * x0 * x0 * (std::exp(d / x0) - 1 - d / x0);
+      };
+      for (double x = -0.03; x <= 0.0301; x += 0.0015) {
+        const Vector3 f = calcCuffForceLaw(sp, Vector3(x, -0.7 * x, 0.4 * x), Vector3::Zero());
+        for (int i = 0; i < 3; ++i) {
+          const double xi = std::array<double, 3>{x, -0.7 * x, 0.4 * x}[static_cast<std::size_t>(i)];
+          if (std::abs(std::abs(xi) - play) < 1e-4) continue;  // the kink of the free play
+          const double h = 1e-6, g = (potential(i, xi + h) - potential(i, xi - h)) / (2 * h);
+          EXPECT_NEAR(f[i], -g, 1e-6 * std::max(1.0, std::abs(g))) << static_cast<int>(model) << " play " << play << " x " << xi << " axis " << i;
+        }
+      }
+      // Beyond the play the spring acts; at rest its tangent stiffness is k.
+      const double d = 1e-7;
+      for (int i = 0; i < 3; ++i) {
+        Vector3 xp = Vector3::Zero(), xm = Vector3::Zero();
+        xp[i] = play + 2 * d;
+        xm[i] = play + d;
+        const double kt = -(calcCuffForceLaw(sp, xp, Vector3::Zero())[i] - calcCuffForceLaw(sp, xm, Vector3::Zero())[i]) / d;
+        EXPECT_NEAR(kt, sp.stiffness[i], 1e-3 * sp.stiffness[i]) << static_cast<int>(model) << " play " << play << " axis " << i;
+      }
+    }
+  }
+}
+
 /// A random misaligned state: exo and human differ by a few centimetres and degrees, and move.
 void randomState(World& w, Rng& rng) {
   const Vector5 qe = randomPosture(rng);
