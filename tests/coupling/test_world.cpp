@@ -24,21 +24,48 @@ WorldParams conservativeWorld() {
 }
 
 TEST(World, TotalEnergyIsConservedWithDampingAndControlOff) {
-  World w(conservativeWorld());
-  Vector5 qh = test::neutralPosture(), vh;
-  qh[3] += 0.05;  // the human starts displaced: the cuffs are loaded
-  vh << 0.3, -0.2, 0.4, -0.5, 0.6;
-  w.reset(test::neutralPosture(), Vector5::Zero(), qh, vh);
-  const double e0 = w.calcEnergy();
-  double peakKe = 0, drift = 0;
-  for (int k = 0; k < 2000; ++k) {
-    ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
-    peakKe = std::max(peakKe, w.calcKineticEnergy());
-    drift = std::max(drift, std::abs(w.calcEnergy() - e0));
+  // Both cuff models (the exponential one with its potential k x0^2 (e^(d/x0) - 1 - d/x0), the
+  // linear one with free play too): the straps' potential is what their forces derive from.
+  for (int variant = 0; variant < 3; ++variant) {
+    WorldParams p = conservativeWorld();
+    for (auto& st : p.straps) {
+      st.model = variant == 1 ? StrapModel::kExponential : StrapModel::kLinear;
+      if (variant == 2) st.freePlay = 0.002;
+    }
+    World w(p);
+    Vector5 qh = test::neutralPosture(), vh;
+    qh[3] += 0.05;  // the human starts displaced: the cuffs are loaded
+    vh << 0.3, -0.2, 0.4, -0.5, 0.6;
+    w.reset(test::neutralPosture(), Vector5::Zero(), qh, vh);
+    const double e0 = w.calcEnergy();
+    double peakKe = 0, drift = 0;
+    for (int k = 0; k < 2000; ++k) {
+      ASSERT_EQ(w.step(), StepStatus::kOk) << w.statusMessage();
+      peakKe = std::max(peakKe, w.calcKineticEnergy());
+      drift = std::max(drift, std::abs(w.calcEnergy() - e0));
+    }
+    std::printf("straps variant %d: energy drift %.3e J, peak kinetic energy %.4f J\n", variant, drift, peakKe);
+    EXPECT_GT(peakKe, 0.01) << variant;
+    EXPECT_LT(drift, 2e-7 * peakKe) << variant;  // measured drift <= 1.4e-7 J for peaks of ~10 J
   }
-  std::printf("energy drift %.3e J, peak kinetic energy %.4f J\n", drift, peakKe);
-  EXPECT_GT(peakKe, 0.01);
-  EXPECT_LT(drift, 1e-5 * peakKe);
+}
+
+TEST(World, AnUndeflectedStrapStoresNoEnergyWhateverItsModel) {
+  // The aligned world at rest: every cuff model's potential is zero at zero deflection, so the
+  // total energy is the same (gravity alone) for linear, exponential and free-play cuffs.
+  std::array<double, 3> e{};
+  for (int variant = 0; variant < 3; ++variant) {
+    WorldParams p = conservativeWorld();
+    for (auto& st : p.straps) {
+      st.model = variant == 1 ? StrapModel::kExponential : StrapModel::kLinear;
+      if (variant == 2) st.freePlay = 0.002;
+    }
+    World w(p);
+    w.reset(test::neutralPosture(), Vector5::Zero());
+    e[static_cast<std::size_t>(variant)] = w.calcEnergy();
+  }
+  EXPECT_NEAR(e[1], e[0], 1e-12);
+  EXPECT_NEAR(e[2], e[0], 1e-12);
 }
 
 /// 2 s of the default world, human holding the neutral posture under the paper's scenario-1
