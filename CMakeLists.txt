@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 # Debian's SimTKcommon is built without NDEBUG and its State layout differs under NDEBUG: code
-# compiled with -DNDEBUG segfaults inside State (DESIGN.md section 9). Strip it everywhere.
+# compiled with -DNDEBUG segfaults inside State (docs/architecture.md "Facts about the dependencies"). Strip it everywhere.
 foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
   string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
 endforeach()
@@ -72,7 +72,7 @@ find_package(Simbody REQUIRED CONFIG)
 find_package(SUNDIALS REQUIRED CONFIG)
 
 # Every target that links Simbody links it through this one. libSimTKmath exports its own old
-# copy of SUNDIALS symbols (N_VNew_Serial, Dense*, ...; DESIGN.md section 9): our CVODE is linked
+# copy of SUNDIALS symbols (N_VNew_Serial, Dense*, ...; docs/architecture.md "Facts about the dependencies"): our CVODE is linked
 # statically and must come before Simbody on every link line, and its symbols must stay out of
 # the executables' dynamic symbol tables, so that CVODE and Simbody's own CPodes both work.
 add_library(exozero_simbody INTERFACE)
@@ -86,7 +86,7 @@ find_package(CLI11 REQUIRED)
 
 include(cmake/exozero_helpers.cmake)
 
-# One folder = one library target (DESIGN.md section 1). Folders are added in dependency order;
+# One folder = one library target (docs/architecture.md "The libraries"). Folders are added in dependency order;
 # a folder joins the build once it has a CMakeLists.txt. scenarios/ holds the scenario files
 # (*.yaml) and, in sub-folders, one library per job: the format and loader, the run path, the
 # reports and the experiments; exozero_scenarios is all four.

@@ -1,5 +1,5 @@
 // `exozero bench world [--json] [--quick] [--duration S] [--scenario FILE]`: the speed of the
-// world through the run path (plan + loop), judged where users look (DESIGN.md section 10).
+// world through the run path (plan + loop), judged where users look (docs/architecture.md "Design decisions").
 //
 //  1. The default world: the main job's scenario (scenarios/paper_scenario1.yaml, its human,
 //     cuffs and sensors) with itsmc, compiled into a plan and run by the loop, best of 3 over

@@ -1,4 +1,4 @@
-# The library graph of DESIGN.md section 1, checked when the project is configured:
+# The library graph of docs/architecture.md "The libraries", checked when the project is configured:
 #  1. every library target links only the project libraries listed for it below;
 #  2. every `#include "folder/..."` in a library's folder names that library or one it depends
 #     on (transitively through the list): e.g. control/ cannot include coupling/ or human_model/

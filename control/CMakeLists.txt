@@ -1,6 +1,6 @@
 # control: controllers, gain policies, safety layer, registry. Depends on exo_model only: the
 # controllers never link coupling/ or human_model/ (tests/control checks this at build level).
-# The registry's tuned defaults are data (control/tuned/<name>.json, README "Tuned baselines"),
+# The registry's tuned defaults are data (control/tuned/<name>.json, docs/controllers.md "Tuned baselines"),
 # embedded as text into a generated source; a change to a file re-runs CMake.
 set(EXOZERO_TUNED_CONTROLLERS smc itsmc aitsmc passivity)
 set(EXOZERO_TUNED_ENTRIES "")

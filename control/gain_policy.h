@@ -2,7 +2,7 @@
 /// Where the aitsmc controller's reaching-law gains come from (eqs. 45-48): fixed gains, a time
 /// schedule, or a learned policy (implemented in scenarios/, which binds learning/ to control/).
 /// A policy is asked once per policy period with the current observation frame
-/// o_k = [E, s, q, q'] (DESIGN.md section 7); policies with memory keep their own window.
+/// o_k = [E, s, q, q'] (docs/architecture.md "Learning"); policies with memory keep their own window.
 #include <memory>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-/// The controller registry (DESIGN.md section 1): name -> documented parameter table -> built
+/// The controller registry (docs/architecture.md "The libraries"): name -> documented parameter table -> built
 /// controller. The scenario loader fills ParamValues from YAML and calls buildController; it
 /// needs no knowledge of any controller's fields.
 #include <functional>
@@ -16,10 +16,10 @@
 
 namespace exo::control {
 
-/// Where a controller's default parameters came from (DESIGN.md section 10: tuned values with
+/// Where a controller's default parameters came from (docs/architecture.md "Design decisions": tuned values with
 /// their provenance). The record of smc, itsmc, aitsmc and passivity is read from the controller's
 /// data file `control/tuned/<name>.json` (its `tuning` object), together with the default values
-/// themselves (its `params`), which override the table's compiled defaults (README "Tuned
+/// themselves (its `params`), which override the table's compiled defaults (docs/controllers.md "Tuned
 /// baselines").
 struct TuningRecord {
   std::string method;     ///< e.g. "Nelder-Mead (exozero tune)", "hand-set", "none"

@@ -1,5 +1,5 @@
 #pragma once
-/// Sliding-mode force controllers of the paper, with the corrections of DESIGN.md section 2.
+/// Sliding-mode force controllers of the paper, with the corrections of docs/architecture.md "Corrections to the reference paper".
 ///  - smc:    s = E + a1 int E (eq. 13);  u = u_eq + K1 sat(s/phi)
 ///  - itsmc:  s = E + a1 int E + a2 int |E|^gamma sign E (eq. 14);  u = u_eq + u_sw (eqs. 19-22)
 ///  - aitsmc: itsmc whose K1, K2, K3 come from a GainPolicy every policy period (eqs. 45-48)
@@ -20,7 +20,7 @@ namespace exo::control {
 
 /// Defaults tuned by `bash scripts/tune_baselines.sh smc` (CMA-ES, 200 evaluations, 8 sampled
 /// subjects x paper scenarios 1 and 2, realistic defaults, flat profile; J 7.57 -> 0.620;
-/// control/tuned/smc.json, README "Tuned baselines"). The wide boundary layer makes it a linear PI
+/// control/tuned/smc.json, docs/controllers.md "Tuned baselines"). The wide boundary layer makes it a linear PI
 /// force loop, K1/phi = 2.84 on s.
 struct SmcParams {
   double alpha1{2.2694821882043277};  ///< [1/s]
@@ -33,9 +33,9 @@ struct SmcParams {
 
 /// Defaults tuned by `bash scripts/tune_baselines.sh itsmc` (CMA-ES, 200 evaluations, 8 sampled
 /// subjects x paper scenarios 1 and 2, realistic defaults, flat profile; J 0.856 -> 0.534;
-/// control/tuned/itsmc.json, README "Tuned baselines"). aitsmc's defaults are the same
+/// control/tuned/itsmc.json, docs/controllers.md "Tuned baselines"). aitsmc's defaults are the same
 /// (control/tuned/aitsmc.json). The torque-limit profile's tune (J 0.518) is not the default:
-/// control/tuned/torque_profile/itsmc.json, README "robustness margin".
+/// control/tuned/torque_profile/itsmc.json, docs/controllers.md "Tuned baselines".
 struct ItsmcParams {
   double alpha1{1.398893043921013};   ///< [1/s]
   double alpha2{5.096869910899657};   ///< [N·m^(1-gamma)/s]

@@ -2,7 +2,7 @@
 /// The tuned-defaults data files control/tuned/<controller>.json, compiled in by CMake
 /// (control/CMakeLists.txt embeds their text; editing a file re-runs CMake on the next build), so
 /// the registry reads its defaults and their provenance from data without opening files at run
-/// time. Format: README "Tuned baselines"; `exozero tune` writes OUT/tuned.json in it.
+/// time. Format: docs/controllers.md "Tuned baselines"; `exozero tune` writes OUT/tuned.json in it.
 #include <vector>
 
 namespace exo::control {

@@ -1,5 +1,5 @@
 #pragma once
-/// The three tiers of checks of STYLE.md:
+/// The three tiers of checks of docs/architecture.md "Conventions":
 ///  - EXO_THROW_UNLESS(cond, fmt, args...): always on; bad API arguments and configuration.
 ///  - EXO_DEMAND(cond, fmt, args...): always on; internal invariants (a failure is our bug).
 ///  - EXO_ASSERT(cond): debug builds only (EXOZERO_DEBUG_ASSERTS); hot-path sanity checks.

@@ -1,5 +1,5 @@
 #pragma once
-/// What a real exoskeleton's controller can see (DESIGN.md section 1): encoder readings and
+/// What a real exoskeleton's controller can see (docs/architecture.md "The libraries"): encoder readings and
 /// cuff load-cell wrenches, after the configured noise, bias, bandwidth, delay and quantisation.
 /// coupling/ fills it from its sensor models; control/ reads it. It never carries the truth.
 #include <string>
@@ -25,11 +25,11 @@ struct Observation {
   Vector5 qdot{Vector5::Zero()};  ///< joint velocities from filtered differencing [rad/s]
   std::vector<CuffMeasurement> cuffs;  ///< one entry per cuff, in scenario order
   /// Interaction torque tau_int = sum_c J_c(q)^T w_c [N·m], size 5, computed by the sensor layer
-  /// from the measured wrenches and the *nominal* cuff Jacobians (DESIGN.md item 4).
+  /// from the measured wrenches and the *nominal* cuff Jacobians (docs/architecture.md correction 4).
   Vector5 tauInt{Vector5::Zero()};
 };
 
-/// Encoder model: quantisation step, velocity filter and bus delay (DESIGN.md section 5).
+/// Encoder model: quantisation step, velocity filter and bus delay (docs/architecture.md "Straps and the world").
 /// Defaults and their sources: docs/sensors_actuators_cuffs.md.
 struct EncoderParams {
   double resolution{2.0 * 3.14159265358979323846 / (1 << 17)};  ///< [rad] per count (17-bit absolute); 0 = exact

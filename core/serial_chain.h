@@ -2,7 +2,7 @@
 /// Recursive dynamics of a serial chain of N revolute joints, in Eigen only (no Simbody): body
 /// poses, inverse dynamics (recursive Newton-Euler), the joint-space mass matrix (composite
 /// rigid body), gravity and Coriolis torques, frame Jacobians, body velocities, energies. What an
-/// embedded controller runs for its own model (DESIGN.md section 10), and what the world's
+/// embedded controller runs for its own model (docs/architecture.md "Design decisions"), and what the world's
 /// recursive engine steps (coupling/plant.h); Simbody stays the reference (tests compare every
 /// quantity with Simbody's to 1e-12).
 ///
@@ -12,9 +12,9 @@
 /// J_i origin) and X_{J_i B_i} the body frame's fixed offset from the turned joint frame (the
 /// inverse of a Simbody Pin's outboard frame X_BM with a_i = z; identity for the massless
 /// intermediate bodies of a gimbal). Base pose X_{G B_-1} and gravity g are in the inertial
-/// frame G. Convention of DESIGN.md item 4: tau = M(q) q'' + C(q, q') q' + G(q).
+/// frame G. Convention of docs/architecture.md correction 4: tau = M(q) q'' + C(q, q') q' + G(q).
 ///
-/// Data, not code (STYLE.md "Model vs data"): the specs are fixed at construction; the poses of
+/// Data, not code (docs/architecture.md "Conventions" "Model vs data"): the specs are fixed at construction; the poses of
 /// the last q are cached in mutable scratch of fixed size (no allocation after construction; one
 /// object is used by one thread at a time).
 #include <Eigen/Cholesky>

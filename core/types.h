@@ -1,6 +1,6 @@
 #pragma once
 /// Fixed-size linear-algebra types shared by every exozero library. Sizes are part of the type:
-/// the exoskeleton and the human arm both have 5 DOF in the joint order of DESIGN.md section 2
+/// the exoskeleton and the human arm both have 5 DOF in the joint order of docs/architecture.md "Corrections to the reference paper"
 /// [shoulder flexion, shoulder abduction, shoulder internal rotation, elbow flexion, pronation].
 #include <Eigen/Core>
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-/// The world's recursive engine (issue 14; DESIGN.md section 10): the exo and the human arm as two
+/// The world's recursive engine (issue 14; docs/architecture.md "Design decisions"): the exo and the human arm as two
 /// Eigen serial chains (core/serial_chain.h, human_model/arm_dynamics.h) coupled only by force
 /// elements that are all ours (the straps, the external loads), integrated by the two-stage
 /// Runge-Kutta pair of coupling/rk2.h. It evaluates exactly the model of the Simbody system the

@@ -1,5 +1,5 @@
 #pragma once
-/// Sensor models: what the controller's Observation is made of (DESIGN.md section 5).
+/// Sensor models: what the controller's Observation is made of (docs/architecture.md "Straps and the world").
 ///  - encoders: q quantised to the resolution and delayed by the bus; q' the backward difference
 ///    of those readings, first-order low-pass filtered (cut-off velocityCutoffHz);
 ///  - load cells, per cuff: w = LPF(delay(w_true + b(t) + noise)) in the cuff frame, with

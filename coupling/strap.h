@@ -1,6 +1,6 @@
 #pragma once
 /// Straps (cuffs): a 6-axis compliant element between a frame on an exo link and a point/frame on
-/// a human segment (DESIGN.md section 5). It never produces NaN at zero deflection.
+/// a human segment (docs/architecture.md "Straps and the world"). It never produces NaN at zero deflection.
 ///
 /// With p = p_E - p_H the deflection (exo cuff origin minus human attachment point, ground) and
 /// x = R_GC^T p its cuff-frame components, the spring potential is V(x) = sum_i v_i(x_i) with

@@ -1,9 +1,9 @@
 #pragma once
-/// The co-simulation world (DESIGN.md section 5): exo + human arm + straps in one
+/// The co-simulation world (docs/architecture.md "Straps and the world"): exo + human arm + straps in one
 /// SimTK::MultibodySystem, stepped at a fixed control period with zero-order hold on the exo
 /// torques, the human's controls and the external forces. The controller side only ever gets the
 /// sensor Observation; the truth snapshot is for the recorder, the metrics and the reward.
-/// The fixed-rate loop that advances a World is scenarios/run/episode.h (DESIGN.md section 10).
+/// The fixed-rate loop that advances a World is scenarios/run/episode.h (docs/architecture.md "Design decisions").
 #include <memory>
 #include <optional>
 #include <string>

@@ -26,7 +26,7 @@ Transform makeTransform(const Matrix3& R, const Vector3& p) {
 }
 
 /// X_{k,k+1}(q = 0) of the seed-dh chain: eqs. 3-7 at zero joint angle, eq. 3 with the fix of
-/// DESIGN.md item 1 (translation [r sin q0, -r cos q0, 0]). Each T(q) = Rz(q) T(0), so a Pin
+/// docs/architecture.md correction 1 (translation [r sin q0, -r cos q0, 0]). Each T(q) = Rz(q) T(0), so a Pin
 /// about z of DH frame k with outboard frame M = T(0)^-1 in link k's body reproduces it.
 Transform seedDhZeroTransform(const SeedDhLengths& d, int k) {
   Matrix3 R;

@@ -1,5 +1,5 @@
 #pragma once
-/// What a controller may know of the exo's dynamics: its own nominal model (DESIGN.md section 1).
+/// What a controller may know of the exo's dynamics: its own nominal model (docs/architecture.md "The libraries").
 /// NominalModel implements it from Simbody; tests implement it analytically for tiny plants.
 #include "core/types.h"
 

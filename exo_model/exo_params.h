@@ -1,6 +1,6 @@
 #pragma once
 /// Parameters of the 5-DOF exoskeleton: kinematic preset, link inertias, joint ranges,
-/// actuators (DESIGN.md sections 2 and 4). Immutable plain data; validated once when a model is
+/// actuators (docs/architecture.md ("Corrections to the reference paper", "The human arm")). Immutable plain data; validated once when a model is
 /// built. Frames and signs: docs/conventions.md.
 #include <array>
 #include <string>

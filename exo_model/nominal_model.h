@@ -1,9 +1,9 @@
 #pragma once
-/// The controller's own model of the exo (DESIGN.md section 1): G(q), C(q,q')q', M(q) and
+/// The controller's own model of the exo (docs/architecture.md "The libraries"): G(q), C(q,q')q', M(q) and
 /// inverse dynamics, from a possibly perturbed copy of the parameters. It never touches the
 /// simulated plant. By default it runs compact recursive algorithms in Eigen
 /// (core/serial_chain.h: Newton-Euler, composite rigid body), as an embedded controller would
-/// (DESIGN.md section 10); NominalBackend::kSimbody runs a private Simbody system instead (the
+/// (docs/architecture.md "Design decisions"); NominalBackend::kSimbody runs a private Simbody system instead (the
 /// reference; tests/exo_model checks that both agree to 1e-12).
 #include <array>
 #include <memory>

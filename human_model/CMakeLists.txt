@@ -1,5 +1,5 @@
 # human_model: the human arm (anthropometry, Simbody builder, Hill-type muscles, motor control,
-# population sampler, subject YAML). DESIGN.md section 4. meshes/ is not linked yet (no meshes
+# population sampler, subject YAML). docs/architecture.md "The human arm". meshes/ is not linked yet (no meshes
 # library exists; segment inertias come from de Leva's tables).
 find_package(nlohmann_json REQUIRED)
 add_library(exozero_human_model

@@ -1,6 +1,6 @@
 #pragma once
 /// The human arm as an Eigen serial chain (core/serial_chain.h), for an internal model that runs
-/// compact recursive dynamics instead of a Simbody system (DESIGN.md section 10): the shoulder
+/// compact recursive dynamics instead of a Simbody system (docs/architecture.md "Design decisions"): the shoulder
 /// gimbal as three intersecting revolute axes with two massless intermediate links (exactly
 /// Simbody's Gimbal, whose generalised speeds are the angle rates), the elbow pin and the
 /// pronation pin, in the convention order and signs of docs/conventions.md (abduction about

@@ -1,11 +1,11 @@
 # learning: Eigen neural networks (LSTM, attention, heads), Adam, PPO. Depends on core and Eigen
-# only; it knows nothing of exoskeletons (DESIGN.md section 1).
+# only; it knows nothing of exoskeletons (docs/architecture.md "The libraries").
 add_library(exozero_learning
   layers.cpp action_map.cpp network.cpp ppo_loss.cpp optim.cpp normalizer.cpp
   keyvalue_file.cpp policy.cpp ppo.cpp cmaes.cpp)
 target_include_directories(exozero_learning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(exozero_learning PUBLIC exozero_core Eigen3::Eigen Threads::Threads)
-# The project strips -DNDEBUG for Simbody's sake (DESIGN.md section 9); that would leave Eigen's
+# The project strips -DNDEBUG for Simbody's sake (docs/architecture.md "Facts about the dependencies"); that would leave Eigen's
 # bounds assertions on in every inner loop here. This library never touches Simbody, so turn
 # Eigen's assertions off in its own translation units (the hot code is all in .cpp files).
 target_compile_definitions(exozero_learning PRIVATE EIGEN_NO_DEBUG)

@@ -1,5 +1,5 @@
 #pragma once
-/// Bounded action map, applied after sampling (DESIGN.md section 7): the Gaussian head samples
+/// Bounded action map, applied after sampling (docs/architecture.md "Learning"): the Gaussian head samples
 /// u in R^A, the log-probability is taken on u, and the environment receives a = map(u), mapped
 /// element-wise so bounds hold by construction (e.g. K1, K2 > 0 and K3 > 1):
 ///   identity:  a = u

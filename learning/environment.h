@@ -1,6 +1,6 @@
 #pragma once
 /// The environment interface PPO trains against. learning/ knows nothing of exoskeletons:
-/// scenarios/ binds the world to this interface (DESIGN.md section 1).
+/// scenarios/ binds the world to this interface (docs/architecture.md "The libraries").
 ///
 /// One step() is one policy period: the action (already through the bounded action map) is held
 /// for the whole period, and the environment returns the next observation frame. Randomness
@@ -20,7 +20,7 @@ struct StepResult {
   double reward{0.0};
   bool terminated{false};  ///< the episode ended for good: no bootstrap
   bool truncated{false};   ///< time limit: the return is bootstrapped with V(last window)
-  /// A non-finite or diverging state (a status, not an exception, STYLE.md): the episode is
+  /// A non-finite or diverging state (a status, not an exception, docs/architecture.md "Conventions"): the episode is
   /// ended as terminated and its frame is not used; the reward is kept when finite, else 0.
   bool diverged{false};
   /// s_{t+1}, the quantity the eq. 37 Lyapunov terms are evaluated on; empty if none.

@@ -1,5 +1,5 @@
 #pragma once
-/// Network layers with hand-written forward and backward passes (DESIGN.md section 7).
+/// Network layers with hand-written forward and backward passes (docs/architecture.md "Learning").
 ///
 /// Conventions shared by every layer:
 ///  - A layer owns no parameters. Its parameters are a contiguous slice of one flat vector

@@ -1,5 +1,5 @@
 #pragma once
-/// Actor-critic network (DESIGN.md section 7): a trunk (LSTM over the window, eqs. 38-42, then
+/// Actor-critic network (docs/architecture.md "Learning"): a trunk (LSTM over the window, eqs. 38-42, then
 /// attention, eqs. 43-44, then optional dense layers) feeding a diagonal Gaussian head (mean
 /// from a linear layer, state-independent log-std parameters) and a value head. The critic has
 /// its own trunk by default (`sharedTrunk = false`). A memoryless trunk (`kLastFrameMlp`: dense

@@ -1,6 +1,6 @@
 #pragma once
 /// A deployable policy: the actor-critic network, the observation normaliser, the bounded
-/// action map and the caller's pinned settings (DESIGN.md section 7: a policy pins what its
+/// action map and the caller's pinned settings (docs/architecture.md "Learning": a policy pins what its
 /// observations depend on, e.g. alpha1, alpha2, gamma, s0, periods, observation layout).
 ///
 /// Policy file (format "exozero-policy 1", see keyvalue_file.h): architecture, sizes,

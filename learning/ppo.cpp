@@ -355,7 +355,7 @@ void PpoTrainer::setStepCost(std::function<double(const StepResult&)> cost) {
 double PpoTrainer::stepCost(const StepResult& r) const {
   if (m_stepCost) return m_stepCost(r);
   if (m_cfg.lyapunovBeta == 0 || r.lyapunovState.size() == 0) return 0.0;
-  // eq. 37 as a per-step cost (DESIGN.md item 5): V1 = 1/2 |s|^2, V2 = lambda |s|_1.
+  // eq. 37 as a per-step cost (docs/architecture.md correction 5): V1 = 1/2 |s|^2, V2 = lambda |s|_1.
   return m_cfg.lyapunovBeta * (0.5 * r.lyapunovState.squaredNorm() +
                                m_cfg.lyapunovLambda * r.lyapunovState.lpNorm<1>());
 }

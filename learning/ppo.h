@@ -1,6 +1,6 @@
 #pragma once
 /// Proximal policy optimisation (eq. 35) with GAE, minibatches of windows, epochs, KL early stop,
-/// the eq. 37 Lyapunov cost as a per-step reward term (DESIGN.md item 5:
+/// the eq. 37 Lyapunov cost as a per-step reward term (docs/architecture.md correction 5:
 /// r_t -= beta (1/2 |s_{t+1}|^2 + lambda |s_{t+1}|_1)), parallel rollouts in worker threads,
 /// MPI gradient averaging through a Communicator, CSV logging and atomic checkpoints.
 ///

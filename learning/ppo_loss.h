@@ -6,7 +6,7 @@
 ///          1/2 mean_b max((V_b - R_b)^2, (V_old_b + clip(V_b - V_old_b, -eps_v, eps_v) - R_b)^2)
 ///   H    = sum_a (log sigma_a + 1/2 log(2 pi e))   (the Gaussian entropy, state independent)
 /// logp is the diagonal-Gaussian log-density of the pre-squash sample u (before the action map).
-/// The eq. 37 Lyapunov term does not depend on the parameters; it enters the rewards (DESIGN.md
+/// The eq. 37 Lyapunov term does not depend on the parameters; it enters the rewards (docs/architecture.md
 /// item 5), not this loss.
 #include <cstdint>
 

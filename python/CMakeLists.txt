@@ -1,4 +1,4 @@
-# The Python package exozero (DESIGN.md section 10): a pybind11 extension exozero._core over the
+# The Python package exozero (docs/architecture.md "Design decisions"): a pybind11 extension exozero._core over the
 # run path and the training environment, plus the pure-Python API (python/exozero/*.py), laid
 # out in ${CMAKE_BINARY_DIR}/python/exozero so that PYTHONPATH=<build>/python imports it.
 # Built for Debian's interpreter (/usr/bin/python3 when it exists: a python3 earlier on the PATH,

@@ -1,7 +1,7 @@
 # The reference paper's first scenario (Mirzaee & Kazemi, section 4.1, Fig. 2, Table 1) as a
-# co-simulation on the anatomical exo worn by the default subject (DESIGN.md section 8).
+# co-simulation on the anatomical exo worn by the default subject (docs/architecture.md "The run path").
 # Units SI: s, m, rad, rad/s, N. Every key is optional; defaults are given in the comments and in
-# README.md ("Scenario files").
+# docs/scenario_reference.md.
 name: paper_scenario1
 description: >
   Paper scenario 1: q(0) read as offsets from the neutral working posture, q'(0) as printed,
@@ -23,7 +23,7 @@ exo:
 # cells with 0.06 N noise, a residual bias, drift, a 250 Hz filter and a 1 ms bus delay; 17-bit
 # encoders, 1 ms delay. `nominal_model_errors: ideal` / `sensors: ideal` for studies.
 initial_state:
-  neutral: [0.5, 0.3, 0.0, 1.57, 0.0]     # rad, neutral working posture (DESIGN.md section 8)
+  neutral: [0.5, 0.3, 0.0, 1.57, 0.0]     # rad, neutral working posture (docs/architecture.md "The run path")
   q_offset: [0.4, 0.4, -0.1, -0.1, 0.1]   # rad, the paper's q(0); q(0) = clip(neutral + offset)
                                           #   into the exo joint ranges -> [0.9, 0.7, -0.1, 1.47, 0.1]
   qdot: [-0.4, 0.6, -1.5, -1.5, 1.0]      # rad/s, the paper's q'(0) as printed
@@ -44,7 +44,7 @@ controllers:                              # compared in this order; params/safet
   - passivity
   - aitsmc                                # gains from policies/aitsmc_default.policy (PPO); policy: fixed for the fixed gains
 # The paper's Table 1, for relative comparisons only: its absolute values are NOT comparable
-# with ours (DESIGN.md item 8).
+# with ours (docs/architecture.md correction 8).
 paper_table:
   name: Table 1
   rows:

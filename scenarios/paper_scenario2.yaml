@@ -1,11 +1,11 @@
 # The reference paper's second scenario (Mirzaee & Kazemi, section 4.2, Fig. 3, Table 2) as a
-# co-simulation on the anatomical exo worn by the default subject (DESIGN.md section 8).
-# Units SI: s, m, rad, rad/s, N. Keys and defaults: see paper_scenario1.yaml and README.md.
+# co-simulation on the anatomical exo worn by the default subject (docs/architecture.md "The run path").
+# Units SI: s, m, rad, rad/s, N. Keys and defaults: see paper_scenario1.yaml and docs/scenario_reference.md.
 name: paper_scenario2
 description: >
   Paper scenario 2: q(0) read as offsets from the neutral working posture and clipped into the
   exo joint ranges, q'(0) as printed (the paper prints q(0) twice; we use those numbers as rad/s,
-  DESIGN.md item 8), the human aligned and holding q(0), the paper's F_e(t) on the human hand.
+  docs/architecture.md correction 8), the human aligned and holding q(0), the paper's F_e(t) on the human hand.
 duration: 10.0
 control_period: 0.001
 policy_period: 0.010
@@ -22,7 +22,7 @@ initial_state:
   neutral: [0.5, 0.3, 0.0, 1.57, 0.0]     # rad
   q_offset: [-0.4, 0.8, 0.4, -1.7, 1.1]   # rad, the paper's q(0): neutral + offset =
                                           #   [0.1, 1.1, 0.4, -0.13, 1.1]; the elbow is clipped to 0
-  qdot: [-0.4, 0.8, 0.4, -1.7, 1.1]       # rad/s, the printed "q(0)" repeated (DESIGN.md item 8)
+  qdot: [-0.4, 0.8, 0.4, -1.7, 1.1]       # rad/s, the printed "q(0)" repeated (docs/architecture.md correction 8)
   initial_velocity_scale: 1.0
 task:
   - hold: 10.0
@@ -32,7 +32,7 @@ disturbances:
     frame: ground
     force: ["1.2*sin(t)*step(t)", "1.2*cos(t)*step(t-5)", "-1.5*cos(t)*step(t-4)"]   # N
 controllers: [none, gravity, smc, itsmc, passivity, aitsmc]
-paper_table:    # the paper's Table 2, for relative comparisons only (DESIGN.md item 8)
+paper_table:    # the paper's Table 2, for relative comparisons only (docs/architecture.md correction 8)
   name: Table 2
   rows:
     smc: {label: SMC, ISE: 27.9928, ITSE: 34.9739, CE: 355072.23, ACM: 2.8333e-1}

@@ -1,7 +1,7 @@
 # The reference paper's second scenario (Mirzaee & Kazemi, section 4.2, Fig. 3, Table 2) replayed
-# as printed on the seed-dh exo ALONE (DESIGN.md section 8): no human; q(0) as printed (no
+# as printed on the seed-dh exo ALONE (docs/architecture.md "The run path"): no human; q(0) as printed (no
 # clipping is needed: the seed-dh ranges are +-2.8 rad), q'(0) = the printed "q(0)" repeated, used
-# as rad/s (DESIGN.md item 8), F_e(t) at the end effector in ground; the controllers see
+# as rad/s (docs/architecture.md correction 8), F_e(t) at the end effector in ground; the controllers see
 # E = J(q)^T F_e. Units SI. Keys and defaults: docs/scenario_reference.md.
 name: paper_scenario2_exo_only
 description: >
@@ -15,11 +15,11 @@ integrator: {kind: midpoint, accuracy: 1.0e-3}
 exo: {preset: seed-dh}
 # nominal_model_errors and the encoders: the realistic defaults (docs/sensors_actuators_cuffs.md);
 # `nominal_model_errors: ideal` for the exact model. The end-effector force F_e reaches the
-# controller as E = J^T F_e without a load-cell model in exo-only mode (README, limitations).
+# controller as E = J^T F_e without a load-cell model in exo-only mode (docs/limitations.md).
 initial_state:
   neutral: [0, 0, 0, 0, 0]                # rad
   q_offset: [-0.4, 0.8, 0.4, -1.7, 1.1]   # rad, the paper's q(0)
-  qdot: [-0.4, 0.8, 0.4, -1.7, 1.1]       # rad/s, the printed "q(0)" repeated (DESIGN.md item 8)
+  qdot: [-0.4, 0.8, 0.4, -1.7, 1.1]       # rad/s, the printed "q(0)" repeated (docs/architecture.md correction 8)
 disturbances:
   - body: exo_end_effector
     point: [0, 0, 0]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The common tuning protocol (issue 15 item 4, README "Tuned baselines") for every fixed-gain
+# The common tuning protocol (issue 15 item 4, docs/controllers.md "Tuned baselines") for every fixed-gain
 # baseline: smc, itsmc, the fixed gains of aitsmc, passivity. Same objective, same budget (200
 # evaluations), same training population (8 subjects of population seed 1000) x the two paper
 # scenarios, 4 s per run, under each scenario's defaults (realistic sensors and nominal-model

@@ -1,4 +1,4 @@
-// exozero._core: the pybind11 binding of the run plan and the loop (DESIGN.md section 10). The
+// exozero._core: the pybind11 binding of the run plan and the loop (docs/architecture.md "Design decisions"). The
 // Python API (python/exozero/__init__.py) is a thin layer over these functions; every number
 // comes from the same C++ code the command line runs.
 #include <pybind11/numpy.h>

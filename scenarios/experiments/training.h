@@ -1,7 +1,7 @@
 #pragma once
 /// `exozero train CONFIG.yaml`: PPO (learning/) trains the aitsmc gain policy in the training
 /// environment (scenarios/training_env.h). The configuration file holds every setting and the
-/// seed (keys: README "Training"; the shipped example is policies/aitsmc_default.train.yaml).
+/// seed (keys: docs/experiments.md; the shipped example is policies/aitsmc_default.train.yaml).
 ///
 /// Outputs in OUT (each file written atomically, rank 0 only under MPI):
 ///   config.yaml           the configuration as given; training.json the resolved settings

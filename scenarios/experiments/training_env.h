@@ -1,5 +1,5 @@
 #pragma once
-/// The aitsmc gain-policy training environment (DESIGN.md section 7): learning::Environment over
+/// The aitsmc gain-policy training environment (docs/architecture.md "Learning"): learning::Environment over
 /// the co-simulation world. One environment step is one policy period: the action (gains, after
 /// the action map) is held by the aitsmc controller for policy_period / control_period control
 /// periods, then the next observation frame o = [E, s, q, q'] is returned: exactly the frame the
@@ -60,7 +60,7 @@ struct RewardWeights {
   double chatteringWeight{1e-3};  ///< w_ch [N m s]
   /// w_F [m^2] on the sum over cuffs of the squared cuff force. Under the default randomisation
   /// (misaligned joints, hand disturbances) the tuned itsmc's episodes have RMS tau_int ~0.3 N m
-  /// and RMS cuff force ~2 N: 0.02 makes the cuff terms about twice the ISE (README "Reward").
+  /// and RMS cuff force ~2 N: 0.02 makes the cuff terms about twice the ISE (docs/experiments.md "Reward").
   double cuffWeight{0.02};
   /// w_N [m^2] on the squared null-space cuff load.
   double nullSpaceWeight{0.02};

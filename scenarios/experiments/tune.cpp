@@ -83,7 +83,7 @@ double defaultOf(const control::ControllerInfo& info, const std::string& key) {
   EXO_THROW("tune: controller {} has no parameter '{}'", info.name, key);
 }
 
-/// Every tunable field of the controller's table with its search box (README "Tuned baselines"
+/// Every tunable field of the controller's table with its search box (docs/controllers.md "Tuned baselines"
 /// lists them). Not tuned: the policy safety bounds k1_max..k3_max (they bound the K boxes
 /// instead), and for aitsmc the parameters its gain policy is pinned to (alpha1, alpha2, gamma,
 /// s0, boundary_layer) and those that change the dynamics it was trained on (kappa,

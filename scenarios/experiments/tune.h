@@ -1,7 +1,7 @@
 #pragma once
 /// `exozero tune`: the best fixed parameters of a baseline controller (smc, itsmc, passivity, and
 /// the fixed-gain itsmc inside aitsmc) by one protocol for all of them (issue 15 item 4,
-/// DESIGN.md section 10): the same objective, the same budget, the same training population.
+/// docs/architecture.md "Design decisions"): the same objective, the same budget, the same training population.
 ///
 /// Objective (minimised): J = mean over the training runs (every training subject x every
 /// training scenario, each scenario's own realistic defaults for sensors and nominal-model

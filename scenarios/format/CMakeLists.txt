@@ -1,4 +1,4 @@
-# scenarios/format: the scenario file format (DESIGN.md section 8): the loader (YAML, --set
+# scenarios/format: the scenario file format (docs/architecture.md "The run path"): the loader (YAML, --set
 # overrides, the resolved scenario as JSON) and the time functions (muParser expressions).
 find_package(muparser REQUIRED CONFIG)
 add_library(exozero_scenario_format scenario.cpp time_function.cpp motion_file.cpp)

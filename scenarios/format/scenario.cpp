@@ -381,7 +381,7 @@ Scenario readScenario(const YamlView& root) {
     v->requireKnownKeys({"preset", "upper_arm_length", "forearm_length", "shoulder_offset"});
     if (auto p = v->find("preset")) {
       if (p->asEnum({"anatomical", "seed-dh"}) == "seed-dh") {
-        // seed-dh has no elbow axis and cannot be worn (DESIGN.md item 2).
+        // seed-dh has no elbow axis and cannot be worn (docs/architecture.md correction 2).
         if (!exoOnly) p->fail("seed-dh cannot be worn: expected anatomical, or mode: exo_only");
         s.exoPreset = KinematicPreset::kSeedDh;
       }

@@ -1,5 +1,5 @@
 #pragma once
-/// A scenario file (DESIGN.md section 8) read into plain data. The loader is the only code here
+/// A scenario file (docs/architecture.md "The run path") read into plain data. The loader is the only code here
 /// that opens files; the runner takes a Scenario. Every key, its unit and default: README.md
 /// ("Scenario files") and the comments of scenarios/paper_scenario1.yaml.
 #include <array>
@@ -64,7 +64,7 @@ struct PaperRow {
 };
 
 /// What is simulated: the exo worn by the human (straps, muscles, motor control) or the exo alone
-/// with the disturbances on exo bodies (the paper replayed as printed, DESIGN.md section 8).
+/// with the disturbances on exo bodies (the paper replayed as printed, docs/architecture.md "The run path").
 enum class RunMode { kCoSimulation, kExoOnly };
 
 struct Scenario {
@@ -77,7 +77,7 @@ struct Scenario {
   double policyPeriod{0.010};    ///< [s]
   std::uint64_t seed{1};         ///< sensor noise stream
   /// The default: explicit midpoint, one step of two evaluations per control period unless its
-  /// error estimate splits it (README "Speed").
+  /// error estimate splits it (docs/performance.md).
   std::string integrator{"midpoint"};
   double accuracy{1e-3};
   /// "recursive" (our Eigen engine: heun and midpoint), "simbody" (the reference, every

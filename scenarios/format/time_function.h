@@ -1,5 +1,5 @@
 #pragma once
-/// Time functions written as expression strings in t (DESIGN.md section 8), evaluated with
+/// Time functions written as expression strings in t (docs/architecture.md "The run path"), evaluated with
 /// muParser. Besides muParser's built-ins (sin, cos, exp, abs, min, max, ...) three helpers:
 ///   step(x)     = 1 if x >= 0 else 0         (the paper's u(t - t0) is step(t - t0))
 ///   ramp(x)     = x if x > 0 else 0

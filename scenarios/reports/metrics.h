@@ -1,5 +1,5 @@
 #pragma once
-/// Metrics of a run (DESIGN.md section 6, the paper's eqs. 49-52), as pure functions of sampled
+/// Metrics of a run (docs/architecture.md "Metrics", the paper's eqs. 49-52), as pure functions of sampled
 /// series. Samples are taken at the control instants t_0 < ... < t_N.
 ///  - State signals (E, cuff forces, joint angles, activations) are integrated with the
 ///    trapezoidal rule over [t_0, t_N].

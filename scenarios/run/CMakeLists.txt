@@ -1,4 +1,4 @@
-# scenarios/run: the run path (DESIGN.md section 10): one controller (or the human alone) on the
+# scenarios/run: the run path (docs/architecture.md "Design decisions"): one controller (or the human alone) on the
 # world of a scenario, a control period at a time; the trained gain policy's binding.
 add_library(exozero_run plan.cpp episode.cpp runner.cpp learned_policy.cpp)
 target_include_directories(exozero_run PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
 #pragma once
-/// The fixed-rate loop (DESIGN.md section 10): the only code that advances a World. It runs a
+/// The fixed-rate loop (docs/architecture.md "Design decisions"): the only code that advances a World. It runs a
 /// RunPlan one control period at a time: the co-simulation world (exo + human + straps), the
 /// human's motor control, the loads and, unless it is the human-only baseline, one controller
 /// inside its safety layer. runPlan() drives it to the end; the training environment

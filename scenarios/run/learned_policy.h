@@ -1,7 +1,7 @@
 #pragma once
 /// The binding of a trained learning::Policy to the aitsmc controller's GainPolicy (eqs. 45-48):
 /// the observation frame, the action layout and the pins that tie a policy file to the
-/// controller settings its observations were computed with (DESIGN.md section 7).
+/// controller settings its observations were computed with (docs/architecture.md "Learning").
 ///
 /// Observation frame (20 numbers, the layout pinned as "E,s,q,qdot"):
 ///   o_k = [E (5, N·m), s (5, N·m), q (5, rad), q' (5, rad/s)], exo joint order.

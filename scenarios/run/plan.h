@@ -1,5 +1,5 @@
 #pragma once
-/// The run plan (DESIGN.md section 10): a scenario compiled once into plain, validated data that
+/// The run plan (docs/architecture.md "Design decisions"): a scenario compiled once into plain, validated data that
 /// the loop (scenarios/run/episode.h) runs without opening a file or parsing anything. It holds
 /// the world's parameters (the plant exo, the subject, the cuffs, the sensors, the integrator as
 /// an enum, the resolved load sites), the initial state, the human's intended motion and start

@@ -3,7 +3,7 @@ exozero_add_test(NAME test_control
   LIBS exozero_control nlohmann_json::nlohmann_json)
 target_precompile_headers(test_control REUSE_FROM exozero_exo_model)
 
-# Build-level check of DESIGN.md section 1: the controllers never see the truth, so the control
+# Build-level check of docs/architecture.md "The libraries": the controllers never see the truth, so the control
 # library neither links coupling/ or human_model/ nor includes their headers.
 get_target_property(_control_links exozero_control LINK_LIBRARIES)
 foreach(_lib IN LISTS _control_links)

@@ -53,7 +53,7 @@ TEST(ClosedLoop1Dof, ItsmcStaysStableForNominalMassErrorsOfBothSigns) {
 }
 
 TEST(ClosedLoop1Dof, ItsmcWithKappaHalfStaysStableForMassErrorsOfBothSigns) {
-  // DESIGN.md item 7: kappa M^ q''^ is positive acceleration feedback; kappa = 0.5 with nominal
+  // docs/architecture.md correction 7: kappa M^ q''^ is positive acceleration feedback; kappa = 0.5 with nominal
   // mass errors of -30 %, 0 and +30 % must stay stable and keep tau_int well below gravity
   // compensation. The path is live: each run differs from the same run with kappa = 0.
   const OneDofPlant plant;

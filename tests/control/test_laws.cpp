@@ -50,7 +50,7 @@ TEST(ReachingLaw, MatchesTheCorrectedEquationAndIsOddInS) {
   EXPECT_EQ(reachingLaw(0.0, k1, k2, k3, s0, 0.0), 0.0);
   // Boundary layer: the K1 term is linear inside |s| < phi.
   EXPECT_NEAR(reachingLaw(0.1, k1, 0.0, 1.0, s0, 0.5), k1 * 0.2, 1e-15);
-  // Small |s|: the K3 term is about |s| ln K3 (DESIGN.md item 3).
+  // Small |s|: the K3 term is about |s| ln K3 (docs/architecture.md correction 3).
   EXPECT_NEAR(reachingLaw(1e-4, 0.0, 0.0, k3, s0, 0.0), 1e-4 * std::log(k3), 1e-8);
 }
 
@@ -149,7 +149,7 @@ TEST(ControlLaws, IntegralsDoNotWindUpWhileSaturated) {
 }
 
 TEST(ControlLaws, KappaFeedsBackTheFilteredAccelerationThroughTheNominalInertia) {
-  // DESIGN.md item 7: u_eq = G^ + C^ q' + kappa M^ q''^, q''^ a first-order low-pass (cut-off
+  // docs/architecture.md correction 7: u_eq = G^ + C^ q' + kappa M^ q''^, q''^ a first-order low-pass (cut-off
   // f_c) of the differenced encoder velocity. A constant acceleration a with E = 0 (s = 0, no
   // switching term, no integrals): u - G^ - C^ q' = kappa M a (1 - (1 - alpha)^k), alpha =
   // 1 - exp(-2 pi f_c dt), counted from the first differenced step.

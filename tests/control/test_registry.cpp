@@ -34,7 +34,7 @@ TEST(Registry, EveryControllerBuildsWithDefaultsAndGivesFiniteTorques) {
       ASSERT_TRUE(u.allFinite()) << info.name;
       // |u| <= limit alone holds by saturation; these small errors must not saturate, and each
       // law must give what it is: none 0, gravity G^(q), and the force controllers G^(q) plus a
-      // correction that moves each joint the way the human pushes (DESIGN.md item 4).
+      // correction that moves each joint the way the human pushes (docs/architecture.md correction 4).
       for (int i = 0; i < kNumJoints; ++i) {
         const double lim = exo.actuators[static_cast<std::size_t>(i)].torqueLimit;
         EXPECT_LT(std::abs(u[i]), 0.9 * lim) << info.name << " joint " << i;

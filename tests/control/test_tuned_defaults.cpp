@@ -78,7 +78,7 @@ TEST(TunedDefaults, ParameterStructDefaultsMirrorTheDataFiles) {
 }
 
 TEST(TunedDefaults, TorqueProfileTunesAreValidParameterSetsShapedByTheTorqueLimits) {
-  // control/tuned/torque_profile/{smc,itsmc}.json (README "Tuned baselines"): complete records of
+  // control/tuned/torque_profile/{smc,itsmc}.json (docs/controllers.md "Tuned baselines"): complete records of
   // a 200-evaluation tune whose per-joint K1, K2, s0 and phi are proportional to each joint's
   // torque limit (from the exo's own actuators, not the file), and that build a controller.
   const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);

@@ -81,7 +81,7 @@ TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
                        Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 1e-3},
                        Case{IntegratorKind::kVerlet, 1e-5, 1e-3},
                        Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 1e-2},
-                       // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
+                       // SUNDIALS in the same process as Simbody (docs/architecture.md "Facts about the dependencies").
                        Case{IntegratorKind::kCvodeBdf, 1e-6, 1e-3},
                        Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-3},
                        Case{IntegratorKind::kArkodeErk, 1e-6, 1e-3},

@@ -17,7 +17,7 @@ Matrix4 homogeneous(const Matrix3& R, const Vector3& p) {
 }
 
 /// The paper's eqs. 3-7 as printed, with eq. 3's translation corrected to [r sin q0, -r cos q0, 0]
-/// (DESIGN.md item 1). Lengths in metres. Returns T_0^{k+1} for k = 0..4.
+/// (docs/architecture.md correction 1). Lengths in metres. Returns T_0^{k+1} for k = 0..4.
 std::array<Matrix4, 5> seedDhChain(const SeedDhLengths& d, const Vector5& q) {
   using std::cos;
   using std::sin;

@@ -45,7 +45,7 @@ std::vector<SubjectCase> subjects(bool withCommandRates = true) {
   slow.sensory_delay = PopulationParams{}.sensory_delay_max;
   out.push_back({"sample_5_2_delay60ms", slow});
   // The same subjects with the motor command at 200 Hz (every 5 ms, held), the run plan's
-  // command-rate lever (README "Speed").
+  // command-rate lever (docs/performance.md).
   const std::size_t n = out.size();
   if (withCommandRates)
     for (std::size_t i = 0; i < n; ++i) out.push_back({out[i].label + "_200Hz", out[i].params, 5});

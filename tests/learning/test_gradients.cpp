@@ -1,4 +1,4 @@
-// Every backward pass against central finite differences (STYLE.md: "every backward pass vs
+// Every backward pass against central finite differences (docs/architecture.md "Conventions": "every backward pass vs
 // finite differences"), in double, relative error < 1e-6 per entry (absolute 1e-9 for entries
 // below 1e-3; see grad_check.h). Losses are L = sum(R .* Y) with a fixed random R, so dL/dY = R.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The run path (DESIGN.md section 10): a scenario compiled once into a plan that runs without
+// The run path (docs/architecture.md "Design decisions"): a scenario compiled once into a plan that runs without
 // its files, one loop, one truth snapshot per period, and exo-only replays read through a
 // virtual load cell.
 #include <gtest/gtest.h>

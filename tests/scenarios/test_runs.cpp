@@ -37,7 +37,7 @@ TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
     ASSERT_EQ(r.series.t.size(), 1001u) << e.path();
     EXPECT_NEAR(r.series.t.back(), 1.0, 1e-9);
     for (const auto& tau : r.series.tauTrue) ASSERT_TRUE(tau.allFinite());
-    // Aligned start (DESIGN.md section 8): same q and q', straps at rest at q(0), so no cuff
+    // Aligned start (docs/architecture.md "The run path"): same q and q', straps at rest at q(0), so no cuff
     // force and no interaction torque at t = 0.
     for (const auto& f : r.series.cuffForce) EXPECT_LT(f.front().norm(), 1e-9) << e.path();
     EXPECT_LT(r.series.tauTrue.front().norm(), 1e-9) << e.path();

@@ -111,7 +111,7 @@ namespace {
 // Issue 17, bounded runs: the scenario key max_evaluations_per_period ends a run that needs more
 // dynamics evaluations than that per control period with status "evaluation_limit"; a sweep and
 // an evaluation report it as such (null metrics) and finish. The default midpoint scheme needs 2
-// evaluations per period (README "Speed"), so a bound of 1 ends every run, a bound of 100 none.
+// evaluations per period (docs/performance.md), so a bound of 1 ends every run, a bound of 100 none.
 TEST(Sweep, RunsPastTheEvaluationLimitEndWithTheirStatusAndTheSweepFinishes) {
   const fs::path file = fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / "elbow_sinusoid_1hz.yaml";
   const Scenario limited = loadScenario(file, {"duration=0.1", "controllers=[none, itsmc]", "max_evaluations_per_period=1"});
