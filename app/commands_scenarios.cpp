@@ -14,6 +14,7 @@
 #include "human_model/subject_io.h"
 #include "scenarios/reports/analyze.h"
 #include "scenarios/experiments/sweep.h"
+#include "scenarios/reports/report_html.h"
 
 namespace exo::app {
 
@@ -141,6 +142,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
     writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
     writeFileAtomically(out / "subjects.csv", rep.csv);
     writeFileAtomically(out / "table.txt", rep.table);
+    scenarios::writeReport(out);
   }
   if (o.json) std::cout << rep.summary.dump(2) << '\n';
   else std::cout << rep.table;
@@ -148,7 +150,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
   std::cerr << fmt::format("sweep: {} jobs ({} from checkpoints) in {:.1f} s wall, {} threads\n", jobs.size(), resumed,
                            wall, o.threads);
   if (!o.out.empty() && !o.json)
-    std::cout << "wrote " << o.out << "/summary.json, subjects.csv, table.txt (checkpoints in " << o.out
+    std::cout << "wrote " << o.out << "/summary.json, subjects.csv, table.txt, report.html (checkpoints in " << o.out
               << "/checkpoints)\n";
   return 0;
 }

@@ -26,6 +26,7 @@
 #include "human_model/subject_io.h"
 #include "meshes/assets.h"
 #include "scenarios/reports/export_gltf.h"
+#include "scenarios/reports/report_html.h"
 #include "scenarios/experiments/tune.h"
 #include "meshes/mesh_inertia.h"
 #include "scenarios/experiments/compare.h"
@@ -175,6 +176,18 @@ void addExportGltfCommand(CLI::App& app) {
   cmd->callback([a, cmd] {
     if (cmd->count("--pose")) a->opt.poseTime = a->pose;
     std::cout << exo::scenarios::exportRunGltf(a->run, a->out, a->opt) << "\n";
+  });
+}
+
+/// `exozero view DIR`: (re)writes DIR/report.html for a run, sweep or evaluation directory.
+void addViewCommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("view", "Write DIR/report.html (tables, plots, 3D viewer) for a run, sweep or "
+                                         "evaluation directory; open it in a browser");
+  cmd->add_option("DIR", *dir, "directory written by compare / run / sweep / evaluate --out")->required();
+  cmd->callback([dir] {
+    const auto out = exo::scenarios::writeReport(*dir);
+    std::cout << "wrote " << out.string() << " (open it in a browser; it loads nothing from the network)\n";
   });
 }
 
@@ -383,7 +396,7 @@ void runCompareCommand(const CompareArgs& a, bool durationSet) {
   else std::cout << rep.table;
   if (!a.out.empty() && !a.json)
     std::cout << "wrote " << a.out << "/summary.json, one CSV per controller"
-              << (a.noPlots ? "" : " and plots/ (PNG, SVG, gnuplot scripts)") << "\n";
+              << (a.noPlots ? "" : ", plots/ (PNG, SVG, gnuplot scripts)") << " and report.html\n";
 }
 
 /// `exozero compare SCENARIO.yaml [--controllers LIST] [--out DIR] [--duration S] [--threads N] [--json]`
@@ -560,6 +573,7 @@ int main(int argc, char** argv) {
   addHumanCommand(app);
   addBenchCommand(app);
   addExportGltfCommand(app);
+  addViewCommand(app);
   std::string commandLine = "exozero";  // for provenance records (tune)
   for (int i = 1; i < argc; ++i) commandLine += std::string(" ") + argv[i];
   addTuneCommand(app, commandLine);

@@ -7,7 +7,7 @@
 #   EXOZERO_FUZZ_DIFFERENTIAL=/tmp/diff bash scripts/fuzz.sh fuzz_scenario_loader
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 for p in clang libclang-rt-14-dev; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
     echo "fuzz: installing $p"; apt-get install -y -qq --no-install-recommends "$p"; }

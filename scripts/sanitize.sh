@@ -8,7 +8,7 @@
 #   bash scripts/sanitize.sh -R 'YamlStrict' # build + the tests ctest -R selects
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_SANITIZE=ON -DEXOZERO_NATIVE=OFF -DEXOZERO_BUILD_BENCH=OFF \
   > build-asan.cmake.log 2>&1 || { cat build-asan.cmake.log; exit 1; }

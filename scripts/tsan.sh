@@ -7,7 +7,7 @@
 #   bash scripts/tsan.sh -R Sweep   # another ctest -R selection
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEXOZERO_TSAN=ON -DEXOZERO_NATIVE=OFF -DEXOZERO_BUILD_BENCH=OFF \
   > build-tsan.cmake.log 2>&1 || { cat build-tsan.cmake.log; exit 1; }

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # tests/<folder>/ mirrors the library folders; a folder joins once it has a CMakeLists.txt.
-foreach(folder IN LISTS EXOZERO_LIBRARY_FOLDERS ITEMS scenarios app e2e python)
+foreach(folder IN LISTS EXOZERO_LIBRARY_FOLDERS ITEMS scenarios app e2e python docs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()

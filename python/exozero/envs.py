@@ -3,7 +3,11 @@
 "gain": the aitsmc gain-policy environment of `exozero train` (scenarios::TrainingEnv), driven
 exactly as the C++ PPO drives it: the raw action u (R^3, or R^15 per joint) goes through the
 same sigmoid map to the gains [K1, K2, K3] (info["gains"]); u = 0 is the centre of the bounds,
-the fixed gains of aitsmc's parameters (the tuned itsmc). Observation: the policy frame
+the fixed gains of aitsmc's parameters (the tuned itsmc). action_space is the finite box
+[-GAIN_ACTION_BOUND, GAIN_ACTION_BOUND] = [-ln 999, ln 999] per axis, which the sigmoid maps onto
+99.8 % of each gain's range (lo + 0.001 (hi - lo) to hi - 0.001 (hi - lo)): what learners that
+clip or squash into the box need. An action outside the box is still accepted and mapped the
+same way (the C++ PPO's Gaussian samples are not clipped). Observation: the policy frame
 [E (5, N m), s (5, N m), q (5, rad), q' (5, rad/s)]. Reward per step (one policy period):
 -(sum_j |E_j|^2 dt + w_CE |u_j|^2 dt + w_ch |u_j - u_j-1| / T), E the TRUE interaction torque,
 minus failure_penalty when a protective stop or a diverged world ends the episode (terminated).
@@ -14,6 +18,7 @@ action period and run through the same safety layer as every controller (out-of-
 clipped by it; a protective stop ends the episode). Observation: what a controller sees,
 [q (5, rad), q' (5, rad/s), tau_int measured (5, N m)]. Same reward form.
 """
+import math
 import os
 
 import numpy as np
@@ -35,6 +40,61 @@ _OPTIONS = {
     "period": (("torque",), "action period [s], a multiple of the control period"),
 }
 KINDS = ("gain", "torque")
+#: The gain environment's action box [-b, b] per axis: sigmoid(b) = 0.999.
+GAIN_ACTION_BOUND = math.log(999.0)
+
+
+class EnvSpec:
+    """What made an environment (gymnasium.envs.registration.EnvSpec when gymnasium is importable):
+    id, entry_point and kwargs, so that ExozeroEnv(**spec.kwargs) makes the same environment.
+    max_episode_steps is None: the environment truncates its episodes itself (episode_duration)."""
+
+    def __init__(self, id, entry_point, kwargs):
+        self.id, self.entry_point, self.kwargs = id, entry_point, dict(kwargs)
+        self.max_episode_steps = None
+        self.reward_threshold = None
+        self.nondeterministic = False
+        self.order_enforce = False
+        self.disable_env_checker = True
+
+    def __repr__(self):
+        return f"EnvSpec(id={self.id!r}, entry_point={self.entry_point!r})"
+
+
+def _spec(kind, scenario, options, vector=None):
+    kwargs = {"kind": kind, "scenario": scenario, **options}
+    name = f"exozero/{kind}-v0"
+    entry = "exozero.envs:ExozeroEnv"
+    if vector is not None:
+        kwargs = {"kind": kind, "n": vector, "scenario": scenario, **options}
+        name, entry = f"exozero/{kind}-vec-v0", "exozero.envs:VecEnv"
+    if spaces.HAVE_GYMNASIUM:
+        from gymnasium.envs.registration import EnvSpec as GymSpec
+        return GymSpec(id=name, entry_point=entry, kwargs=kwargs, disable_env_checker=True)
+    return EnvSpec(name, entry, kwargs)
+
+
+class _Seeding:
+    """np_random as gymnasium.Env has it: a numpy Generator, reseeded by reset(seed=S). The world's
+    own randomness comes from the C++ streams reset() seeds; np_random is for wrappers and learners."""
+
+    @property
+    def np_random(self):
+        if getattr(self, "_np_random", None) is None:
+            self._np_random = np.random.default_rng()
+        return self._np_random
+
+    @np_random.setter
+    def np_random(self, value):
+        self._np_random = value
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def _seed_np_random(self, seed):
+        if seed is not None:
+            self._np_random = np.random.default_rng(seed)
 
 
 def _check_kind(kind):
@@ -87,14 +147,14 @@ def _settings(kind, scenario, options):
 def _spaces(kind, core):
     obs = spaces.Box(-np.inf, np.inf, (core.observation_dim,), np.float64)
     if kind == "gain":
-        act = spaces.Box(-np.inf, np.inf, (core.action_dim,), np.float64)
+        act = spaces.Box(-GAIN_ACTION_BOUND, GAIN_ACTION_BOUND, (core.action_dim,), np.float64)
     else:
         lo, hi = core.bounds()
         act = spaces.Box(lo, hi, (core.action_dim,), np.float64)
     return obs, act
 
 
-class ExozeroEnv(spaces.EnvBase):
+class ExozeroEnv(_Seeding, spaces.EnvBase):
     """One world. Made by exozero.make(kind, scenario=..., **options)."""
 
     metadata = {"render_modes": []}
@@ -102,6 +162,8 @@ class ExozeroEnv(spaces.EnvBase):
 
     def __init__(self, kind, scenario=None, **options):
         self.kind = kind
+        self.spec = _spec(kind, scenario, options)
+        self._np_random = None
         self._core = _core.Env(kind, _settings(kind, scenario, options))
         self.observation_space, self.action_space = _spaces(kind, self._core)
         lo, hi = self._core.bounds()
@@ -113,9 +175,8 @@ class ExozeroEnv(spaces.EnvBase):
         """seed: reseeds the environment's stream (stream 1000 of `seed`: the first episode is
         that of PPO worker 0 of `exozero train` with `seed: S`); options={"episode_seed": N}
         starts episode N directly (TrainingEnv::resetWithSeed)."""
-        if spaces.HAVE_GYMNASIUM:
-            super().reset(seed=seed)
         seed = _args.seed("seed", seed)
+        self._seed_np_random(seed)
         episode_seed = None
         if options:
             unknown = [k for k in options if k != "episode_seed"]
@@ -149,7 +210,7 @@ class ExozeroEnv(spaces.EnvBase):
         pass
 
 
-class VecEnv:
+class VecEnv(_Seeding):
     """n worlds stepped together in C++ worker threads (the GIL released), numpy batch arrays.
     Made by exozero.make_vec(kind, n, scenario=..., threads=..., **options).
 
@@ -167,6 +228,8 @@ class VecEnv:
         threads = _args.count_from("threads", threads, 1)
         self.kind = kind
         self.num_envs = n
+        self.spec = _spec(kind, scenario, options, vector=n)
+        self._np_random = None
         self._core = _core.VecEnv(kind, n, _settings(kind, scenario, options), threads)
         self.single_observation_space, self.single_action_space = self._single_spaces(kind, scenario, options)
         d_o, d_a = self._core.observation_dim, self._core.action_dim
@@ -179,7 +242,7 @@ class VecEnv:
         d_o, d_a = self._core.observation_dim, self._core.action_dim
         obs = spaces.Box(-np.inf, np.inf, (d_o,), np.float64)
         if kind == "gain":
-            return obs, spaces.Box(-np.inf, np.inf, (d_a,), np.float64)
+            return obs, spaces.Box(-GAIN_ACTION_BOUND, GAIN_ACTION_BOUND, (d_a,), np.float64)
         one = ExozeroEnv(kind, scenario, **options)
         return obs, one.action_space
 
@@ -190,7 +253,9 @@ class VecEnv:
     def reset(self, *, seed=None, options=None):
         if options:
             raise ValueError("reset: the vectorised environment takes no options")
-        obs = self._core.reset(_args.seed("seed", seed))
+        seed = _args.seed("seed", seed)
+        self._seed_np_random(seed)
+        obs = self._core.reset(seed)
         return obs, {"episode_seed": np.array([self._core.episode_seed(i) for i in range(self.num_envs)],
                                                dtype=np.uint64)}
 

@@ -18,6 +18,7 @@
 #include "core/version.h"
 #include "scenarios/reports/metrics.h"
 #include "scenarios/reports/plots.h"
+#include "scenarios/reports/report_html.h"
 
 namespace exo::scenarios {
 
@@ -56,13 +57,13 @@ std::string fmtNum(const json& v, int width) {
 
 json metricDefinitions() {
   return {
-      {"E", "interaction torque error E = tau_int - tau_d, tau_d = 0 (DESIGN.md item 4), 5-vector "
+      {"E", "interaction torque error E = tau_int - tau_d, tau_d = 0 (docs/architecture.md correction 4), 5-vector "
             "[N m] in exo joint order; ISE, ITSE, ACM use the TRUE tau_int from the straps "
             "(world truth); 'measured' holds the same metrics of the tau_int the controller saw"},
       {"ISE", "int_0^T E'E dt, trapezoidal rule over the control instants (eq. 49) [N^2 m^2 s]"},
       {"ITSE", "int_0^T t E'E dt, trapezoidal (eq. 50) [N^2 m^2 s^2]"},
       {"ACM", "eq. 51 as written with x_d = 0: RMS(|E|) = sqrt(ISE/T) [N m]; it measures error, "
-              "not chattering (DESIGN.md item 6)"},
+              "not chattering (docs/architecture.md correction 6)"},
       {"CE", "int_0^T u'u dt of the torque applied at the joints (after the actuator model), "
              "zero-order hold (eq. 52) [N^2 m^2 s]"},
       {"chattering", "mean over control periods k of sum_i |u_i,k - u_i,k-1| / dt of the "
@@ -116,7 +117,7 @@ json metricDefinitions() {
                  "integrator used more than the scenario's max_evaluations_per_period) (the run "
                  "ended; its metrics are null)"},
       {"paper", "the paper's Tables 1-2 are not comparable in absolute value (there E = -J'F_e "
-                "is fixed by the disturbance, DESIGN.md item 8); compare only ratios to SMC"},
+                "is fixed by the disturbance, docs/architecture.md correction 8); compare only ratios to SMC"},
   };
 }
 
@@ -347,11 +348,11 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
     if (c["status"] != "ok") o << fmt::format("  {}: {}\n", n, c["status_message"].get<std::string>());
     if (c.contains("gain_source")) o << fmt::format("  {}: {}\n", n, c["gain_source"].get<std::string>());
   }
-  // Relative comparison with the paper (absolute values are not comparable, DESIGN.md item 8).
+  // Relative comparison with the paper (absolute values are not comparable, docs/architecture.md correction 8).
   if (!sc.paperTable.empty()) {
     o << fmt::format("\nRelative to smc (value / smc value), ours vs the paper's {}. The paper's "
                      "absolute numbers are NOT comparable with ours (there E is fixed by the "
-                     "disturbance, DESIGN.md item 8); only these ratios are shown.\n",
+                     "disturbance, docs/architecture.md correction 8); only these ratios are shown.\n",
                      sc.paperTableName);
     o << fmt::format("{:<10} {:>17} {:>17} {:>17} {:>17}\n", "controller", "ISE ours|paper",
                      "ITSE ours|paper", "CE ours|paper", "ACM ours|paper");
@@ -373,7 +374,7 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
                        cell("ACM", p->second.acm, s0.acm));
     }
   } else {
-    o << "\nThe paper's absolute numbers are not comparable with ours (DESIGN.md item 8).\n";
+    o << "\nThe paper's absolute numbers are not comparable with ours (docs/architecture.md correction 8).\n";
   }
   return o.str();
 }
@@ -462,6 +463,8 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     if (results[0].withHuman) writeFileAtomically(dir->path() / "human_only.csv", formatCsv(results[0]));
     writeFileAtomically(dir->path() / "table.txt", rep.table);
     writeFileAtomically(dir->path() / "summary.json", summary.dump(2) + "\n");
+    // The page reads the files just written, as `exozero view` does, inside the same atomic directory.
+    if (opt.report) writeReport(dir->path());
     dir->commit();
   }
   if (opt.keepRuns) rep.runs = std::move(results);

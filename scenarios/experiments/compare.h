@@ -21,6 +21,7 @@ struct CompareOptions {
   std::optional<double> duration;        ///< [s], overrides the scenario's
   int threads{1};                        ///< runs in parallel (one world each)
   bool plots{true};                      ///< with `out`: figures in out/plots (scenarios/plots.h)
+  bool report{true};                     ///< with `out`: out/report.html (scenarios/reports/report_html.h)
   bool keepRuns{false};                  ///< CompareReport::runs holds the runs (the Python API)
 };
 

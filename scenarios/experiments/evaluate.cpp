@@ -15,6 +15,7 @@
 #include "scenarios/experiments/compare.h"
 #include "scenarios/run/learned_policy.h"
 #include "scenarios/run/runner.h"
+#include "scenarios/reports/report_html.h"
 
 namespace exo::scenarios {
 
@@ -346,7 +347,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
                          f("chattering"));
       }
     }
-    // The paper's reductions, as ratios only (absolute values are not comparable, DESIGN.md item 8).
+    // The paper's reductions, as ratios only (absolute values are not comparable, docs/architecture.md correction 8).
     auto meanIse = [&](const std::string& c) {  // over the subjects where every run finished
       return sj["controllers"].contains(c) && sj["controllers"][c]["ISE"]["finished"]["mean"].is_number()
                  ? sj["controllers"][c]["ISE"]["finished"]["mean"].get<double>() : NAN;
@@ -354,7 +355,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
     if (withAitsmc && !sc.paperTable.empty()) {
       json pj = {{"table", sc.paperTableName}, {"note", "relative ISE reductions 1 - ISE(aitsmc)/ISE(other), means over the subjects where "
                                                         "every run finished; the "
-                                                        "paper's absolute values are not comparable (DESIGN.md item 8)"}};
+                                                        "paper's absolute values are not comparable (docs/architecture.md correction 8)"}};
       for (const char* other : {"smc", "passivity", "itsmc"}) {
         const auto pa = sc.paperTable.find("aitsmc"), po = sc.paperTable.find(other);
         const double paper = pa != sc.paperTable.end() && po != sc.paperTable.end() ? 1.0 - pa->second.ise / po->second.ise : NAN;
@@ -379,7 +380,10 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
   sum["subjects"] = json::array();
   for (const auto& s : subjects) sum["subjects"].push_back({{"name", s.params.name}, {"source", s.source},
                                                             {"mass", s.params.body_mass}, {"height", s.params.height}});
-  if (!o.out.empty()) writeFileAtomically(o.out / "summary.json", sum.dump(2) + "\n");
+  if (!o.out.empty()) {
+    writeFileAtomically(o.out / "summary.json", sum.dump(2) + "\n");
+    writeReport(o.out);
+  }
   return rep;
 }
 

@@ -34,34 +34,35 @@ Matrix3 rotationTakingZTo(const Vector3& axis) {
 
 }  // namespace
 
-std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const GltfExportOptions& o) {
-  const fs::path summaryFile = runDir / "summary.json";
-  EXO_THROW_UNLESS(fs::exists(summaryFile), "{}: not a run directory (no summary.json)", runDir.string());
-  nlohmann::json summary;
-  try {
-    summary = nlohmann::json::parse(readFile(summaryFile));
-  } catch (const nlohmann::json::exception& e) {
-    EXO_THROW("{}: not valid JSON: {}", summaryFile.string(), e.what());
-  }
-  std::string controller = o.controller;
-  if (controller.empty()) {
-    EXO_THROW_UNLESS(summary.contains("controller_order") && !summary["controller_order"].empty(),
-                     "{}: key 'controller_order' missing or empty", summaryFile.string());
-    controller = summary["controller_order"][0].get<std::string>();
-  }
-  const fs::path csvFile = runDir / (controller + ".csv");
-  EXO_THROW_UNLESS(fs::exists(csvFile), "{}: no time series for controller '{}'", csvFile.string(), controller);
-  const CsvTable csv = readCsvTable(csvFile);
+struct RunGeometry::Impl {
+  coupling::WorldParams wp;
+  std::unique_ptr<coupling::World> world;
+  SimTK::State state;
+  std::vector<meshes::GltfNode> nodes;
+  std::vector<std::string> cuffNames;
+  std::vector<ExoFrameSpec> cuffFrames;  // the exo side of each cuff
+  ExoFrameSpec cuffUpper, cuffFore;
+};
 
+RunGeometry::RunGeometry(const fs::path& summaryFile, const nlohmann::json& summary) : m(std::make_unique<Impl>()) {
+  EXO_THROW_UNLESS(summary.contains("scenario") && summary["scenario"].is_object(),
+                   "{}: key 'scenario' missing (expected the resolved scenario of a run)", summaryFile.string());
   // The world of the run: subject and exo as resolved in summary.json (a scenario document).
-  const Scenario sc = loadScenarioString(summary.at("scenario").dump(), (runDir / "summary.json").string());
+  const Scenario sc = loadScenarioString(summary.at("scenario").dump(), summaryFile.string());
   EXO_THROW_UNLESS(sc.mode == RunMode::kCoSimulation, "{}: export-gltf needs a co-simulation run "
                    "(this one is exo-only, seed-dh)", summaryFile.string());
-  coupling::WorldParams wp = resolveWorldParams(sc, true, true);
+  coupling::WorldParams& wp = m->wp;
+  wp = resolveWorldParams(sc, true, true);
+  for (const auto& s : wp.straps) {
+    const int f = wp.exo.findFrame(s.exoFrame);
+    if (f < 0) continue;
+    m->cuffNames.push_back(s.name);
+    m->cuffFrames.push_back(wp.exo.frames[static_cast<std::size_t>(f)]);
+  }
   wp.straps.clear();  // geometry only
-  coupling::World world(wp);
-  world.reset(Vector5::Zero(), Vector5::Zero());
-  SimTK::State state = world.state();
+  m->world = std::make_unique<coupling::World>(wp);
+  m->world->reset(Vector5::Zero(), Vector5::Zero());
+  m->state = m->world->state();
 
   // Meshes in node frames (docs/conventions.md: link/segment frames, segments along -y).
   meshes::DefaultAssetParams ap;
@@ -70,13 +71,13 @@ std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const Glt
   ap.upperArmLength = wp.human.upper_arm.length;
   ap.forearmLength = wp.human.forearm.length;
   std::map<std::string, meshes::TriangleMesh> asset;
-  for (auto& m : meshes::makeDefaultAssets(ap)) asset[m.name] = m.mesh;
+  for (auto& mesh : meshes::makeDefaultAssets(ap)) asset[mesh.name] = mesh.mesh;
   const Vector3 beside(0, 0, 0.075);  // the exo's tubes run lateral to the arm
   auto housing = [&](const Vector3& axis, const Vector3& at) {
     return meshes::transformed(asset.at("exo_motor_housing"), rotationTakingZTo(axis), at);
   };
   const Vector3 exoColor(0.35, 0.45, 0.6), humanColor(0.85, 0.65, 0.5), cuffColor(0.9, 0.5, 0.1);
-  std::vector<meshes::GltfNode> nodes;
+  std::vector<meshes::GltfNode>& nodes = m->nodes;
   nodes.push_back({"exo_link0_shoulder_flexion", housing(Vector3::UnitZ(), Vector3(0, 0, 0.12)), exoColor});
   nodes.push_back({"exo_link1_shoulder_abduction", housing(-Vector3::UnitX(), Vector3(-0.12, 0, 0)), exoColor});
   meshes::TriangleMesh upper = meshes::transformed(asset.at("exo_upper_arm_link"), Matrix3::Identity(), beside);
@@ -92,8 +93,62 @@ std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const Glt
   nodes.push_back({"human_hand", asset.at("human_hand"), humanColor});
   nodes.push_back({"cuff_upper_arm", asset.at("exo_upper_arm_cuff"), cuffColor});
   nodes.push_back({"cuff_forearm", asset.at("exo_forearm_cuff"), cuffColor});
-  const ExoFrameSpec& cuffUpper = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("upper_arm"))];
-  const ExoFrameSpec& cuffFore = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("forearm"))];
+  m->cuffUpper = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("upper_arm"))];
+  m->cuffFore = wp.exo.frames[static_cast<std::size_t>(wp.exo.findFrame("forearm"))];
+}
+
+RunGeometry::~RunGeometry() = default;
+
+const std::vector<meshes::GltfNode>& RunGeometry::nodes() const { return m->nodes; }
+const std::vector<std::string>& RunGeometry::cuffNames() const { return m->cuffNames; }
+
+std::vector<meshes::Pose> RunGeometry::posesAt(const Vector5& qExo, const Vector5& qHuman) {
+  coupling::World& world = *m->world;
+  SimTK::State& state = m->state;
+  world.exo().setQ(state, qExo);
+  world.human().setJointAngles(state, qHuman);
+  world.exo().matter().getSystem().realize(state, SimTK::Stage::Position);
+  std::vector<meshes::Pose> p;
+  for (int k = 0; k < 5; ++k) p.push_back(toPose(world.exo().getLinkPose(state, k)));
+  const auto& matter = world.exo().matter();
+  for (auto b : {world.human().upper_arm, world.human().forearm, world.human().hand})
+    p.push_back(toPose(matter.getMobilizedBody(b).getBodyTransform(state)));
+  p.push_back(toPose(world.exo().getLinkPose(state, m->cuffUpper.link) * SimTK::Transform(toVec3(m->cuffUpper.p_L))));
+  p.push_back(toPose(world.exo().getLinkPose(state, m->cuffFore.link) * SimTK::Transform(toVec3(m->cuffFore.p_L))));
+  return p;
+}
+
+std::vector<Vector3> RunGeometry::cuffOrigins() const {
+  std::vector<Vector3> out;
+  for (const auto& f : m->cuffFrames)
+    out.push_back(toVector3(m->world->exo().getLinkPose(m->state, f.link) * toVec3(f.p_L)));
+  return out;
+}
+
+nlohmann::json readRunSummary(const fs::path& runDir) {
+  const fs::path summaryFile = runDir / "summary.json";
+  EXO_THROW_UNLESS(fs::exists(summaryFile), "{}: not a run directory (no summary.json)", runDir.string());
+  try {
+    return nlohmann::json::parse(readFile(summaryFile));
+  } catch (const nlohmann::json::exception& e) {
+    EXO_THROW("{}: not valid JSON: {}", summaryFile.string(), e.what());
+  }
+}
+
+std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const GltfExportOptions& o) {
+  const fs::path summaryFile = runDir / "summary.json";
+  const nlohmann::json summary = readRunSummary(runDir);
+  std::string controller = o.controller;
+  if (controller.empty()) {
+    EXO_THROW_UNLESS(summary.contains("controller_order") && !summary["controller_order"].empty(),
+                     "{}: key 'controller_order' missing or empty", summaryFile.string());
+    controller = summary["controller_order"][0].get<std::string>();
+  }
+  const fs::path csvFile = runDir / (controller + ".csv");
+  EXO_THROW_UNLESS(fs::exists(csvFile), "{}: no time series for controller '{}'", csvFile.string(), controller);
+  const CsvTable csv = readCsvTable(csvFile);
+  RunGeometry geometry(summaryFile, summary);
+  const std::vector<meshes::GltfNode>& nodes = geometry.nodes();
 
   const int tCol = csv.column("t [s]", csvFile);
   std::array<int, 5> exoCol{}, humCol{};
@@ -107,17 +162,7 @@ std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const Glt
       qe[i] = row[static_cast<std::size_t>(exoCol[static_cast<std::size_t>(i)])];
       qh[i] = row[static_cast<std::size_t>(humCol[static_cast<std::size_t>(i)])];
     }
-    world.exo().setQ(state, qe);
-    world.human().setJointAngles(state, qh);
-    world.exo().matter().getSystem().realize(state, SimTK::Stage::Position);
-    std::vector<meshes::Pose> p;
-    for (int k = 0; k < 5; ++k) p.push_back(toPose(world.exo().getLinkPose(state, k)));
-    const auto& matter = world.exo().matter();
-    for (auto b : {world.human().upper_arm, world.human().forearm, world.human().hand})
-      p.push_back(toPose(matter.getMobilizedBody(b).getBodyTransform(state)));
-    p.push_back(toPose(world.exo().getLinkPose(state, cuffUpper.link) * SimTK::Transform(toVec3(cuffUpper.p_L))));
-    p.push_back(toPose(world.exo().getLinkPose(state, cuffFore.link) * SimTK::Transform(toVec3(cuffFore.p_L))));
-    return p;
+    return geometry.posesAt(qe, qh);
   };
 
   if (o.poseTime) {
