@@ -297,25 +297,26 @@ json sweepPage(const fs::path& dir, const json& summary) {
   page["title"] = fmt::format("sweep of {}: {} jobs", sc.value("name", std::string("?")), jobs.size());
   page["subtitle"] = sc.value("description", std::string());
   page["controllers"] = controllers;
-  json tables = json::array();
+  // One table: a row per metric, per controller its mean, sd and max over the jobs.
   std::vector<std::string> metrics;
-  for (const auto& c : controllers) {
-    const json& d = require(dist, c.c_str(), file, "a distribution per controller");
-    json rows = json::array();
-    for (const auto& [name, v] : d.items()) {
+  for (const auto& c : controllers)
+    for (const auto& [name, v] : require(dist, c.c_str(), file, "a distribution per controller").items())
       if (std::find(metrics.begin(), metrics.end(), name) == metrics.end()) metrics.push_back(name);
-      const json worst = v.value("worst", json(nullptr));
-      rows.push_back({{"label", name},
-                      {"cells", {v.value("unit", std::string()), v.value("n", 0), numberOrNull(v.value("mean", json())),
-                                 numberOrNull(v.value("sd", json())), numberOrNull(v.value("min", json())),
-                                 numberOrNull(v.value("max", json())),
-                                 worst.is_object() ? worst.value("name", json("-")) : json("-")}}});
+  std::vector<Column> cols = {{"unit", ""}, {"n", ""}};
+  for (const auto& c : controllers)
+    for (const char* s : {"mean", "sd", "max"}) cols.push_back({c + " " + s, ""});
+  json rows = json::array();
+  for (const auto& m : metrics) {
+    const json& first = dist[controllers.front()].contains(m) ? dist[controllers.front()][m] : json::object();
+    json cells = {first.value("unit", std::string()), first.value("n", 0)};
+    for (const auto& c : controllers) {
+      const json& v = dist[c].contains(m) ? dist[c][m] : json::object();
+      for (const char* s : {"mean", "sd", "max"}) cells.push_back(numberOrNull(v.value(s, json())));
     }
-    tables.push_back(tableJson(fmt::format("{}: distribution over the jobs", c),
-                               {{"unit", ""}, {"n", ""}, {"mean", ""}, {"sd", ""}, {"min", ""}, {"max", ""},
-                                {"worst subject", ""}},
-                               rows));
+    rows.push_back({{"label", m}, {"cells", cells}});
   }
+  json tables = json::array({tableJson("Distribution over the jobs (summary.json 'distributions'; the worst "
+                                       "subject of each metric is in table.txt)", cols, rows)});
   page["tables"] = tables;
   json x = json::array(), labels = json::array();
   for (std::size_t j = 0; j < jobs.size(); ++j) {

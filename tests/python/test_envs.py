@@ -42,7 +42,7 @@ class Spaces(unittest.TestCase):
         self.assertEqual(env.action_space.shape, (3,))
         self.assertEqual(env.observation_space.dtype, np.float64)
         self.assertEqual(env.action_space.dtype, np.float64)
-        self.assertTrue(np.all(np.isinf(env.action_space.low)) and np.all(np.isinf(env.action_space.high)))
+        self.assertTrue(np.all(np.isfinite(env.action_space.low)) and np.all(np.isfinite(env.action_space.high)))  # test_gym_api.py
         a = env.action_space.sample()
         self.assertTrue(env.action_space.contains(a))
         self.assertFalse(env.action_space.contains(np.zeros(4)))

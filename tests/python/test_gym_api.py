@@ -74,12 +74,13 @@ class CheckEnv(unittest.TestCase):
         self.assertFalse(np.array_equal(obs3, obs1), "a different seed gave the same first observation")
 
         # step: (obs, float reward, bool terminated, bool truncated, dict), the same for the same seed
-        def rollout(seed):
+        def rollout(seed, action=None):
             env.reset(seed=seed)
             env.action_space.seed(seed)
             out, steps = [], 0
             while True:
-                obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+                a = env.action_space.sample() if action is None else action
+                obs, reward, terminated, truncated, info = env.step(a)
                 self.check_obs(env, obs)
                 self.assertIsInstance(reward, float)
                 self.assertTrue(math.isfinite(reward))
@@ -92,18 +93,24 @@ class CheckEnv(unittest.TestCase):
                     # The end of an episode: its summary, then a reset starts the next one.
                     self.assertIn("episode", info)
                     self.assertEqual(info["episode"]["length"], steps)
+                    if terminated:  # a protective stop or divergence, never the clock
+                        self.assertTrue(info["episode"]["failed"], info["episode"])
+                    else:  # truncated at the end of the 0.3 s episode of 10 ms steps
+                        self.assertEqual(steps, 30)
+                        self.assertFalse(info["episode"]["failed"], info["episode"])
                     return out, terminated, truncated
                 self.assertNotIn("episode", info)
                 self.assertLess(steps, 1000, "the episode never ended")
 
-        a, term, trunc = rollout(5)
+        a, _, _ = rollout(5)
         b, _, _ = rollout(5)
         self.assertEqual(len(a), len(b))
         for (oa, ra), (ob, rb) in zip(a, b):
             np.testing.assert_array_equal(oa, ob)
             self.assertEqual(ra, rb)
-        self.assertTrue(term or trunc)
-        self.assertEqual(len(a), 30, "0.3 s episodes of 10 ms steps")  # truncation at the episode's end
+        # The centre of the action box (the fixed gains; zero torque) runs the episode to its end.
+        _, term, trunc = rollout(6, np.zeros(env.action_space.shape))
+        self.assertTrue(trunc and not term)
         obs, _ = env.reset()
         self.check_obs(env, obs)
         env.close()

@@ -151,8 +151,10 @@ function makeViewer(motion) {
   });
   const arrows = motion.cuffs.map(() => {
     const a = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(), 0.1, ARROW_COLOR, 0.03, 0.018);
-    a.cone.material = new THREE.MeshBasicMaterial({ color: ARROW_COLOR });
-    a.line.material = new THREE.LineBasicMaterial({ color: ARROW_COLOR });
+    // Drawn over the bodies: a cuff's force acts where the limb hides the arrow's root.
+    a.cone.material = new THREE.MeshBasicMaterial({ color: ARROW_COLOR, depthTest: false });
+    a.line.material = new THREE.LineBasicMaterial({ color: ARROW_COLOR, depthTest: false });
+    a.renderOrder = 10;
     scene.add(a);
     return a;
   });
@@ -330,7 +332,16 @@ function selfTest() {
     if (n > 20) r.plots_drawn++;
   }
   if (viewer) {
-    const v = viewer, m = v.motion, c = v.controllerSelect.value;
+    const v = viewer, m = v.motion;
+    // The controller with the largest cuff force: its arrows are the longest.
+    let c = v.controllerSelect.value, cF = -1;
+    for (const [name, run] of Object.entries(m.controllers)) {
+      for (const f of run.cuff_forces) for (let i = 0; i + 2 < f.length; i += 3) {
+        const s = Math.hypot(f[i], f[i + 1], f[i + 2]);
+        if (s > cF) { cF = s; c = name; }
+      }
+    }
+    v.controllerSelect.value = c;
     const T = m.t;
     setTime(T[Math.floor(0.25 * (T.length - 1))]);
     const a = canvasPixels(v.canvas);
