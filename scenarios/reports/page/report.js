@@ -302,7 +302,13 @@ function makePlots() {
 
 if (data.motion) viewer = makeViewer(data.motion);
 makePlots();
-if (viewer) setTime(viewer.T0);
+// An address ending in #t=4.5&controller=none opens the viewer there (links, screenshots).
+const wanted = new URLSearchParams(location.hash.slice(1));
+if (viewer) {
+  if (wanted.has('controller') && viewer.motion.controllers[wanted.get('controller')]) viewer.controllerSelect.value = wanted.get('controller');
+  const t = Number(wanted.get('t'));
+  setTime(wanted.has('t') && Number.isFinite(t) ? Math.min(viewer.T1, Math.max(viewer.T0, t)) : viewer.T0);
+}
 app.append(el('p', { class: 'footer' }, `exozero ${data.versions && data.versions.exozero ? data.versions.exozero : ''}; `
   + 'three.js and uPlot inlined; this page loads nothing from the network.'));
 
