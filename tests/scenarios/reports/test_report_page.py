@@ -85,11 +85,14 @@ class ReportPage(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
         root = pathlib.Path(cls.tmp.name)
-        cls.run_dir, cls.sweep_dir = root / "run", root / "sweep"
+        cls.run_dir, cls.sweep_dir, cls.eval_dir = root / "run", root / "sweep", root / "evaluate"
         exozero("compare", str(SOURCE / "scenarios" / "paper_scenario1.yaml"), "--controllers", "none,itsmc",
                 "--duration", "0.6", "--threads", "2", "--no-plots", "--out", str(cls.run_dir))
         exozero("sweep", str(SOURCE / "scenarios" / "elbow_sinusoid_0p5hz.yaml"), "--subjects", "2",
                 "--controllers", "none,itsmc", "--duration", "0.3", "--threads", "2", "--out", str(cls.sweep_dir))
+        exozero("evaluate", "--scenarios", str(SOURCE / "scenarios" / "paper_scenario1.yaml"), "--subjects", "2",
+                "--no-presets", "--controllers", "itsmc,aitsmc", "--duration", "0.3", "--threads", "2",
+                "--out", str(cls.eval_dir))
 
     @classmethod
     def tearDownClass(cls):
@@ -129,8 +132,15 @@ class ReportPage(unittest.TestCase):
         self.assertEqual(result["plots_drawn"], result["plots"], result["series_pixels"])
         screenshot(page, "report_sweep.png")
 
+    def test_evaluation_page_draws_its_plots(self):
+        result, log = self_test(self.eval_dir / "report.html")
+        self.assertEqual(result["errors"], [])
+        self.assertEqual(console_errors(log), [])
+        self.assertEqual(result["plots"], 3)  # ISE, cuff RMS and chattering per subject
+        self.assertEqual(result["plots_drawn"], 3, result["series_pixels"])
+
     def test_the_page_loads_nothing(self):
-        for page in (self.run_dir / "report.html", self.sweep_dir / "report.html"):
+        for page in (self.run_dir / "report.html", self.sweep_dir / "report.html", self.eval_dir / "report.html"):
             html = page.read_text(encoding="utf-8")
             self.assertIsNone(re.search(r"<(script|link|img|iframe)[^>]+(src|href)\s*=", html, re.I), page)
             self.assertNotIn("@import", html)
