@@ -113,7 +113,7 @@ TEST(World, EveryIntegratorAgreesWithATightReferenceSundialsAndSimbodyAlike) {
                        Case{IntegratorKind::kRungeKuttaFeldberg, 1e-5, 3e-8},   // 2.9e-9
                        Case{IntegratorKind::kVerlet, 1e-5, 2.5e-5},             // 2.2e-6
                        Case{IntegratorKind::kSemiExplicitEuler2, 1e-5, 6e-5},   // 5.6e-6
-                       // SUNDIALS in the same process as Simbody (DESIGN.md section 9).
+                       // SUNDIALS in the same process as Simbody (docs/architecture.md "Facts about the dependencies").
                        Case{IntegratorKind::kCvodeBdf, 1e-6, 3e-6},             // 2.7e-7
                        Case{IntegratorKind::kCvodeAdams, 1e-6, 1e-6},           // 7.6e-8
                        Case{IntegratorKind::kArkodeErk, 1e-6, 3e-9},            // 2.9e-10
