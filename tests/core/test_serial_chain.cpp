@@ -93,6 +93,42 @@ SerialChain<4> randomChain(Rng& rng) {
                         Eigen::Vector3d(0.1, 0.2, -0.3));
 }
 
+TEST(SerialChain, BodyPosesAndStationsAreTheProductOfTheJointTransforms) {
+  // X_GB_i = X_base prod_k ([R_PJ, p_PJ] [Rot(axis, q_k), 0] [R_JB, p_JB]) with Eigen's own
+  // Isometry3d and AngleAxis, and a station p_B of body i at X_GB_i p_B: random chains (general
+  // axes and every offset non-zero) and chains on signed coordinate axes (the specialised path).
+  Rng rng = makeRng(23);
+  for (int variant = 0; variant < 2; ++variant) {
+    auto chain = randomChain(rng);
+    if (variant == 1) {
+      std::array<RevoluteJointSpec, 4> j = chain.joints();
+      for (std::size_t i = 0; i < j.size(); ++i) j[i].axis = (i % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(static_cast<int>(i % 3));
+      chain = SerialChain<4>(j, chain.gravity(), Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix(),
+                             Eigen::Vector3d(0.1, 0.2, -0.3));
+    }
+    const auto& joints = chain.joints();
+    for (int n = 0; n < 20; ++n) {
+      Eigen::Vector4d q;
+      for (int i = 0; i < 4; ++i) q[i] = sampleUniform(rng, -3, 3);
+      Eigen::Isometry3d X = Eigen::Translation3d(0.1, 0.2, -0.3) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX());
+      for (int i = 0; i < 4; ++i) {
+        const RevoluteJointSpec& s = joints[static_cast<std::size_t>(i)];
+        Eigen::Isometry3d PJ = Eigen::Isometry3d::Identity(), JB = Eigen::Isometry3d::Identity();
+        PJ.linear() = s.R_PJ;
+        PJ.translation() = s.p_PJ;
+        JB.linear() = s.R_JB;
+        JB.translation() = s.p_JB;
+        X = X * PJ * Eigen::AngleAxisd(q[i], s.axis) * JB;
+        const auto pose = chain.calcBodyPose(q, i);
+        EXPECT_LT((pose.R - X.linear()).cwiseAbs().maxCoeff(), 1e-14) << "variant " << variant << " body " << i;
+        EXPECT_LT((pose.p - X.translation()).cwiseAbs().maxCoeff(), 1e-14) << "variant " << variant << " body " << i;
+        const Eigen::Vector3d pB(0.05, -0.02, 0.11);
+        EXPECT_LT((chain.calcStation(q, i, pB) - X * pB).cwiseAbs().maxCoeff(), 1e-14) << "variant " << variant << " body " << i;
+      }
+    }
+  }
+}
+
 TEST(SerialChain, NewtonEulerAgreesWithTheCompositeBodyMassMatrix) {
   Rng rng = makeRng(11);
   const auto chain = randomChain(rng);
