@@ -202,6 +202,52 @@ TEST(World, ALoadAtAnExoFrameActsAtThatFramesOriginPlusTheGivenPoint) {
   }
 }
 
+TEST(World, SensedLoadsEnterTheTrueInteractionTorqueAsJacobianTransposeTimesForce) {
+  // No straps, three sensed sites: the true tau_int is sum_j J_j^T F_j with J_j the site point's
+  // Jacobian by central differences of its position in ground (Simbody's kinematics), both engines.
+  for (Dynamics d : {Dynamics::kRecursive, Dynamics::kSimbody}) {
+    WorldParams p = test::alignedWorld(test::neutralPosture());
+    p.integrator = {IntegratorKind::kMidpoint, 1e-3, d};
+    test::idealSensors(p);
+    p.straps.clear();
+    const std::array<const char*, 3> links = {"exo_link1", "exo_link3", "exo_link4"};
+    const std::array<Vector3, 3> points = {Vector3(0.03, -0.05, 0.02), Vector3(-0.02, -0.12, 0.0), Vector3(0.0, -0.05, 0.03)};
+    const std::array<Vector3, 3> forces = {Vector3(4, -7, 2), Vector3(-3, 1, 9), Vector3(6, 5, -8)};
+    for (std::size_t j = 0; j < 3; ++j) {
+      ExternalLoadSite site = resolveLoadSite(p.exo, links[j], points[j]);
+      site.sensed = true;
+      p.loads.push_back(site);
+    }
+    World w(p);
+    w.reset(test::neutralPosture(), Vector5::Zero());
+    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), forces[j]);
+    ASSERT_EQ(w.step(), StepStatus::kOk);
+    const SimTK::State& s = w.state();
+    const Vector5 q = w.exo().getQ(s);
+    Vector5 expected = Vector5::Zero();
+    const double h = 1e-6;
+    for (int i = 0; i < 5; ++i) {
+      SimTK::State sp = s, sm = s;
+      Vector5 qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      w.exo().setQ(sp, qp);
+      w.exo().setQ(sm, qm);
+      w.system().realize(sp, SimTK::Stage::Position);
+      w.system().realize(sm, SimTK::Stage::Position);
+      for (std::size_t j = 0; j < 3; ++j) {
+        const auto& body = w.exo().link(p.loads[j].exoLink);
+        const SimTK::Vec3 pt(p.loads[j].point[0], p.loads[j].point[1], p.loads[j].point[2]);
+        const SimTK::Vec3 dp = (body.findStationLocationInGround(sp, pt) - body.findStationLocationInGround(sm, pt)) / (2 * h);
+        expected[i] += dp[0] * forces[j][0] + dp[1] * forces[j][1] + dp[2] * forces[j][2];
+      }
+    }
+    EXPECT_LT((w.truth().tauInt - expected).cwiseAbs().maxCoeff(), 1e-7) << toString(d) << "\n"
+                                                                         << w.truth().tauInt.transpose() << "\n" << expected.transpose();
+    EXPECT_GT(expected.cwiseAbs().maxCoeff(), 0.5);
+  }
+}
+
 TEST(World, EverySensedLoadSiteReadsItsOwnForceInItsLinkFrame) {
   // Three sensed sites on three exo links after the straps' load cells, distinct forces: each
   // virtual load cell reads [0; R_GL^T F] of its own site (R_GL from the Simbody state), both

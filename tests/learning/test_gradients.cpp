@@ -275,7 +275,11 @@ TEST(PpoLoss, TermsMatchAnIndependentScalarComputation) {
   typename ActorCritic<double>::Workspace nw;
   net.forward(mb.X, 9, nw, true);
   const Vec ls = net.logStd();
-  double pg = 0, vl = 0;
+  double pg = 0, vl = 0, kl = 0;
+  int clipped = 0;
+  VecX<double> logpLib;
+  gaussianLogProb<double>(nw.mean(), net.logStd(), mb.u, logpLib);
+  ASSERT_EQ(logpLib.size(), 9);
   for (int b = 0; b < 9; ++b) {
     double logp = 0;
     for (int a = 0; a < 2; ++a) {
@@ -283,7 +287,10 @@ TEST(PpoLoss, TermsMatchAnIndependentScalarComputation) {
       const double z = (mb.u(a, b) - nw.mean()(a, b)) / sd;
       logp += -0.5 * z * z - std::log(sd * std::sqrt(2 * M_PI));
     }
+    EXPECT_NEAR(logpLib[b], logp, 1e-12) << b;  // the rollouts' log-probability
     const double r = std::exp(logp - mb.logpOld[b]);
+    kl += (r - 1) - std::log(r);  // the k3 estimator of KL(old || new)
+    clipped += std::abs(r - 1) > cfg.clipEps;
     pg += -std::min(r * mb.advantages[b],
                     std::clamp(r, 0.8, 1.2) * mb.advantages[b]);
     const double v = nw.value()(0, b);
@@ -294,6 +301,11 @@ TEST(PpoLoss, TermsMatchAnIndependentScalarComputation) {
   EXPECT_NEAR(t.policy, pg / 9, 1e-12);
   EXPECT_NEAR(t.value, 0.5 * vl / 9, 1e-12);
   EXPECT_NEAR(t.entropy, ent, 1e-12);
+  EXPECT_NEAR(t.approxKl, kl / 9, 1e-12);
+  EXPECT_GT(kl / 9, 1e-3);
+  EXPECT_DOUBLE_EQ(t.clipFraction, clipped / 9.0);
+  EXPECT_GT(clipped, 0);
+  EXPECT_LT(clipped, 9);
   EXPECT_NEAR(t.total, pg / 9 + 0.5 * 0.5 * vl / 9 - 0.01 * ent, 1e-12);
 }
 
