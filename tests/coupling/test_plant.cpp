@@ -202,25 +202,31 @@ TEST(World, ALoadAtAnExoFrameActsAtThatFramesOriginPlusTheGivenPoint) {
   }
 }
 
+/// The aligned world, ideal sensors, with or without its straps, and three sensed load sites on
+/// the named exo links at distinct points; kSiteForces are the forces the tests put on them.
+const std::array<Vector3, 3> kSiteForces = {Vector3(4, -7, 2), Vector3(-3, 1, 9), Vector3(6, 5, -8)};
+WorldParams sensedSitesWorld(Dynamics d, bool withStraps, const std::array<const char*, 3>& links) {
+  WorldParams p = test::alignedWorld(test::neutralPosture());
+  p.integrator = {IntegratorKind::kMidpoint, 1e-3, d};
+  test::idealSensors(p);
+  if (!withStraps) p.straps.clear();
+  const std::array<Vector3, 3> points = {Vector3(0.03, -0.1, 0.02), Vector3(-0.02, -0.12, 0.0), Vector3(0.0, -0.05, 0.03)};
+  for (std::size_t j = 0; j < 3; ++j) {
+    ExternalLoadSite site = resolveLoadSite(p.exo, links[j], points[j]);
+    site.sensed = true;
+    p.loads.push_back(site);
+  }
+  return p;
+}
+
 TEST(World, SensedLoadsEnterTheTrueInteractionTorqueAsJacobianTransposeTimesForce) {
   // No straps, three sensed sites: the true tau_int is sum_j J_j^T F_j with J_j the site point's
   // Jacobian by central differences of its position in ground (Simbody's kinematics), both engines.
   for (Dynamics d : {Dynamics::kRecursive, Dynamics::kSimbody}) {
-    WorldParams p = test::alignedWorld(test::neutralPosture());
-    p.integrator = {IntegratorKind::kMidpoint, 1e-3, d};
-    test::idealSensors(p);
-    p.straps.clear();
-    const std::array<const char*, 3> links = {"exo_link1", "exo_link3", "exo_link4"};
-    const std::array<Vector3, 3> points = {Vector3(0.03, -0.05, 0.02), Vector3(-0.02, -0.12, 0.0), Vector3(0.0, -0.05, 0.03)};
-    const std::array<Vector3, 3> forces = {Vector3(4, -7, 2), Vector3(-3, 1, 9), Vector3(6, 5, -8)};
-    for (std::size_t j = 0; j < 3; ++j) {
-      ExternalLoadSite site = resolveLoadSite(p.exo, links[j], points[j]);
-      site.sensed = true;
-      p.loads.push_back(site);
-    }
+    const WorldParams p = sensedSitesWorld(d, false, {"exo_link1", "exo_link3", "exo_link4"});
     World w(p);
     w.reset(test::neutralPosture(), Vector5::Zero());
-    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), forces[j]);
+    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), kSiteForces[j]);
     ASSERT_EQ(w.step(), StepStatus::kOk);
     const SimTK::State& s = w.state();
     const Vector5 q = w.exo().getQ(s);
@@ -239,7 +245,7 @@ TEST(World, SensedLoadsEnterTheTrueInteractionTorqueAsJacobianTransposeTimesForc
         const auto& body = w.exo().link(p.loads[j].exoLink);
         const SimTK::Vec3 pt(p.loads[j].point[0], p.loads[j].point[1], p.loads[j].point[2]);
         const SimTK::Vec3 dp = (body.findStationLocationInGround(sp, pt) - body.findStationLocationInGround(sm, pt)) / (2 * h);
-        expected[i] += dp[0] * forces[j][0] + dp[1] * forces[j][1] + dp[2] * forces[j][2];
+        expected[i] += dp[0] * kSiteForces[j][0] + dp[1] * kSiteForces[j][1] + dp[2] * kSiteForces[j][2];
       }
     }
     EXPECT_LT((w.truth().tauInt - expected).cwiseAbs().maxCoeff(), 1e-7) << toString(d) << "\n"
@@ -253,29 +259,19 @@ TEST(World, EverySensedLoadSiteReadsItsOwnForceInItsLinkFrame) {
   // virtual load cell reads [0; R_GL^T F] of its own site (R_GL from the Simbody state), both
   // engines, and the straps' cells keep their own readings (equal to a world without the loads).
   for (Dynamics d : {Dynamics::kRecursive, Dynamics::kSimbody}) {
-    WorldParams p = test::alignedWorld(test::neutralPosture());
-    p.integrator = {IntegratorKind::kMidpoint, 1e-3, d};
-    test::idealSensors(p);
-    const std::array<const char*, 3> links = {"exo_link2", "exo_link3", "exo_link4"};
-    const std::array<Vector3, 3> points = {Vector3(0.01, -0.1, 0.02), Vector3(-0.02, -0.12, 0.0), Vector3(0.0, -0.05, 0.03)};
-    const std::array<Vector3, 3> forces = {Vector3(4, -7, 2), Vector3(-3, 1, 9), Vector3(6, 5, -8)};
-    for (std::size_t j = 0; j < 3; ++j) {
-      ExternalLoadSite site = resolveLoadSite(p.exo, links[j], points[j]);
-      site.sensed = true;
-      p.loads.push_back(site);
-    }
+    const WorldParams p = sensedSitesWorld(d, true, {"exo_link2", "exo_link3", "exo_link4"});
     World w(p);
     w.reset(test::neutralPosture(), Vector5::Zero());
     const std::size_t nStraps = w.straps().size();
     ASSERT_GT(nStraps, 0u);
-    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), forces[j]);
+    for (std::size_t j = 0; j < 3; ++j) w.setExternalForce(static_cast<int>(j), kSiteForces[j]);
     ASSERT_EQ(w.step(), StepStatus::kOk);
     const TruthSnapshot& tr = w.truth();
     ASSERT_EQ(tr.loadCells.size(), nStraps + 3);
     const SimTK::State& s = w.state();
     for (std::size_t j = 0; j < 3; ++j) {
       const int link = p.loads[j].exoLink;
-      const SimTK::Vec3 f = ~w.exo().link(link).getBodyRotation(s) * SimTK::Vec3(forces[j][0], forces[j][1], forces[j][2]);
+      const SimTK::Vec3 f = ~w.exo().link(link).getBodyRotation(s) * SimTK::Vec3(kSiteForces[j][0], kSiteForces[j][1], kSiteForces[j][2]);
       const Vector6& cell = tr.loadCells[nStraps + j];
       EXPECT_LT(cell.head<3>().norm(), 1e-15) << toString(d) << " site " << j;
       for (int k = 0; k < 3; ++k) EXPECT_NEAR(cell[3 + k], f[k], 1e-12) << toString(d) << " site " << j << " axis " << k;

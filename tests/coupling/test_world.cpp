@@ -11,7 +11,8 @@ namespace {
 using test::alignedWorld;
 
 /// Gravity and undamped cuff springs on; every dissipative or non-conservative element off.
-WorldParams conservativeWorld() {
+/// `cuffs`: 0 linear, 1 exponential, 2 linear with 2 mm of free play.
+WorldParams conservativeWorld(int cuffs = 0) {
   WorldParams p = alignedWorld(test::neutralPosture());
   p.exo.friction = false;
   p.exo.jointStops = false;
@@ -20,6 +21,10 @@ WorldParams conservativeWorld() {
   for (auto& m : p.human.muscles) m.max_isometric_force = 1e-9;  // muscles (passive too) off
   for (auto& s : p.straps) s.damping.setZero(), s.rotationalDamping = 0.0;
   p.integrator.accuracy = 1e-9;
+  for (auto& st : p.straps) {
+    st.model = cuffs == 1 ? StrapModel::kExponential : StrapModel::kLinear;
+    if (cuffs == 2) st.freePlay = 0.002;
+  }
   return p;
 }
 
@@ -27,11 +32,7 @@ TEST(World, TotalEnergyIsConservedWithDampingAndControlOff) {
   // Both cuff models (the exponential one with its potential k x0^2 (e^(d/x0) - 1 - d/x0), the
   // linear one with free play too): the straps' potential is what their forces derive from.
   for (int variant = 0; variant < 3; ++variant) {
-    WorldParams p = conservativeWorld();
-    for (auto& st : p.straps) {
-      st.model = variant == 1 ? StrapModel::kExponential : StrapModel::kLinear;
-      if (variant == 2) st.freePlay = 0.002;
-    }
+    const WorldParams p = conservativeWorld(variant);
     World w(p);
     Vector5 qh = test::neutralPosture(), vh;
     qh[3] += 0.05;  // the human starts displaced: the cuffs are loaded
@@ -55,11 +56,7 @@ TEST(World, AnUndeflectedStrapStoresNoEnergyWhateverItsModel) {
   // total energy is the same (gravity alone) for linear, exponential and free-play cuffs.
   std::array<double, 3> e{};
   for (int variant = 0; variant < 3; ++variant) {
-    WorldParams p = conservativeWorld();
-    for (auto& st : p.straps) {
-      st.model = variant == 1 ? StrapModel::kExponential : StrapModel::kLinear;
-      if (variant == 2) st.freePlay = 0.002;
-    }
+    const WorldParams p = conservativeWorld(variant);
     World w(p);
     w.reset(test::neutralPosture(), Vector5::Zero());
     e[static_cast<std::size_t>(variant)] = w.calcEnergy();
