@@ -302,6 +302,10 @@ class Tree:
                 continue
             os.makedirs(os.path.dirname(dst), exist_ok=True)
             shutil.copy(src, dst)  # a new mtime, so make rebuilds what a stopped run left mutated
+        # The report page's npm packages (scripts/setup.sh installs them; git ignores them).
+        modules = os.path.join("scenarios", "reports", "page", "node_modules")
+        if os.path.isdir(os.path.join(REPO, modules)) and not os.path.exists(os.path.join(self.src, modules)):
+            os.symlink(os.path.join(REPO, modules), os.path.join(self.src, modules))
         shared = os.path.join(os.path.dirname(REPO), "shared")
         link = os.path.join(self.root, "shared")
         if os.path.isdir(shared) and not os.path.exists(link):
