@@ -429,6 +429,17 @@ std::string plyValue(const std::string& format, const std::string& type, double 
 constexpr double kTetraVertices[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 constexpr int kTetraFaces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
 
+/// The file at `path` loads to exactly the tetrahedron of kTetraVertices and kTetraFaces.
+void expectTetrahedron(const fs::path& path) {
+  const ImportedMesh m = loadMesh(path);
+  ASSERT_EQ(m.mesh.vertices.size(), 4u);
+  ASSERT_EQ(m.mesh.triangles.size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(m.mesh.vertices[i], Vector3(kTetraVertices[i][0], kTetraVertices[i][1], kTetraVertices[i][2]));
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.triangles[i][k], static_cast<std::uint32_t>(kTetraFaces[i][k]));
+  }
+}
+
 /// The unit tetrahedron above as a PLY file in `format` with the value types `t`: header lines
 /// 1-9 are ply, format, element vertex 4, x, y, z, element face 4, the index list, end_header.
 std::string plyTetra(const std::string& format, const PlyTypes& t = {}) {
@@ -550,13 +561,7 @@ TEST(MeshImport, PlyHeadersWithUnknownTypesOrMalformedLinesAreRefusedBeforeAssim
     for (const std::string& file : files) {
       SCOPED_TRACE(format + (": " + file.substr(0, file.find("end_header"))));
       writeFileAtomically(d / "valid.ply", file);
-      const ImportedMesh m = loadMesh(d / "valid.ply");
-      ASSERT_EQ(m.mesh.vertices.size(), 4u);
-      ASSERT_EQ(m.mesh.triangles.size(), 4u);
-      for (int i = 0; i < 4; ++i) {
-        EXPECT_EQ(m.mesh.vertices[i], Vector3(kTetraVertices[i][0], kTetraVertices[i][1], kTetraVertices[i][2]));
-        for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.triangles[i][k], static_cast<std::uint32_t>(kTetraFaces[i][k]));
-      }
+      expectTetrahedron(d / "valid.ply");
     }
   }
   fs::remove_all(d);
@@ -699,13 +704,7 @@ TEST(MeshImport, OffFilesAreParsedByTheirGrammarAndRefusedNamingTheLineBeforeAss
   for (const std::string& file : files) {
     SCOPED_TRACE(file.substr(0, 40));
     writeFileAtomically(d / "valid.off", file);
-    const ImportedMesh m = loadMesh(d / "valid.off");
-    ASSERT_EQ(m.mesh.vertices.size(), 4u);
-    ASSERT_EQ(m.mesh.triangles.size(), 4u);
-    for (int i = 0; i < 4; ++i) {
-      EXPECT_EQ(m.mesh.vertices[i], Vector3(kTetraVertices[i][0], kTetraVertices[i][1], kTetraVertices[i][2]));
-      for (int k = 0; k < 3; ++k) EXPECT_EQ(m.mesh.triangles[i][k], static_cast<std::uint32_t>(kTetraFaces[i][k]));
-    }
+    expectTetrahedron(d / "valid.off");
   }
   fs::remove_all(d);
 }
