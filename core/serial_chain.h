@@ -33,8 +33,14 @@
 
 namespace exo {
 
-/// One revolute joint and the rigid body it carries (frames and units above).
+/// How joint i moves body i: a rotation by q_i about the axis (revolute) or a translation by q_i
+/// along it (prismatic; q in metres, the joint's generalised force in newtons).
+enum class ChainJointKind { kRevolute, kPrismatic };
+
+/// One joint and the rigid body it carries (frames and units above). The name is historical: a
+/// spec may be prismatic (`kind`).
 struct RevoluteJointSpec {
+  ChainJointKind kind{ChainJointKind::kRevolute};
   Eigen::Matrix3d R_PJ{Eigen::Matrix3d::Identity()};  ///< joint frame in the parent body frame
   Eigen::Vector3d p_PJ{Eigen::Vector3d::Zero()};      ///< [m]
   Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};     ///< unit joint axis in J
@@ -76,7 +82,10 @@ class SerialChain {
     if constexpr (N == Eigen::Dynamic) m_n = static_cast<int>(joints.size());
     EXO_DEMAND(static_cast<int>(joints.size()) == size() && size() >= 1 && size() <= MaxN,
                "a serial chain of {} joints (1..{})", joints.size(), MaxN);
-    for (std::size_t i = 0; i < joints.size(); ++i) m_j[i] = joints[i], m_shape[i] = shapeOf(m_j[i]);
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      EXO_DEMAND(joints[i].kind == ChainJointKind::kRevolute, "joint {}: prismatic joints are not supported yet", i);
+      m_j[i] = joints[i], m_shape[i] = shapeOf(m_j[i]);
+    }
     clearScratch();
   }
 
