@@ -1,13 +1,17 @@
 // The Eigen serial chain against closed-form dynamics: a pendulum and the planar two-link arm
 // (Spong, Hutchinson & Vidyasagar, eq. 7.87), the mass matrix against the kinetic energy, and
-// the recursive Newton-Euler pass against the composite-body mass matrix. The 5-DOF exo and the
-// human arm are checked against Simbody in tests/exo_model and tests/human_model.
+// the recursive Newton-Euler pass against the composite-body mass matrix. Random chains of
+// revolute and prismatic joints against Simbody (Pin and Slider mobilizers built here), finite
+// differences and the power balance. The 5-DOF exo and the human arm are checked against
+// Simbody in tests/exo_model and tests/human_model.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "core/rng.h"
 #include "core/serial_chain.h"
+#include "core/simbody.h"
 
 namespace exo {
 namespace {
@@ -301,6 +305,333 @@ TEST(SerialChain, CoordinateAxesAndIdentityFramesGiveTheGeneralFormulasResults) 
     }
     EXPECT_NEAR(a.calcKineticEnergy(q, qd), T, 1e-13 * std::max(1.0, T));
   }
+}
+
+// ---- Prismatic joints: random chains of both kinds against Simbody, finite differences and
+// the power balance.
+
+/// A random exo-sized chain: n joints, each revolute or prismatic (at least one prismatic), with
+/// a general axis or a signed coordinate axis (the fast path), random or identity joint and body
+/// frames, masses 0.2..3 kg, physical inertias (R diag(b+c, a+c, a+b) R^T: Simbody accepts them)
+/// and armatures, a random base pose and gravity.
+struct MixedChain {
+  std::vector<RevoluteJointSpec> joints;
+  Eigen::Matrix3d R_Gbase;
+  Eigen::Vector3d p_Gbase, g;
+  ExoSerialChain chain() const { return ExoSerialChain(joints, g, R_Gbase, p_Gbase); }
+};
+
+MixedChain makeMixedChain(Rng& rng, int n) {
+  auto rv = [&](double s) { return Eigen::Vector3d(sampleUniform(rng, -s, s), sampleUniform(rng, -s, s), sampleUniform(rng, -s, s)); };
+  auto rot = [&] { return Eigen::AngleAxisd(sampleUniform(rng, -3, 3), rv(1).normalized()).toRotationMatrix(); };
+  auto coin = [&] { return sampleUniform(rng, 0, 1) < 0.5; };
+  MixedChain c;
+  c.joints.resize(static_cast<std::size_t>(n));
+  bool anyPrismatic = false;
+  for (RevoluteJointSpec& s : c.joints) {
+    s.kind = coin() ? ChainJointKind::kPrismatic : ChainJointKind::kRevolute;
+    anyPrismatic = anyPrismatic || s.kind == ChainJointKind::kPrismatic;
+    const int axis = static_cast<int>(sampleUniform(rng, 0, 2.999));
+    s.axis = coin() ? Eigen::Vector3d(rv(1).normalized()) : Eigen::Vector3d((coin() ? 1.0 : -1.0) * Eigen::Vector3d::Unit(axis));
+    if (coin()) s.R_PJ = rot();
+    if (coin()) s.R_JB = rot();
+    s.p_PJ = rv(0.3);
+    s.p_JB = rv(0.1);
+    s.mass = sampleUniform(rng, 0.2, 3);
+    s.com = rv(0.2);
+    const Eigen::Vector3d second = 0.01 * rv(1).cwiseAbs() + Eigen::Vector3d::Constant(1e-3);
+    const Eigen::Matrix3d R = rot();
+    const Eigen::Vector3d moments(second[1] + second[2], second[0] + second[2], second[0] + second[1]);
+    s.inertiaCom = R * moments.asDiagonal() * R.transpose();
+    s.inertiaCom = (0.5 * (s.inertiaCom + s.inertiaCom.transpose())).eval();
+    s.armature = sampleUniform(rng, 0, 0.05);
+  }
+  if (!anyPrismatic) c.joints[static_cast<std::size_t>(sampleUniform(rng, 0, n - 1e-9))].kind = ChainJointKind::kPrismatic;
+  c.R_Gbase = rot();
+  c.p_Gbase = rv(0.3);
+  c.g = Eigen::Vector3d(0, -9.81, 0) + rv(1);
+  return c;
+}
+
+/// Random q (revolute +-3 rad, prismatic +-0.5 m), or a vector uniform in +-scale.
+ExoVector randomQ(Rng& rng, const MixedChain& c) {
+  ExoVector q(static_cast<int>(c.joints.size()));
+  for (int i = 0; i < q.size(); ++i)
+    q[i] = c.joints[static_cast<std::size_t>(i)].kind == ChainJointKind::kPrismatic ? sampleUniform(rng, -0.5, 0.5)
+                                                                                    : sampleUniform(rng, -3, 3);
+  return q;
+}
+ExoVector randomVector(Rng& rng, int n, double scale) {
+  ExoVector v(n);
+  for (int i = 0; i < n; ++i) v[i] = sampleUniform(rng, -scale, scale);
+  return v;
+}
+
+SimTK::Vec3 toVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
+Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+SimTK::Rotation toRotation(const Eigen::Matrix3d& R) {
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) m(r, k) = R(r, k);
+  return SimTK::Rotation(m, true);  // already orthonormal: taken as is
+}
+Eigen::Matrix3d toEigen(const SimTK::Rotation& R) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) m(r, k) = R.asMat33()(r, k);
+  return m;
+}
+
+/// The same chain in Simbody, built from the specs alone: joint i is a Pin (a turn about the
+/// common z of its F and M frames) or a Slider (a translation along their common x), with F the
+/// joint frame J_i turned so that that axis is a_i and M the same frame on the body
+/// (X_BM = X_JB^-1 R_JF); gravity is a Force::UniformGravity.
+class SimbodyChain {
+ public:
+  explicit SimbodyChain(const MixedChain& c) {
+    SimTK::MobilizedBody parent = m_matter.Ground();
+    for (std::size_t i = 0; i < c.joints.size(); ++i) {
+      const RevoluteJointSpec& s = c.joints[i];
+      const bool slider = s.kind == ChainJointKind::kPrismatic;
+      const SimTK::Transform X_JF(SimTK::Rotation(SimTK::UnitVec3(toVec3(s.axis)), SimTK::CoordinateAxis(slider ? 0 : 2)));
+      SimTK::Transform X_PJ(toRotation(s.R_PJ), toVec3(s.p_PJ));
+      if (i == 0) X_PJ = SimTK::Transform(toRotation(c.R_Gbase), toVec3(c.p_Gbase)) * X_PJ;
+      const SimTK::Transform X_JB(toRotation(s.R_JB), toVec3(s.p_JB));
+      const Eigen::Matrix3d& I = s.inertiaCom;
+      const SimTK::Inertia I_Bo = SimTK::Inertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)) +
+                                  SimTK::Inertia(toVec3(s.com), s.mass);
+      const SimTK::Body::Rigid body(SimTK::MassProperties(s.mass, toVec3(s.com), I_Bo));
+      if (slider) parent = SimTK::MobilizedBody::Slider(parent, X_PJ * X_JF, body, ~X_JB * X_JF);
+      else parent = SimTK::MobilizedBody::Pin(parent, X_PJ * X_JF, body, ~X_JB * X_JF);
+      m_bodies.push_back(parent);
+    }
+    SimTK::Force::UniformGravity(m_forces, m_matter, toVec3(c.g));
+    m_state = m_system.realizeTopology();
+  }
+
+  /// Sets q and q' (u = q' for Pins and Sliders) and realizes to Dynamics.
+  void set(const ExoVector& q, const ExoVector& qd) {
+    for (std::size_t i = 0; i < m_bodies.size(); ++i) {
+      m_bodies[i].setOneQ(m_state, 0, q[static_cast<int>(i)]);
+      m_bodies[i].setOneU(m_state, 0, qd[static_cast<int>(i)]);
+    }
+    m_system.realize(m_state, SimTK::Stage::Dynamics);
+  }
+  const SimTK::MobilizedBody& body(int i) const { return m_bodies[static_cast<std::size_t>(i)]; }
+  const SimTK::State& state() const { return m_state; }
+
+  Eigen::MatrixXd calcFrameJacobian(int i, const Eigen::Vector3d& p_B) const {
+    SimTK::Matrix J;
+    m_matter.calcFrameJacobian(m_state, body(i).getMobilizedBodyIndex(), toVec3(p_B), J);
+    return toEigen(J);
+  }
+  Eigen::MatrixXd calcMassMatrix() const {
+    SimTK::Matrix M;
+    m_matter.calcM(m_state, M);
+    return toEigen(M);
+  }
+  /// M q'' + C q' - J^T (gravity + F): Simbody's residual with gravity's and F's body forces applied.
+  ExoVector calcInverseDynamics(const ExoVector& qdd, const ExoSerialChain::BodyForces* external) const {
+    SimTK::Vector_<SimTK::SpatialVec> F = m_system.getRigidBodyForces(m_state, SimTK::Stage::Dynamics);
+    SimTK::Vector udot(static_cast<int>(m_bodies.size()));
+    for (std::size_t i = 0; i < m_bodies.size(); ++i) {
+      m_bodies[i].updOneFromUPartition(m_state, 0, udot) = qdd[static_cast<int>(i)];
+      if (!external) continue;
+      const Eigen::Matrix<double, 6, 1>& e = (*external)[i];
+      F[m_bodies[i].getMobilizedBodyIndex()] += SimTK::SpatialVec(toVec3(e.head<3>()), toVec3(e.tail<3>()));
+    }
+    SimTK::Vector residual;
+    m_matter.calcResidualForceIgnoringConstraints(m_state, SimTK::Vector(udot.size(), 0.0), F, udot, residual);
+    ExoVector tau(udot.size());
+    for (std::size_t i = 0; i < m_bodies.size(); ++i)
+      tau[static_cast<int>(i)] = m_bodies[i].getOneFromUPartition(m_state, 0, residual);
+    return tau;
+  }
+
+ private:
+  static Eigen::MatrixXd toEigen(const SimTK::Matrix& A) {
+    Eigen::MatrixXd m(A.nrow(), A.ncol());
+    for (int r = 0; r < A.nrow(); ++r)
+      for (int k = 0; k < A.ncol(); ++k) m(r, k) = A(r, k);
+    return m;
+  }
+
+  SimTK::MultibodySystem m_system;
+  SimTK::SimbodyMatterSubsystem m_matter{m_system};
+  SimTK::GeneralForceSubsystem m_forces{m_system};
+  std::vector<SimTK::MobilizedBody> m_bodies;
+  SimTK::State m_state;
+};
+
+/// max |a - b| / max(1, max |b|).
+double relativeDifference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+constexpr int kMixedChains = 40;  // sizes 1..8, five chains of each
+
+TEST(SerialChain, PrismaticJointCarriesWeightAndInertiaAlongItsAxis) {
+  // One slider on a tilted axis a (in G): tau = (m + armature) q'' - m g . a, M = m + armature,
+  // the body translated by q a without turning.
+  RevoluteJointSpec s;
+  s.kind = ChainJointKind::kPrismatic;
+  s.axis = Eigen::Vector3d(1, 2, -2) / 3;
+  s.p_PJ = Eigen::Vector3d(0.1, 0.2, 0.3);
+  s.mass = 1.3;
+  s.com = Eigen::Vector3d(0.05, -0.1, 0.2);
+  s.inertiaCom = Eigen::Vector3d(0.01, 0.02, 0.03).asDiagonal();
+  s.armature = 0.4;
+  const Eigen::Vector3d g(0.5, -9.81, 0.2);
+  const ExoSerialChain chain(std::span<const RevoluteJointSpec>(&s, 1), g);
+  Rng rng = makeRng(41);
+  for (int n = 0; n < 20; ++n) {
+    const ExoVector q = randomVector(rng, 1, 0.5), qd = randomVector(rng, 1, 3), qdd = randomVector(rng, 1, 9);
+    EXPECT_NEAR(chain.calcInverseDynamics(q, qd, qdd)[0], (s.mass + s.armature) * qdd[0] - s.mass * g.dot(s.axis), 1e-14);
+    EXPECT_NEAR(chain.calcMassMatrix(q)(0, 0), s.mass + s.armature, 1e-15);
+    EXPECT_LT((chain.calcBodyPose(q, 0).p - (s.p_PJ + q[0] * s.axis)).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_TRUE(chain.calcBodyPose(q, 0).R == Eigen::Matrix3d::Identity());
+  }
+}
+
+TEST(SerialChain, PrismaticChainPosesAndJacobiansMatchTheJointProductAndFiniteDifferences) {
+  // Poses against X_base prod_k X_PJ M_k(q_k) X_JB with Eigen's Isometry3d (M_k an AngleAxis or
+  // a Translation), and the Jacobian of a station against central differences of the chain's
+  // own poses (h = 1e-6: truncation ~1e-13, round-off ~1e-10): the linear part from the
+  // station, the angular from R(q + h e_c) R(q - h e_c)^T = I + 2h [omega_c]x + O(h^2).
+  Rng rng = makeRng(43);
+  double worstFk = 0, worstFd = 0;
+  for (int k = 0; k < kMixedChains; ++k) {
+    const MixedChain c = makeMixedChain(rng, 1 + k % kMaxExoJoints);
+    const ExoSerialChain chain = c.chain();
+    const int n = chain.size();
+    for (int sample = 0; sample < 5; ++sample) {
+      const ExoVector q = randomQ(rng, c);
+      Eigen::Isometry3d X = Eigen::Translation3d(c.p_Gbase) * Eigen::Isometry3d(c.R_Gbase);
+      for (int i = 0; i < n; ++i) {
+        const RevoluteJointSpec& s = c.joints[static_cast<std::size_t>(i)];
+        Eigen::Isometry3d PJ = Eigen::Isometry3d::Identity(), JB = Eigen::Isometry3d::Identity(), Jq = Eigen::Isometry3d::Identity();
+        PJ.linear() = s.R_PJ;
+        PJ.translation() = s.p_PJ;
+        JB.linear() = s.R_JB;
+        JB.translation() = s.p_JB;
+        if (s.kind == ChainJointKind::kPrismatic) Jq.translation() = q[i] * s.axis;
+        else Jq.linear() = Eigen::AngleAxisd(q[i], s.axis).toRotationMatrix();
+        X = X * PJ * Jq * JB;
+        const ChainPose& pose = chain.calcBodyPose(q, i);
+        worstFk = std::max({worstFk, (pose.R - X.linear()).cwiseAbs().maxCoeff(), (pose.p - X.translation()).cwiseAbs().maxCoeff()});
+      }
+      const int b = n - 1 - sample % n;
+      const Eigen::Vector3d pB(0.05, -0.02, 0.11);
+      const auto J = chain.calcFrameJacobian(q, b, pB);
+      const double h = 1e-6;
+      for (int col = 0; col < n; ++col) {
+        ExoVector qp = q, qm = q;
+        qp[col] += h;
+        qm[col] -= h;
+        const Eigen::Vector3d v = (chain.calcStation(qp, b, pB) - chain.calcStation(qm, b, pB)) / (2 * h);
+        const Eigen::Matrix3d Rp = chain.calcBodyPose(qp, b).R;  // a copy: the pose is the chain's scratch
+        const Eigen::Matrix3d D = Rp * chain.calcBodyPose(qm, b).R.transpose();
+        const Eigen::Vector3d w = Eigen::Vector3d(D(2, 1) - D(1, 2), D(0, 2) - D(2, 0), D(1, 0) - D(0, 1)) / (4 * h);
+        worstFd = std::max({worstFd, (J.col(col).head<3>() - w).cwiseAbs().maxCoeff(),
+                            (J.col(col).tail<3>() - v).cwiseAbs().maxCoeff()});
+      }
+    }
+  }
+  EXPECT_LT(worstFk, 1e-13);  // measured 5.6e-16
+  EXPECT_LT(worstFd, 1e-8);   // measured 2.4e-10
+  std::printf("poses vs the joint product %.2e, Jacobian vs central differences %.2e\n", worstFk, worstFd);
+}
+
+TEST(SerialChain, PrismaticChainKinematicsMatchSimbodyPinsAndSliders) {
+  // Body poses, each body's frame Jacobian at a station and the body velocities (origin) against
+  // Simbody's, to 1e-12 (relative to max(1, |Simbody's value|)).
+  Rng rng = makeRng(47);
+  double worst = 0;
+  for (int k = 0; k < kMixedChains; ++k) {
+    const MixedChain c = makeMixedChain(rng, 1 + k % kMaxExoJoints);
+    const ExoSerialChain chain = c.chain();
+    SimbodyChain sb(c);
+    const int n = chain.size();
+    for (int sample = 0; sample < 5; ++sample) {
+      const ExoVector q = randomQ(rng, c), qd = randomVector(rng, n, 3);
+      sb.set(q, qd);
+      std::array<Eigen::Matrix<double, 6, 1>, kMaxExoJoints> V;
+      chain.calcBodyVelocities(q, qd, V);
+      for (int i = 0; i < n; ++i) {
+        const SimTK::Transform& X = sb.body(i).getBodyTransform(sb.state());
+        const SimTK::SpatialVec& Vsb = sb.body(i).getBodyVelocity(sb.state());
+        Eigen::Matrix<double, 6, 1> Vexpected;
+        Vexpected << toEigen(Vsb[0]), toEigen(Vsb[1]);
+        const Eigen::Vector3d pB(0.05, -0.02, 0.11);
+        worst = std::max({worst, relativeDifference(chain.calcBodyPose(q, i).R, toEigen(X.R())),
+                          relativeDifference(chain.calcBodyPose(q, i).p, toEigen(X.p())),
+                          relativeDifference(chain.calcFrameJacobian(q, i, pB), sb.calcFrameJacobian(i, pB)),
+                          relativeDifference(V[static_cast<std::size_t>(i)], Vexpected)});
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-12);  // measured 1.2e-15
+  std::printf("largest relative difference from Simbody (poses, Jacobians, velocities): %.2e\n", worst);
+}
+
+TEST(SerialChain, PrismaticChainDynamicsMatchSimbody) {
+  // Inverse dynamics with gravity and random external body forces against Simbody's residual
+  // (calcResidualForceIgnoringConstraints with gravity's and the external body forces applied),
+  // the mass matrix against calcM; Simbody has no armature, so it is added to its results
+  // (armature q'' and the diagonal). 1e-10 relative.
+  Rng rng = makeRng(53);
+  double worstId = 0, worstM = 0;
+  for (int k = 0; k < kMixedChains; ++k) {
+    const MixedChain c = makeMixedChain(rng, 1 + k % kMaxExoJoints);
+    const ExoSerialChain chain = c.chain();
+    SimbodyChain sb(c);
+    const int n = chain.size();
+    ExoVector armature(n);
+    for (int i = 0; i < n; ++i) armature[i] = c.joints[static_cast<std::size_t>(i)].armature;
+    for (int sample = 0; sample < 5; ++sample) {
+      const ExoVector q = randomQ(rng, c), qd = randomVector(rng, n, 3), qdd = randomVector(rng, n, 9);
+      sb.set(q, qd);
+      ExoSerialChain::BodyForces F;
+      for (int i = 0; i < n; ++i) F[static_cast<std::size_t>(i)] << randomVector(rng, 3, 2), randomVector(rng, 3, 20);
+      const ExoVector armatureTau = armature.cwiseProduct(qdd);
+      worstId = std::max({worstId,
+                          relativeDifference(chain.calcInverseDynamics(q, qd, qdd), sb.calcInverseDynamics(qdd, nullptr) + armatureTau),
+                          relativeDifference(chain.calcInverseDynamics(q, qd, qdd, &F), sb.calcInverseDynamics(qdd, &F) + armatureTau)});
+      Eigen::MatrixXd M = sb.calcMassMatrix();
+      M.diagonal() += armature;
+      worstM = std::max(worstM, relativeDifference(chain.calcMassMatrix(q), M));
+    }
+  }
+  EXPECT_LT(worstId, 1e-10);  // measured 7.1e-15
+  EXPECT_LT(worstM, 1e-10);   // measured 1.3e-15
+  std::printf("largest relative difference from Simbody: inverse dynamics %.2e, mass matrix %.2e\n", worstId, worstM);
+}
+
+TEST(SerialChain, PrismaticChainPowerEqualsTheRateOfEnergy) {
+  // Along q(t) = q + t q' + t^2/2 q'', q'(t) = q' + t q'': d/dt (T + V) = q' . tau at t = 0, with
+  // tau from Newton-Euler and T (the composite-body mass matrix, the armature included), V
+  // (the COMs) by the fourth-order central difference in t (h = 2e-4: truncation ~1e-12,
+  // round-off ~1e-12 of the energy). 1e-9 relative.
+  Rng rng = makeRng(59);
+  double worst = 0;
+  for (int k = 0; k < kMixedChains; ++k) {
+    const MixedChain c = makeMixedChain(rng, 1 + k % kMaxExoJoints);
+    const ExoSerialChain chain = c.chain();
+    const int n = chain.size();
+    for (int sample = 0; sample < 5; ++sample) {
+      const ExoVector q = randomQ(rng, c), qd = randomVector(rng, n, 3), qdd = randomVector(rng, n, 9);
+      auto energy = [&](double t) {
+        const ExoVector qt = q + t * qd + 0.5 * t * t * qdd, qdt = qd + t * qdd;
+        return chain.calcKineticEnergy(qt, qdt) + chain.calcGravityPotential(qt);
+      };
+      const double h = 2e-4;
+      const double dE = (8 * (energy(h) - energy(-h)) - (energy(2 * h) - energy(-2 * h))) / (12 * h);
+      const double power = qd.dot(chain.calcInverseDynamics(q, qd, qdd));
+      worst = std::max(worst, std::abs(dE - power) / std::max(1.0, std::abs(power)));
+    }
+  }
+  EXPECT_LT(worst, 1e-9);  // measured 2.8e-11
+  std::printf("largest relative power-balance error: %.2e\n", worst);
 }
 
 }  // namespace
