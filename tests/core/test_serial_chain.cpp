@@ -472,7 +472,7 @@ constexpr int kMixedChains = 40;  // sizes 1..8, five chains of each
 
 TEST(SerialChain, PrismaticJointCarriesWeightAndInertiaAlongItsAxis) {
   // One slider on a tilted axis a (in G): tau = (m + armature) q'' - m g . a, M = m + armature,
-  // the body translated by q a without turning.
+  // the body translated by q a without turning; for the run-time size and SerialChain<1>.
   RevoluteJointSpec s;
   s.kind = ChainJointKind::kPrismatic;
   s.axis = Eigen::Vector3d(1, 2, -2) / 3;
@@ -483,10 +483,14 @@ TEST(SerialChain, PrismaticJointCarriesWeightAndInertiaAlongItsAxis) {
   s.armature = 0.4;
   const Eigen::Vector3d g(0.5, -9.81, 0.2);
   const ExoSerialChain chain(std::span<const RevoluteJointSpec>(&s, 1), g);
+  const SerialChain<1> fixed(std::span<const RevoluteJointSpec>(&s, 1), g);
   Rng rng = makeRng(41);
   for (int n = 0; n < 20; ++n) {
     const ExoVector q = randomVector(rng, 1, 0.5), qd = randomVector(rng, 1, 3), qdd = randomVector(rng, 1, 9);
-    EXPECT_NEAR(chain.calcInverseDynamics(q, qd, qdd)[0], (s.mass + s.armature) * qdd[0] - s.mass * g.dot(s.axis), 1e-14);
+    const double expected = (s.mass + s.armature) * qdd[0] - s.mass * g.dot(s.axis);
+    EXPECT_NEAR(chain.calcInverseDynamics(q, qd, qdd)[0], expected, 1e-14);
+    EXPECT_NEAR(fixed.calcInverseDynamics(Eigen::Matrix<double, 1, 1>(q[0]), Eigen::Matrix<double, 1, 1>(qd[0]),
+                                          Eigen::Matrix<double, 1, 1>(qdd[0]))[0], expected, 1e-14);
     EXPECT_NEAR(chain.calcMassMatrix(q)(0, 0), s.mass + s.armature, 1e-15);
     EXPECT_LT((chain.calcBodyPose(q, 0).p - (s.p_PJ + q[0] * s.axis)).cwiseAbs().maxCoeff(), 1e-15);
     EXPECT_TRUE(chain.calcBodyPose(q, 0).R == Eigen::Matrix3d::Identity());
