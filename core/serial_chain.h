@@ -541,7 +541,7 @@ class SerialChain {
   Eigen::Matrix3d m_Rbase{Eigen::Matrix3d::Identity()};
   Eigen::Vector3d m_pbase{Eigen::Vector3d::Zero()};
   std::array<JointShape, MaxN> m_shape{};
-  bool m_anyPrismatic{false};  // false: the revolute-only instantiation of every algorithm
+  bool m_anyPrismatic{false};  // false: every call runs the revolute*() functions
   // Scratch: kinematics of the last q.
   mutable VectorN m_lastQ;
   mutable std::array<Pose, MaxN> m_pose{};
