@@ -21,6 +21,17 @@ int runKinematics(const KinematicsOptions& opt);
 /// `exozero info --exo FILE.urdf [--json]`: the chain read from the file (docs/urdf.md).
 int runUrdfInfo(const std::string& file, bool asJson);
 
+/// `exozero export-urdf --exo anatomical [--subject S] [--upper-arm-length L] [--forearm-length L] --out F.urdf`:
+/// the built-in exo as URDF (exo_model/urdf_export.h, docs/urdf.md "Exporting the built-in exo").
+struct ExportUrdfOptions {
+  std::string preset;                   ///< only "anatomical"
+  std::string subject;                  ///< a subject spec whose segment lengths the exo takes; "" = the preset's
+  std::optional<double> upperArmLength;  ///< [m], overrides the subject's
+  std::optional<double> forearmLength;   ///< [m], overrides the subject's
+  std::string out;
+};
+int runExportUrdf(const ExportUrdfOptions& opt);
+
 struct ExoSimOptions {
   std::string preset{"seed-dh"};
   std::string exoFile;  ///< optional exo parameter YAML (overrides preset)

@@ -4,13 +4,16 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "control/safety.h"
 #include "core/error.h"
 #include "core/version.h"
 #include "exo_model/actuator_model.h"
 #include "exo_model/exo_builder.h"
 #include "exo_model/exo_params_io.h"
 #include "exo_model/nominal_model.h"
+#include "exo_model/urdf_export.h"
 #include "exo_model/urdf_import.h"
+#include "human_model/subject_io.h"
 #include "scenarios/run/episode.h"
 #include "scenarios/run/plan.h"
 
@@ -244,6 +247,34 @@ int runKinematics(const KinematicsOptions& opt) {
   for (int r = 0; r < 3; ++r)
     fmt::print("  {:>10.6f} {:>10.6f} {:>10.6f} {:>10.6f} {:>10.6f}\n", J(r, 0), J(r, 1), J(r, 2),
                J(r, 3), J(r, 4));
+  return 0;
+}
+
+int runExportUrdf(const ExportUrdfOptions& opt) {
+  EXO_THROW_UNLESS(opt.preset == "anatomical",
+                   "--exo: expected anatomical (the built-in exo; seed-dh's link frames are off its joint axes), got '{}'",
+                   opt.preset);
+  EXO_THROW_UNLESS(!opt.out.empty(), "--out: expected a FILE.urdf");
+  // Lengths as a scenario fits the exo to its subject (scenarios/format/scenario.cpp
+  // resolveExoParams): the subject's upper-arm and forearm segment lengths unless given.
+  const ExoParams preset = makeExoParams(KinematicPreset::kAnatomical);
+  double Lu = preset.upperArmLength, Lf = preset.forearmLength;
+  UrdfExportOptions uo;
+  uo.jointVelocityLimit = control::SafetyParams{}.velocityLimit;
+  if (!opt.subject.empty()) {
+    const human::HumanParams s = human::resolveSubject(opt.subject);
+    Lu = s.upper_arm.length;
+    Lf = s.forearm.length;
+    uo.note = fmt::format("Lengths fitted to subject '{}' as a scenario fits them (its upper arm and forearm segment "
+                          "lengths{}).", s.name, opt.upperArmLength || opt.forearmLength ? ", unless given on the command line" : "");
+  } else if (opt.upperArmLength || opt.forearmLength) {
+    uo.note = "Lengths given on the command line.";
+  }
+  Lu = opt.upperArmLength.value_or(Lu);
+  Lf = opt.forearmLength.value_or(Lf);
+  const ExoParams p = makeExoParams(KinematicPreset::kAnatomical, Lu, Lf);
+  writeExoUrdf(opt.out, p, uo);
+  fmt::print("wrote {}: the anatomical exo, {} joints, upper arm {} m, forearm {} m\n", opt.out, p.numJoints(), Lu, Lf);
   return 0;
 }
 

@@ -134,6 +134,30 @@ void addKinematicsCommand(CLI::App& app) {
   cmd->callback([opt] { runKinematics(*opt); });
 }
 
+/// `exozero export-urdf --exo anatomical [--subject S] [--upper-arm-length L] [--forearm-length L] --out F.urdf`
+void addExportUrdfCommand(CLI::App& app) {
+  struct Args {
+    ExportUrdfOptions opt;
+    double upperArm{0}, forearm{0};
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("export-urdf", "The built-in exo as a URDF file (docs/urdf.md)");
+  cmd->add_option("--exo", a->opt.preset, "anatomical (the only preset whose link frames are on its joint axes)")->required();
+  cmd->add_option("--subject", a->opt.subject,
+                  "fit the link lengths to this subject's segments, as a scenario does (preset | sample:SEED:INDEX | "
+                  "FILE.yaml)");
+  cmd->add_option("--upper-arm-length", a->upperArm, "shoulder to elbow centre [m] (default 0.28 or the subject's)")
+      ->check(numberIn(0.15, 0.45, false, " m"));
+  cmd->add_option("--forearm-length", a->forearm, "elbow to wrist centre [m] (default 0.26 or the subject's)")
+      ->check(numberIn(0.15, 0.40, false, " m"));
+  cmd->add_option("--out", a->opt.out, "the URDF file to write (atomically)")->required();
+  cmd->callback([a, cmd] {
+    if (cmd->count("--upper-arm-length")) a->opt.upperArmLength = a->upperArm;
+    if (cmd->count("--forearm-length")) a->opt.forearmLength = a->forearm;
+    runExportUrdf(a->opt);
+  });
+}
+
 /// `exozero exo-sim ...`: the exo alone from an initial state.
 void addExoSimCommand(CLI::App& app) {
   auto opt = std::make_shared<ExoSimOptions>();
@@ -575,6 +599,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   addInfoCommand(app);
   addKinematicsCommand(app);
+  addExportUrdfCommand(app);
   addExoSimCommand(app);
   addHumanCommand(app);
   addBenchCommand(app);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -112,6 +113,47 @@ TEST(Cli, InfoOfAUrdfPrintsTheChainTheReaderReads) {
   EXPECT_EQ(j["frames"].size(), d.frames.size());
 }
 
+std::string readAll(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, ExportUrdfRegeneratesTheShippedAnatomicalExoByteForByteAndReadsBack) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "exozero_cli_export_urdf";
+  std::filesystem::remove_all(dir);
+  const std::filesystem::path file = dir / "anatomical.urdf";
+  const Result r = run("export-urdf --exo anatomical --out " + file.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find(file.string()), std::string::npos) << r.out;
+  // The shipped file is this command's output (regenerate it with the same command).
+  EXPECT_EQ(readAll(file), readAll(std::string(EXOZERO_SOURCE_DIR) + "/exos/anatomical.urdf"));
+  // Written atomically: nothing else is left in the folder.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  const exo::ExoChainDescription d = exo::readUrdfChain(file);
+  ASSERT_EQ(d.numJoints(), 5);
+  for (const char* frame : {"upper_arm", "forearm", "handle", "end_effector"}) EXPECT_TRUE(d.findFrame(frame)) << frame;
+  EXPECT_EQ(d.joints[3].X_PJ.p, exo::Vector3(0, -0.28, 0));  // the elbow, one upper arm below the shoulder
+  EXPECT_EQ(d.joints[4].X_PJ.p, exo::Vector3::Zero());       // pronation turns about the forearm's axis
+
+  // --subject: the subject's segment lengths (as `exozero human` reports them); a length option
+  // overrides the subject's.
+  const Result h = run("human --subject female05 --json");
+  ASSERT_EQ(h.status, 0) << h.out;
+  const auto hj = nlohmann::json::parse(h.out);
+  const double Lu = hj["segments"]["upper_arm"]["length"].get<double>(), Lf = hj["segments"]["forearm"]["length"].get<double>();
+  const std::filesystem::path fitted = dir / "female05.urdf";
+  ASSERT_EQ(run("export-urdf --exo anatomical --subject female05 --out " + fitted.string()).status, 0);
+  const exo::ExoChainDescription f = exo::readUrdfChain(fitted);
+  EXPECT_EQ(f.joints[3].X_PJ.p, exo::Vector3(0, -Lu, 0));
+  EXPECT_EQ(f.frames[static_cast<std::size_t>(*f.findFrame("handle"))].X_LF.p, exo::Vector3(0, -(Lf + 0.07), 0));
+  ASSERT_EQ(run("export-urdf --exo anatomical --subject female05 --upper-arm-length 0.3 --out " + fitted.string()).status, 0);
+  const exo::ExoChainDescription g = exo::readUrdfChain(fitted);
+  EXPECT_EQ(g.joints[3].X_PJ.p, exo::Vector3(0, -0.3, 0));
+  EXPECT_EQ(g.frames[static_cast<std::size_t>(*g.findFrame("handle"))].X_LF.p, exo::Vector3(0, -(Lf + 0.07), 0));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, BadInputGivesOneLineAndNonZeroExit) {
   for (const char* args : {"kinematics --exo anatomical --q 1,2,3", "kinematics --exo exo9000",
                            "exo-sim --exo-file /nonexistent.yaml", "exo-sim --duration -1",
@@ -208,6 +250,11 @@ TEST(Cli, EveryWrongOptionValueIsOneLineNamingTheOptionAndWhy) {
       {"tune --controller pid --out /tmp/x", "--controller"},
       {"tune --controller smc --out /tmp/x --per-joint each", "--per-joint"},
       {"export-gltf r --out x.glb --fps 0", "--fps: expected a number > 0 1/s, got 0"},
+      {"export-urdf --exo seed-dh --out /tmp/x.urdf", "--exo: expected anatomical"},
+      {"export-urdf --exo robot9 --out /tmp/x.urdf --upper-arm-length 0.3", "--exo: expected anatomical"},
+      {"export-urdf --exo anatomical --out /tmp/x.urdf --upper-arm-length 0.9",
+       "--upper-arm-length: expected a number in [0.15, 0.45] m, got 0.9"},
+      {"export-urdf --exo anatomical --out /tmp/x.urdf --forearm-length x", "--forearm-length: expected a number, got 'x'"},
       {"compare " + sc + " --bogus", "--bogus"},
   };
   for (const auto& [args, expect] : cases) {
