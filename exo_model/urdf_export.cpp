@@ -68,7 +68,7 @@ std::string formatExoUrdf(const ExoParams& p, const UrdfExportOptions& opt) {
   auto uniqueName = [&](const std::string& name, const char* what) {
     EXO_THROW_UNLESS(names.insert(name).second, "URDF export: {} '{}' names a link that exists already", what, name);
   };
-  for (const std::string& j : p.jointNames) uniqueName(urdfLinkName(j), "the link of joint");
+  for (const std::string& j : p.jointNames) uniqueName(urdfLinkName(j), "joint link");
   std::set<std::string> joints(p.jointNames.begin(), p.jointNames.end());
   for (const ExoFrameSpec& f : p.frames) {
     uniqueName(f.name, "frame");
