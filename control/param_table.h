@@ -30,7 +30,7 @@ template <class P>
 struct FieldBinding {
   FieldSpec spec;
   bool perJoint{false};
-  std::function<void(P&, const std::vector<double>&)> assign;  ///< v has 1 or 5 entries
+  std::function<void(P&, const std::vector<double>&)> assign;  ///< v has 1 or one per joint
 };
 
 template <class P>
@@ -47,8 +47,13 @@ FieldBinding<P> field(std::string key, std::string unit, double lo, double hi, E
   return {FieldSpec{std::move(key), std::move(unit), std::move(doc), {d[0], d[1], d[2], d[3], d[4]},
                     lo, hi},
           true, [member](P& p, const std::vector<double>& v) {
-            for (std::size_t i = 0; i < 5; ++i)
-              (p.*member)[static_cast<Eigen::Index>(i)] = v.size() == 1 ? v[0] : v[i];
+            ExoVector& x = p.*member;
+            if (v.size() == 1) {  // every joint, the size kept
+              x.setConstant(v[0]);
+              return;
+            }
+            x.resize(static_cast<Eigen::Index>(v.size()));
+            for (std::size_t i = 0; i < v.size(); ++i) x[static_cast<Eigen::Index>(i)] = v[i];
           }};
 }
 
@@ -70,9 +75,9 @@ P bindParams(const std::vector<FieldBinding<P>>& table, const ParamValues& value
                 fmt::join(keys, ", "));
     }
     const bool vec = b->perJoint;
-    EXO_THROW_UNLESS(v.size() == 1 || (vec && v.size() == 5),
+    EXO_THROW_UNLESS(v.size() == 1 || (vec && v.size() >= 1 && v.size() <= static_cast<std::size_t>(kMaxExoJoints)),
                      "{}: parameter '{}' expects {}, got {} values", context, key,
-                     vec ? "1 or 5 numbers" : "one number", v.size());
+                     vec ? "1 number or one per exo joint" : "one number", v.size());
     for (double x : v)
       EXO_THROW_UNLESS(std::isfinite(x) && x >= b->spec.lo && x <= b->spec.hi,
                        "{}: parameter '{}' must be in [{}, {}] {}, got {}", context, key,

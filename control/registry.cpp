@@ -1,5 +1,6 @@
 #include "control/registry.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -93,12 +94,33 @@ const std::vector<ControllerInfo>& controllerInfos() {
   return infos;
 }
 
-ParamValues effectiveParams(const std::vector<FieldSpec>& fields, const ParamValues& overrides) {
+ParamValues effectiveParams(const std::vector<FieldSpec>& fields, const ParamValues& overrides,
+                            const std::vector<std::string>& jointNames) {
   ParamValues out;
+  const std::size_t n = jointNames.size();
+  const bool anatomical = std::equal(jointNames.begin(), jointNames.end(), kJointNames.begin(), kJointNames.end());
   for (const FieldSpec& f : fields) {
     const auto it = overrides.find(f.key);
+    const bool perJoint = f.defaults.size() == kNumJoints;
     std::vector<double> v = it != overrides.end() ? it->second : f.defaults;
-    if (f.defaults.size() == 5 && v.size() == 1) v.assign(5, v[0]);
+    if (perJoint && v.size() == 1) {
+      v.assign(n, v[0]);
+    } else if (perJoint && it != overrides.end()) {
+      EXO_THROW_UNLESS(v.size() == n, "parameter '{}' expects 1 number or {} (one per exo joint: {}), got {}", f.key, n,
+                       fmt::join(jointNames, ", "), v.size());
+    } else if (perJoint && !anatomical) {  // the anatomical exo's defaults on another exo
+      const bool uniform = std::all_of(v.begin(), v.end(), [&](double x) { return x == v[0]; });
+      std::vector<double> mapped;
+      for (const std::string& j : jointNames) {
+        const auto k = std::find(kJointNames.begin(), kJointNames.end(), j);
+        EXO_THROW_UNLESS(uniform || k != kJointNames.end(),
+                         "parameter '{}' has per-joint defaults for the anatomical exo's joints only: give it for "
+                         "joint '{}' (1 number or one per exo joint: {})",
+                         f.key, j, fmt::join(jointNames, ", "));
+        mapped.push_back(uniform ? v[0] : v[static_cast<std::size_t>(k - kJointNames.begin())]);
+      }
+      v = mapped;
+    }
     out[f.key] = v;
   }
   for (const auto& [k, v] : overrides)
@@ -137,7 +159,8 @@ std::unique_ptr<ControllerStack> buildController(const ControllerConfig& config,
   // are checked first so that an error names the override, then the full set is bound.
   auto bind = [&](const auto& table) {
     bindParams(table, config.values, ctx);
-    return bindParams(table, effectiveParams(findControllerInfo(config.name).fields, config.values), ctx);
+    return bindParams(table, effectiveParams(findControllerInfo(config.name).fields, config.values, setup.jointNames),
+                      ctx);
   };
   std::unique_ptr<Controller> c;
   try {

@@ -42,10 +42,13 @@ struct ControllerInfo {
   TuningRecord tuning;    ///< provenance of the defaults in `fields`
 };
 
-/// Every parameter the controller runs with: the table's defaults with `overrides` (values as the
-/// loader reads them: 1 number, or 5 for a per-joint field) put over them. A per-joint field given
-/// as one number is expanded to its 5 values.
-ParamValues effectiveParams(const std::vector<FieldSpec>& fields, const ParamValues& overrides);
+/// Every parameter the controller runs with on an exo with these joints: the table's defaults with
+/// `overrides` (values as the loader reads them: 1 number, or one per joint for a per-joint field)
+/// put over them; per-joint fields come out with one value per joint. A per-joint default (the
+/// tuned files hold the anatomical exo's 5 joints) goes to another exo when its 5 values are equal,
+/// else joint by joint by name (kJointNames); a joint of another name then needs the value given.
+ParamValues effectiveParams(const std::vector<FieldSpec>& fields, const ParamValues& overrides,
+                            const std::vector<std::string>& jointNames = {kJointNames.begin(), kJointNames.end()});
 
 /// Every controller, in a stable order: none, gravity, smc, itsmc, aitsmc, passivity.
 const std::vector<ControllerInfo>& controllerInfos();

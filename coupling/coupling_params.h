@@ -1,6 +1,7 @@
 #pragma once
 /// Plain parameter structs of the straps and sensors (no Simbody), so scenario files and
 /// training configurations can carry them without pulling in the simulator headers.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,14 @@ struct StrapParams {
   std::string name{"forearm"};        ///< cuff name
   std::string exoFrame{"forearm"};    ///< exo frame (ExoParams::frames) the cuff is mounted on
   std::string humanSegment{"forearm"};///< upper_arm | forearm | hand
+  /// The human side: the cuff centre this far along the segment from its proximal joint centre,
+  /// axes the segment's (docs/conventions.md) [m]. Unset: strapped on where the exo cuff is at the
+  /// strap-on posture, which the exo then shares with the human (the anatomical exo).
+  std::optional<double> segmentDistance;
+  /// The scenario's mount (`exo_link` and `pose`, resolved into an exo frame named after the cuff
+  /// by the scenario loader): a frame of the exo, and the cuff's pose in it (URDF xyz, rpy).
+  std::string exoLink;
+  Vector3 mountXyz{Vector3::Zero()}, mountRpy{Vector3::Zero()};
   StrapModel model{StrapModel::kLinear};
   Vector3 stiffness{3700.0, 2250.0, 3150.0};  ///< k_i, cuff axes [N/m] (Schiebl 2025: 2.1-4.5 kN/m)
   Vector3 damping{26.0, 16.0, 22.0};          ///< c_i = 7 ms x k_i [N s/m] (docs: energy loss per cycle)

@@ -19,7 +19,8 @@ ExoVector calcInteractionTorque(const NominalModel& kin, const ExoVector& q,
   for (std::size_t c = 0; c < cuffs.size(); ++c) {
     const int f = kin.params().findFrame(cuffs[c]);
     EXO_DEMAND(f >= 0, "cuff frame {}", cuffs[c]);
-    const Matrix3 R = kin.calcLinkRotation(q, kin.params().frames[static_cast<std::size_t>(f)].link);
+    const ExoFrameSpec& spec = kin.params().frames[static_cast<std::size_t>(f)];
+    const Matrix3 R = kin.calcLinkRotation(q, spec.link) * spec.R_LF;  // the cuff frame's axes in ground
     Vector6 w_G;
     w_G << R * w_C[c].head<3>(), R * w_C[c].tail<3>();
     tau += kin.calcFrameJacobian(q, cuffs[c]).transpose() * w_G;

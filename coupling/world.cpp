@@ -1,7 +1,9 @@
 #include "coupling/world.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -186,22 +188,36 @@ World::World(const WorldParams& p)
                    "integrator accuracy must be in (0, 1), got {}", p.integrator.accuracy);
   EXO_THROW_UNLESS(p.withExo || p.withHuman, "a world needs the exo, the human or both");
   if (p.withExo) {
-    m_exo.emplace(m_matter, m_forces, p.exo, Transform(toVec3(p.exoShoulderOffset)));
+    m_exo.emplace(m_matter, m_forces, p.exo, toTransform(p.exoBaseRotation, p.exoShoulderOffset));
     m_kinematics = std::make_unique<NominalModel>(p.sensorKinematics.value_or(p.exo));
     m_actuators.emplace(p.exo, p.controlPeriod);
   }
   if (p.withHuman) m_human = human::addHumanToSystem(m_matter, m_forces, p.human);
   if (p.withExo && p.withHuman) {
+    // Either every cuff is placed on the human by segment and distance (the exo posture is then
+    // solved), or none is (the exo shares the human's joints and copies its posture).
+    for (const StrapParams& sp : p.straps) m_solvesPosture = m_solvesPosture || sp.segmentDistance.has_value();
+    for (const StrapParams& sp : p.straps)
+      EXO_THROW_UNLESS(sp.segmentDistance.has_value() == m_solvesPosture,
+                       "cuff {}: {}: place every cuff on the human by segment and distance, or none", sp.name,
+                       m_solvesPosture ? "expected a distance (another cuff has one)" : "unexpected distance");
+    EXO_THROW_UNLESS(m_solvesPosture || p.straps.empty() || p.exo.numJoints() == kNumJoints,
+                     "cuffs {}: an exo of {} joints cannot share the human's posture: give each cuff its segment and "
+                     "distance on the human (cuffs.NAME.segment, cuffs.NAME.distance)",
+                     p.straps.empty() ? std::string("(none)") : p.straps.front().name, p.exo.numJoints());
     for (const StrapParams& sp : p.straps) {
       const int f = p.exo.findFrame(sp.exoFrame);
-      EXO_THROW_UNLESS(f >= 0, "strap {}: the exo has no frame '{}'", sp.name, sp.exoFrame);
+      EXO_THROW_UNLESS(f >= 0,
+                       "cuff {}: the exo has no frame '{}' (mount it with cuffs.{}.exo_link, or remove it with "
+                       "cuffs.{}: none)",
+                       sp.name, sp.exoFrame, sp.name, sp.name);
       const ExoFrameSpec& spec = p.exo.frames[static_cast<std::size_t>(f)];
       SimTK::MobilizedBodyIndex hb;
       if (sp.humanSegment == "upper_arm") hb = m_human->upper_arm;
       else if (sp.humanSegment == "forearm") hb = m_human->forearm;
       else if (sp.humanSegment == "hand") hb = m_human->hand;
       else EXO_THROW("strap {}: human_segment must be upper_arm, forearm or hand, got '{}'", sp.name, sp.humanSegment);
-      m_straps.emplace_back(m_forces, m_matter, sp, m_exo->link(spec.link), Transform(toVec3(spec.p_L)),
+      m_straps.emplace_back(m_forces, m_matter, sp, m_exo->link(spec.link), toTransform(spec.R_LF, spec.p_L),
                             m_matter.getMobilizedBody(hb), Transform());
       m_cuffNames.push_back(sp.exoFrame);
       m_cuffLinks.push_back(spec.link);
@@ -241,7 +257,14 @@ World::World(const WorldParams& p)
 
   // Strap the cuffs on at the strap-on posture: each human-side frame is where its exo cuff frame
   // is then (aligned models: the same point of both).
-  if (!m_straps.empty()) {
+  if (m_solvesPosture) {
+    for (Strap& strap : m_straps) {
+      const double D = *strap.params().segmentDistance;
+      EXO_THROW_UNLESS(std::isfinite(D) && D >= 0 && D <= 0.5, "cuff {}: distance must be in [0, 0.5] m, got {}",
+                       strap.params().name, D);
+      strap.setHumanFrame(Transform(Vec3(0, -D, 0)));  // on the segment's axis (-y), the segment's axes
+    }
+  } else if (!m_straps.empty()) {
     SimTK::State s = m_initial;
     m_exo->setQ(s, sharedPosture(p.exo, p.strapPosture));
     m_human->setJointAngles(s, p.strapPosture);
@@ -270,6 +293,137 @@ World::World(const WorldParams& p)
 }
 
 World::~World() = default;
+
+void World::strapResidual(SimTK::State& s, const ExoVector& q, Eigen::VectorXd& r) const {
+  m_exo->setQ(s, q);
+  m_system.realize(s, SimTK::Stage::Position);
+  r.resize(static_cast<Eigen::Index>(6 * m_straps.size()));
+  for (std::size_t c = 0; c < m_straps.size(); ++c) {
+    const Strap& st = m_straps[c];
+    const Transform X_GC = st.exoBody().getBodyTransform(s) * st.exoFrame();
+    const Transform X_GH = st.humanBody().getBodyTransform(s) * st.humanFrame();
+    const Vec3 x = ~X_GC.R() * (X_GC.p() - X_GH.p());
+    const SimTK::Vec4 aa = (X_GC.R() * ~X_GH.R()).convertRotationToAngleAxis();
+    const Vec3 theta = ~X_GC.R() * (aa[0] * Vec3(aa[1], aa[2], aa[3]));
+    const StrapParams& sp = st.params();
+    for (int i = 0; i < 3; ++i) {
+      r[static_cast<Eigen::Index>(6 * c) + i] = std::sqrt(sp.stiffness[i]) * x[i];
+      r[static_cast<Eigen::Index>(6 * c) + 3 + i] = std::sqrt(sp.rotationalStiffness[i]) * theta[i];
+    }
+  }
+}
+
+ExoVector World::solvePosture(SimTK::State& s, const ExoVector& start, int& iterations) const {
+  const int n = numExoJoints();
+  const ExoParams& e = m_p.exo;
+  auto clamp = [&](ExoVector q) {
+    for (int i = 0; i < n; ++i) q[i] = std::clamp(q[i], e.limits[static_cast<std::size_t>(i)].lower, e.limits[static_cast<std::size_t>(i)].upper);
+    return q;
+  };
+  ExoVector q = clamp(start);
+  Eigen::VectorXd r, rp, rm;
+  strapResidual(s, q, r);
+  double E = 0.5 * r.squaredNorm();
+  double lambda = 1e-3;
+  Eigen::MatrixXd J(r.size(), n);
+  iterations = 0;
+  for (; iterations < 200; ++iterations) {
+    constexpr double h = 1e-7;
+    for (int i = 0; i < n; ++i) {
+      ExoVector qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      strapResidual(s, qp, rp);
+      strapResidual(s, qm, rm);
+      J.col(i) = (rp - rm) / (2 * h);
+    }
+    const Eigen::VectorXd g = J.transpose() * r;
+    const Eigen::MatrixXd H = J.transpose() * J;
+    bool accepted = false;
+    while (!accepted && lambda < 1e12) {
+      Eigen::MatrixXd A = H;
+      A.diagonal() += lambda * (H.diagonal().array() + 1e-9).matrix();
+      const ExoVector qn = clamp(q - A.ldlt().solve(g));
+      Eigen::VectorXd rn;
+      strapResidual(s, qn, rn);
+      const double En = 0.5 * rn.squaredNorm();
+      if (En < E) {
+        const bool converged = E - En <= 1e-15 * (1 + E) || (qn - q).norm() < 1e-12;
+        q = qn, r = rn, E = En, lambda = std::max(lambda / 3, 1e-9), accepted = true;
+        if (converged) return q;
+      } else {
+        lambda *= 4;
+      }
+    }
+    if (!accepted) break;  // no descent left: a (constrained) minimum
+  }
+  return q;
+}
+
+ExoPostureFit World::fitExoPosture(const Vector5& humanQ, const Vector5& humanQdot) const {
+  EXO_THROW_UNLESS(hasExo() && hasHuman(), "fitting the exo's posture needs the exo and the human");
+  ExoPostureFit fit;
+  const int n = numExoJoints();
+  SimTK::State s = m_initial;
+  m_human->setJointAngles(s, humanQ);
+  if (!m_solvesPosture) {
+    fit.shared = true;
+    fit.q = sharedPosture(m_p.exo, humanQ);
+    fit.qdot = sharedPosture(m_p.exo, humanQdot);
+  } else {
+    // The strap energy has local minima: several starts, the lowest energy wins. The exo with
+    // the human's angles on the joints named as the human's (the rest at zero), at zero, at the
+    // middle of its ranges, and kPostureStarts points of a Halton sequence over the ranges
+    // (continuous joints over [-pi, pi]); a start stops the search once the fit is exact.
+    constexpr int kPostureStarts = 12;
+    std::vector<ExoVector> starts(3, ExoVector::Zero(n));
+    for (int i = 0; i < kNumJoints; ++i)
+      if (const int j = m_p.exo.findJoint(kJointNames[static_cast<std::size_t>(i)]); j >= 0) starts[0][j] = humanQ[i];
+    auto range = [&](int i) {
+      const JointRange& r = m_p.exo.limits[static_cast<std::size_t>(i)];
+      return r.upper - r.lower > 10.0 ? JointRange{-3.14159265358979, 3.14159265358979} : r;
+    };
+    for (int i = 0; i < n; ++i) starts[2][i] = 0.5 * (range(i).lower + range(i).upper);
+    constexpr std::array<int, kMaxExoJoints> kPrimes = {2, 3, 5, 7, 11, 13, 17, 19};
+    for (int k = 1; k <= kPostureStarts; ++k) {
+      ExoVector q(n);
+      for (int i = 0; i < n; ++i) {  // the radical inverse of k in base p_i
+        double f = 1, x = 0;
+        for (int m = k; m > 0; m /= kPrimes[static_cast<std::size_t>(i)])
+          f /= kPrimes[static_cast<std::size_t>(i)], x += f * (m % kPrimes[static_cast<std::size_t>(i)]);
+        q[i] = range(i).lower + x * (range(i).upper - range(i).lower);
+      }
+      starts.push_back(q);
+    }
+    Eigen::VectorXd r;
+    double best = std::numeric_limits<double>::infinity();
+    for (const ExoVector& start : starts) {
+      int it = 0;
+      const ExoVector q = solvePosture(s, start, it);
+      strapResidual(s, q, r);
+      if (0.5 * r.squaredNorm() < best) best = 0.5 * r.squaredNorm(), fit.q = q, fit.iterations = it;
+      if (best < 1e-18) break;  // exact: nothing lower exists
+    }
+    fit.qdot = ExoVector::Zero(n);
+    if (humanQdot.squaredNorm() > 0) {  // the posture's rate along the human's motion
+      constexpr double h = 1e-6;
+      SimTK::State s2 = m_initial;
+      m_human->setJointAngles(s2, humanQ + h * humanQdot);
+      int it = 0;
+      fit.qdot = (solvePosture(s2, fit.q, it) - fit.q) / h;
+    }
+  }
+  Eigen::VectorXd r;
+  strapResidual(s, fit.q, r);
+  fit.energy = 0.5 * r.squaredNorm();
+  for (std::size_t c = 0; c < m_straps.size(); ++c) {
+    const StrapParams& sp = m_straps[c].params();
+    const auto i = static_cast<Eigen::Index>(6 * c);
+    fit.force.push_back((sp.stiffness.cwiseSqrt().cwiseProduct(r.segment<3>(i))).norm());
+    fit.torque.push_back((sp.rotationalStiffness.cwiseSqrt().cwiseProduct(r.segment<3>(i + 3))).norm());
+  }
+  return fit;
+}
 
 std::unique_ptr<RecursivePlant> World::makePlant() const {
   std::vector<RecursivePlant::StrapSpec> straps;
@@ -308,8 +462,9 @@ void World::reset(const ExoVector& q0, const ExoVector& qdot0, std::optional<Vec
   }
   EXO_THROW_UNLESS(q0.size() == numExoJoints() && qdot0.size() == numExoJoints(),
                    "World::reset: the exo posture has {} values, the exo {} joints", q0.size(), numExoJoints());
-  const Vector5 qh0 = m_human ? humanQ0.value_or(sharedHumanPosture(q0)) : Vector5::Zero();
-  const Vector5 uh0 = m_human ? humanQdot0.value_or(sharedHumanPosture(qdot0)) : Vector5::Zero();
+  // (not value_or: its argument would be evaluated, and throw, for an exo of other joints)
+  const Vector5 qh0 = !m_human ? Vector5(Vector5::Zero()) : humanQ0 ? *humanQ0 : sharedHumanPosture(q0);
+  const Vector5 uh0 = !m_human ? Vector5(Vector5::Zero()) : humanQdot0 ? *humanQdot0 : sharedHumanPosture(qdot0);
   if (m_human) {
     m_human->setJointAngles(s, qh0);
     m_human->setJointSpeeds(s, uh0);

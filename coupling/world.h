@@ -75,7 +75,8 @@ struct WorldParams {
   bool withExo{true};
   bool withHuman{true};
   std::vector<StrapParams> straps{defaultStraps()};
-  Vector3 exoShoulderOffset{Vector3::Zero()};  ///< exo shoulder centre in ground [m] (misalignment)
+  Vector3 exoShoulderOffset{Vector3::Zero()};  ///< exo base origin (preset: shoulder centre) in ground [m]
+  Matrix3 exoBaseRotation{Matrix3::Identity()};  ///< exo base axes in ground (`exo.base.rpy`)
   Vector5 strapPosture{Vector5::Zero()};       ///< posture at which the cuffs are at rest [rad]
   SensorParams sensors;
   /// The exo model the sensor layer maps the measured cuff wrenches to tau_int with: the
@@ -116,6 +117,16 @@ struct TruthSnapshot {
   double maxStrapDeflection{0};         ///< [m]
 };
 
+/// The exo posture that goes with a human posture (World::fitExoPosture).
+struct ExoPostureFit {
+  ExoVector q, qdot;                 ///< [rad, m], [rad/s, m/s]
+  std::vector<double> force;         ///< per strap, |spring force| left at q [N]
+  std::vector<double> torque;        ///< per strap, |spring torque| left at q [N m]
+  double energy{0};                  ///< the straps' spring energy at q [J]
+  bool shared{false};                ///< copied from the human (the anatomical exo), not solved
+  int iterations{0};
+};
+
 class World {
  public:
   explicit World(const WorldParams& p);
@@ -142,6 +153,16 @@ class World {
              std::optional<Vector5> humanQdot0 = std::nullopt,
              const human::MuscleVector& activations = human::MuscleVector::Zero(),
              const human::TorqueActuatorVector& torqueActivations = human::TorqueActuatorVector::Zero());
+
+  /// Whether the exo's posture is solved from the human's (its cuffs are placed on the human by
+  /// segment and distance) rather than copied (the anatomical exo's strap-on rule).
+  bool solvesExoPosture() const { return m_solvesPosture; }
+  /// The exo posture for a human posture: copied when the exo shares the human's joints (shared),
+  /// else the joint values inside the exo's ranges that minimise the straps' linear spring energy
+  /// 1/2 sum (k_i x_i^2 + k_r,i theta_i^2) (damped Gauss-Newton from 15 starts, the best kept:
+  /// the human's angles on joints of its names, zero, mid-range, 12 Halton points);
+  /// q' from the same fit at q + h q' (a finite difference). With the residual spring loads.
+  ExoPostureFit fitExoPosture(const Vector5& humanQ, const Vector5& humanQdot = Vector5::Zero()) const;
 
   /// The controller's view now (encoders, load cells, tau_int from nominal kinematics), from the
   /// truth snapshot. Call once per control instant: the sensor filters advance.
@@ -216,6 +237,10 @@ class World {
   mutable SimTK::State m_synced;              // state() of the recursive engine
   mutable bool m_syncedValid{false};
   std::vector<Vector3> m_strapPoints;         // each strap's cuff point on its exo link [m]
+  bool m_solvesPosture{false};
+  /// The straps' spring residual [sqrt(k) x; sqrt(k_r) theta] (6 per strap) at (exo q, human q).
+  void strapResidual(SimTK::State& s, const ExoVector& q, Eigen::VectorXd& r) const;
+  ExoVector solvePosture(SimTK::State& s, const ExoVector& start, int& iterations) const;
   SimTK::State m_initial;
   ExoVector m_command, m_applied;
   long m_step{0};  ///< control periods since reset: t_k = t_0 + k dt exactly, no drift

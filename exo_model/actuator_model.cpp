@@ -15,7 +15,7 @@ ExoActuatorModel::ExoActuatorModel(const ExoParams& params, double controlPeriod
   m_output.setZero(m_n);
   for (int i = 0; i < m_n; ++i) {
     const ActuatorParams& a = params.actuators[static_cast<std::size_t>(i)];
-    m_limit[i] = a.torqueLimit;
+    m_limit[i] = params.isPassive(i) ? 0.0 : a.torqueLimit;  // a passive joint has no drive
     m_alpha[i] = (m_dynamics && a.bandwidthHz > 0)
                      ? 1.0 - std::exp(-2.0 * 3.14159265358979323846 * a.bandwidthHz * controlPeriod)
                      : 1.0;

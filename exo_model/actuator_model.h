@@ -2,6 +2,8 @@
 /// Discrete-time actuator dynamics, stepped once per control period (zero-order hold): the
 /// commanded torque goes through a compute delay, a first-order torque bandwidth and the torque
 /// limit before it reaches the joint. Friction and reflected inertia are in the plant (Simbody).
+/// A passive joint (ExoParams::isPassive) has no drive: its torque limit is 0, so its command is
+/// dropped.
 #include <array>
 
 #include "core/delay_line.h"

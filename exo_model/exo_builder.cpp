@@ -12,6 +12,13 @@ using SimTK::Rotation;
 using SimTK::Transform;
 using SimTK::Vec3;
 
+SimTK::Transform toTransform(const Matrix3& R, const Vector3& p) {
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = R(r, c);
+  return Transform(Rotation(m, true), toVec3(p));
+}
+
 SimTK::Inertia toInertia(const Matrix3& I) {
   return SimTK::Inertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
 }
@@ -56,6 +63,20 @@ Transform anatomicalJointFrame(const ExoParams& p, int k, bool inboard) {
   }
 }
 
+/// A rotation whose column `col` (0 = x, 2 = z) is the unit vector a: the frame a Slider (x) or a
+/// Pin (z) needs to move along or about a. Exact (a signed permutation) when a is a signed
+/// coordinate axis.
+Matrix3 frameWithAxis(const Vector3& a, int col) {
+  int k = 0;
+  a.cwiseAbs().minCoeff(&k);  // the coordinate axis least aligned with a
+  const Vector3 b = Vector3::Unit(k).cross(a).normalized();
+  Matrix3 R;
+  R.col(col) = a;
+  R.col((col + 1) % 3) = b;
+  R.col((col + 2) % 3) = a.cross(b);
+  return R;
+}
+
 /// What the mass matrix and the Jacobians need of the chain: the link mobilized bodies, each
 /// Pin's M frame in its link (the joint axis is z_M, through the M origin) and the link mass
 /// properties (about the COM, link axes), all fixed at build time.
@@ -66,14 +87,15 @@ struct ExoChain {
   using Links = PerExoJoint<SimTK::MobilizedBodyIndex>;
   using Frames = PerExoJoint<Transform>;
 
-  /// Joint axes a_i (unit) and points p_i on them, in ground. Stage::Position.
+  /// Joint axes a_i (unit) and points p_i on them, in ground: z of a Pin's M frame, x of a
+  /// Slider's (`axisColumn`). Stage::Position.
   static void calcAxes(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s, std::size_t n,
-                       const Links& links, const Frames& X_BM, PerExoJoint<Vec3>& a,
-                       PerExoJoint<Vec3>& p, Frames* X_GB = nullptr) {
+                       const Links& links, const Frames& X_BM, const PerExoJoint<int>& axisColumn,
+                       PerExoJoint<Vec3>& a, PerExoJoint<Vec3>& p, Frames* X_GB = nullptr) {
     for (std::size_t i = 0; i < n; ++i) {
       const Transform& X = matter.getMobilizedBody(links[i]).getBodyTransform(s);
       const Transform X_GM = X * X_BM[i];
-      a[i] = X_GM.z().asVec3();
+      a[i] = X_GM.R().col(axisColumn[i]).asVec3();
       p[i] = X_GM.p();
       if (X_GB) (*X_GB)[i] = X;
     }
@@ -81,11 +103,12 @@ struct ExoChain {
 
   /// Composite rigid-body algorithm about the ground origin (see calcLinkMassMatrix).
   static ExoMatrix calcMassMatrix(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
-                                  const Links& links, const Frames& X_BM, const std::vector<LinkInertia>& inertia) {
+                                  const Links& links, const Frames& X_BM, const PerExoJoint<int>& axisColumn,
+                                  const std::vector<LinkInertia>& inertia) {
     const std::size_t n = inertia.size();
     PerExoJoint<Vec3> a, p;
     Frames X;
-    calcAxes(matter, s, n, links, X_BM, a, p, &X);
+    calcAxes(matter, s, n, links, X_BM, axisColumn, a, p, &X);
     // Composite spatial inertia of links k..4 about the ground origin, ground axes, kept as
     // (mass m, first moment h = m c, rotational inertia about the origin J): spatial momentum
     // [J w + h x v; m v - h x w] for the spatial velocity [w; v] of the point at the origin.
@@ -95,8 +118,9 @@ struct ExoChain {
     ExoMatrix M(n, n);
     PerExoJoint<Vector3> ae, ve;
     for (std::size_t i = 0; i < n; ++i) {
-      ae[i] = toVector3(a[i]);
-      ve[i] = toVector3(p[i]).cross(ae[i]);  // H_i = [a_i; p_i x a_i]
+      const bool prismatic = axisColumn[i] == 0;
+      ae[i] = prismatic ? Vector3(Vector3::Zero()) : toVector3(a[i]);
+      ve[i] = prismatic ? toVector3(a[i]) : toVector3(p[i]).cross(ae[i]);  // H_i = [a_i; p_i x a_i] | [0; a_i]
     }
     for (int k = static_cast<int>(n) - 1; k >= 0; --k) {
       const std::size_t uk = static_cast<std::size_t>(k);
@@ -174,7 +198,7 @@ class ExoJointForces : public SimTK::Force::Custom::Implementation {
   }
 
   SimTK::Real calcPotentialEnergy(const SimTK::State& s) const override {
-    if (!m_p.jointStops) return 0;
+    if (!m_p.jointStops && m_p.passive.empty()) return 0;
     cacheIndices(s);
     ExoVector q(m_n);
     for (std::size_t i = 0; i < m_n; ++i) q[static_cast<int>(i)] = s.getQ()[m_q[i]];
@@ -212,7 +236,12 @@ ExoVector calcExoJointForces(const ExoParams& p, const ExoVector& q, const ExoVe
   for (std::size_t i = 0; i < p.links.size(); ++i) {
     const int j = static_cast<int>(i);
     const ActuatorParams& a = p.actuators[i];
-    if (p.friction) f[j] -= a.viscous * u[j] + a.coulomb * std::tanh(u[j] / a.coulombVelocity);
+    if (p.isPassive(j)) {  // no drive: its own spring, damper and friction (always modelled)
+      const PassiveJointParams& pj = p.passive[i];
+      f[j] -= pj.stiffness * (q[j] - pj.rest) + pj.damping * u[j] + pj.friction * std::tanh(u[j] / a.coulombVelocity);
+    } else if (p.friction) {
+      f[j] -= a.viscous * u[j] + a.coulomb * std::tanh(u[j] / a.coulombVelocity);
+    }
     if (p.jointStops) {  // Simbody's MobilityLinearStop law (never sticking)
       const JointRange& r = p.limits[i];
       const double k = p.stopStiffness, d = p.stopDissipation;
@@ -224,8 +253,10 @@ ExoVector calcExoJointForces(const ExoParams& p, const ExoVector& q, const ExoVe
 }
 
 double calcExoStopPotential(const ExoParams& p, const ExoVector& q) {
-  if (!p.jointStops) return 0;
   double V = 0;
+  for (std::size_t i = 0; i < p.passive.size(); ++i)  // the passive joints' springs
+    if (p.passive[i].passive) V += 0.5 * p.passive[i].stiffness * std::pow(q[static_cast<int>(i)] - p.passive[i].rest, 2);
+  if (!p.jointStops) return V;
   for (std::size_t i = 0; i < p.links.size(); ++i) {
     const JointRange& r = p.limits[i];
     const double qi = q[static_cast<int>(i)];
@@ -246,20 +277,39 @@ ExoBuilder::ExoBuilder(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForc
         toInertia(L.inertiaCom).shiftFromMassCenter(-toVec3(L.com), L.mass);
     SimTK::Body::Rigid body(SimTK::MassProperties(L.mass, toVec3(L.com), I_origin));
     Transform X_PF, X_BM;
+    const bool prismatic = m_params.isPrismatic(k);
     if (m_params.preset == KinematicPreset::kSeedDh) {
       X_PF = Transform();
       X_BM = ~seedDhZeroTransform(m_params.seedDh, k);
+    } else if (m_params.preset == KinematicPreset::kUrdf) {
+      // X_PC(q) = X_PJ M(q) with M about (along) the URDF axis a: a Pin turns about z of F and M,
+      // a Slider moves along their x, so F = X_PJ R_a and M = R_a with R_a's z (x) column a.
+      const ExoJointGeometry& g = m_params.geometry[static_cast<std::size_t>(k)];
+      const Transform R_a = makeTransform(frameWithAxis(g.axis, prismatic ? 0 : 2), Vector3::Zero());
+      X_PF = makeTransform(g.R_PJ, g.p_PJ) * R_a;
+      X_BM = R_a;
     } else {
       X_PF = anatomicalJointFrame(m_params, k, true);
       X_BM = anatomicalJointFrame(m_params, k, false);
     }
-    // A joint offset turns the Pin's inboard frame about its own axis: pose(q) = exact pose(q + offset).
-    if (m_params.jointOffset[k] != 0.0) X_PF = X_PF * Transform(Rotation(m_params.jointOffset[k], SimTK::ZAxis));
+    // A joint offset turns (moves) the inboard frame about (along) its own axis: pose(q) = exact
+    // pose(q + offset).
+    if (m_params.jointOffset[k] != 0.0)
+      X_PF = X_PF * (prismatic ? Transform(Vec3(m_params.jointOffset[k], 0, 0))
+                               : Transform(Rotation(m_params.jointOffset[k], SimTK::ZAxis)));
     if (k == 0) X_PF = X_GB * X_PF;
-    MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
-    m_links[static_cast<std::size_t>(k)] = pin.getMobilizedBodyIndex();
-    m_X_BM[static_cast<std::size_t>(k)] = X_BM;
-    parent = pin;
+    const std::size_t uk = static_cast<std::size_t>(k);
+    if (prismatic) {
+      MobilizedBody::Slider slider(parent, X_PF, body, X_BM);
+      m_links[uk] = slider.getMobilizedBodyIndex();
+      parent = slider;
+    } else {
+      MobilizedBody::Pin pin(parent, X_PF, body, X_BM);
+      m_links[uk] = pin.getMobilizedBodyIndex();
+      parent = pin;
+    }
+    m_X_BM[uk] = X_BM;
+    m_axisColumn[uk] = prismatic ? 0 : 2;
   }
 
   // Friction, joint stops and the reflected inertia are one element, added by addArmature().
@@ -309,10 +359,9 @@ void ExoBuilder::setQDot(SimTK::State& s, const ExoVector& qdot) const {
 void ExoBuilder::addArmature(SimTK::GeneralForceSubsystem& forces) const {
   EXO_DEMAND(!m_armatureAdded, "addArmature called twice");
   m_armatureAdded = true;
-  ExoVector D = ExoVector::Zero(numJoints());
-  if (m_params.reflectedInertia)
-    for (int i = 0; i < numJoints(); ++i) D[i] = m_params.actuators[static_cast<std::size_t>(i)].reflectedInertia();
-  if (D.maxCoeff() <= 0 && !m_params.friction && !m_params.jointStops) return;
+  ExoVector D(numJoints());
+  for (int i = 0; i < numJoints(); ++i) D[i] = m_params.armature(i);
+  if (D.maxCoeff() <= 0 && !m_params.friction && !m_params.jointStops && m_params.passive.empty()) return;
   SimTK::Force::Custom(forces, new ExoJointForces(m_matter, m_links, m_params, makeSerialChain(false), D));
 }
 
@@ -320,8 +369,7 @@ double ExoBuilder::calcRotorKineticEnergy(const SimTK::State& s) const {
   if (!m_params.reflectedInertia) return 0.0;
   const ExoVector qd = getQDot(s);
   double e = 0;
-  for (int i = 0; i < numJoints(); ++i)
-    e += 0.5 * m_params.actuators[static_cast<std::size_t>(i)].reflectedInertia() * qd[i] * qd[i];
+  for (int i = 0; i < numJoints(); ++i) e += 0.5 * m_params.armature(i) * qd[i] * qd[i];
   return e;
 }
 
@@ -365,11 +413,15 @@ ExoJacobian3 ExoBuilder::calcStationJacobian(const SimTK::State& s, int l, const
 ExoJacobian ExoBuilder::calcFrameJacobian(const SimTK::State& s, int l, const Vector3& p_L) const {
   EXO_DEMAND(l >= 0 && l < numJoints(), "link index {}", l);
   PerExoJoint<Vec3> a, p;
-  ExoChain::calcAxes(m_matter, s, static_cast<std::size_t>(numJoints()), m_links, m_X_BM, a, p);
+  ExoChain::calcAxes(m_matter, s, static_cast<std::size_t>(numJoints()), m_links, m_X_BM, m_axisColumn, a, p);
   const Vec3 pt = link(l).getBodyTransform(s) * toVec3(p_L);
   ExoJacobian J = ExoJacobian::Zero(6, numJoints());
   for (int c = 0; c <= l; ++c) {
     const std::size_t uc = static_cast<std::size_t>(c);
+    if (m_axisColumn[uc] == 0) {  // a slider: [0; a]
+      J.col(c) << 0, 0, 0, a[uc][0], a[uc][1], a[uc][2];
+      continue;
+    }
     const Vec3 v = a[uc] % (pt - p[uc]);
     J.col(c) << a[uc][0], a[uc][1], a[uc][2], v[0], v[1], v[2];
   }
@@ -392,19 +444,21 @@ ExoSerialChain ExoBuilder::makeSerialChain(bool armature) const {
     RevoluteJointSpec& j = joints[uk];
     j.R_PJ = toEigen(X_PF.R());
     j.p_PJ = toVector3(X_PF.p());
-    j.axis = Vector3::UnitZ();  // a Pin turns about z of its F and M frames
+    const bool prismatic = m_axisColumn[uk] == 0;  // a Slider moves along x of F and M, a Pin turns about z
+    j.kind = prismatic ? ChainJointKind::kPrismatic : ChainJointKind::kRevolute;
+    j.axis = prismatic ? Vector3::UnitX() : Vector3::UnitZ();
     j.R_JB = toEigen(X_MB.R());
     j.p_JB = toVector3(X_MB.p());
     j.mass = m_params.links[uk].mass;
     j.com = m_params.links[uk].com;
     j.inertiaCom = m_params.links[uk].inertiaCom;
-    j.armature = armature && m_params.reflectedInertia ? m_params.actuators[uk].reflectedInertia() : 0.0;
+    j.armature = armature ? m_params.armature(k) : 0.0;
   }
   return ExoSerialChain(joints, m_params.gravity);
 }
 
 ExoMatrix ExoBuilder::calcLinkMassMatrix(const SimTK::State& s) const {
-  return ExoChain::calcMassMatrix(m_matter, s, m_links, m_X_BM, m_params.links);
+  return ExoChain::calcMassMatrix(m_matter, s, m_links, m_X_BM, m_axisColumn, m_params.links);
 }
 
 ExoSystem::ExoSystem(const ExoParams& params) : m_matter(m_system), m_forces(m_system) {

@@ -19,7 +19,8 @@ ExoVector calcExoJointForces(const ExoParams& p, const ExoVector& q, const ExoVe
 double calcExoStopPotential(const ExoParams& p, const ExoVector& q);
 
 /// The exo inside a Simbody system. Built once; holds only handles, every query takes the State.
-/// The link mobilizers are Pins in joint order. The reflected rotor inertias D = diag(J_r N^2)
+/// The link mobilizers are Pins (revolute joints) and Sliders (prismatic joints of a URDF exo) in
+/// joint order. The reflected rotor inertias D = diag(J_r N^2)
 /// (the "armature" of MuJoCo and Drake) are added exactly to the exo's diagonal of the mass
 /// matrix by a force element that the system owner creates LAST with addArmature() (it solves
 /// the exo's rows with M + D using all other applied forces); Simbody's energy then misses the
@@ -90,7 +91,8 @@ class ExoBuilder {
   SimTK::SimbodyMatterSubsystem& m_matter;
   ExoParams m_params;
   PerExoJoint<SimTK::MobilizedBodyIndex> m_links;
-  PerExoJoint<SimTK::Transform> m_X_BM;  ///< each Pin's M frame in its link (axis z_M)
+  PerExoJoint<SimTK::Transform> m_X_BM;  ///< each mobilizer's M frame in its link
+  PerExoJoint<int> m_axisColumn{};        ///< the joint axis: z (2) of a Pin's M, x (0) of a Slider's
   mutable bool m_armatureAdded{false};
   SimTK::Force::DiscreteForces m_actuation;
 };
@@ -118,5 +120,7 @@ class ExoSystem {
 inline SimTK::Vec3 toVec3(const Vector3& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
 inline Vector3 toVector3(const SimTK::Vec3& v) { return Vector3(v[0], v[1], v[2]); }
 SimTK::Inertia toInertia(const Matrix3& I);
+/// The transform with rotation R (a rotation matrix) and origin p.
+SimTK::Transform toTransform(const Matrix3& R, const Vector3& p);
 
 }  // namespace exo

@@ -1,6 +1,7 @@
 #include "exo_model/exo_params.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "core/error.h"
@@ -14,7 +15,11 @@ KinematicPreset parseKinematicPreset(const std::string& name) {
 }
 
 const char* toString(KinematicPreset preset) {
-  return preset == KinematicPreset::kSeedDh ? "seed-dh" : "anatomical";
+  switch (preset) {
+    case KinematicPreset::kSeedDh: return "seed-dh";
+    case KinematicPreset::kUrdf: return "urdf";
+    default: return "anatomical";
+  }
 }
 
 int ExoParams::findFrame(const std::string& name) const {
@@ -27,6 +32,12 @@ int ExoParams::findJoint(const std::string& name) const {
   for (std::size_t i = 0; i < jointNames.size(); ++i)
     if (jointNames[i] == name) return static_cast<int>(i);
   return -1;
+}
+
+Matrix3 rotationFromRpy(const Vector3& rpy) {
+  return (Eigen::AngleAxisd(rpy[2], Vector3::UnitZ()) * Eigen::AngleAxisd(rpy[1], Vector3::UnitY()) *
+          Eigen::AngleAxisd(rpy[0], Vector3::UnitX()))
+      .toRotationMatrix();
 }
 
 Matrix3 solidCylinderInertia(double mass, double length, double radius, int axis) {
@@ -79,6 +90,7 @@ void setSeedDhGeometry(ExoParams& p) {
 }  // namespace
 
 void applyDefaultGeometry(ExoParams& p) {
+  EXO_DEMAND(p.preset != KinematicPreset::kUrdf, "a URDF exo's geometry is its file's");
   if (p.preset == KinematicPreset::kAnatomical)
     setAnatomicalGeometry(p);
   else
@@ -180,6 +192,28 @@ void validate(const ExoParams& p) {
                      "exo.limits.{} must be [lower, upper] with lower < upper, got [{}, {}] rad", j,
                      r.lower, r.upper);
   }
+  if (p.preset == KinematicPreset::kUrdf) {
+    EXO_THROW_UNLESS(p.geometry.size() == p.jointNames.size(), "a URDF exo needs one joint geometry per joint ({})", n);
+    for (std::size_t i = 0; i < p.geometry.size(); ++i) {
+      const ExoJointGeometry& g = p.geometry[i];
+      EXO_THROW_UNLESS(g.p_PJ.allFinite() && g.R_PJ.allFinite() &&
+                           (g.R_PJ * g.R_PJ.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+                           std::abs(g.axis.norm() - 1.0) < 1e-9,
+                       "exo joint {}: its frame must be a rigid transform and its axis a unit vector", p.jointNames[i]);
+    }
+  } else {
+    EXO_THROW_UNLESS(p.geometry.empty(), "a preset exo takes no joint geometry");
+  }
+  EXO_THROW_UNLESS(p.passive.empty() || p.passive.size() == p.jointNames.size(),
+                   "the exo's passive-joint list must be empty or have one entry per joint ({})", n);
+  for (std::size_t i = 0; i < p.passive.size(); ++i) {
+    const PassiveJointParams& q = p.passive[i];
+    const std::string key = "joints." + p.jointNames[i] + ".passive";
+    nonNegative(q.stiffness, key + ".stiffness", "");
+    nonNegative(q.damping, key + ".damping", "");
+    nonNegative(q.friction, key + ".friction", "");
+    EXO_THROW_UNLESS(std::isfinite(q.rest), "exo.{}.rest must be finite", key);
+  }
   nonNegative(p.stopStiffness, "joint_stops.stiffness", "N m/rad");
   nonNegative(p.stopDissipation, "joint_stops.dissipation", "s/rad");
   EXO_THROW_UNLESS(p.gravity.allFinite(), "exo.gravity must be finite");
@@ -188,7 +222,9 @@ void validate(const ExoParams& p) {
   for (const auto& f : p.frames) {
     EXO_THROW_UNLESS(f.link >= 0 && f.link < n, "exo frame '{}' link must be 0..{}, got {}", f.name, n - 1,
                      f.link);
-    EXO_THROW_UNLESS(f.p_L.allFinite(), "exo frame '{}' position must be finite", f.name);
+    EXO_THROW_UNLESS(f.p_L.allFinite() && f.R_LF.allFinite() &&
+                         (f.R_LF * f.R_LF.transpose() - Matrix3::Identity()).cwiseAbs().maxCoeff() < 1e-9,
+                     "exo frame '{}' must have a finite position and a rotation", f.name);
   }
   EXO_THROW_UNLESS(p.findFrame("end_effector") >= 0, "exo frames must include 'end_effector'");
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/serial_chain.h"
 #include "core/types.h"
 
 namespace exo {
@@ -13,9 +14,11 @@ namespace exo {
 enum class KinematicPreset {
   kSeedDh,      ///< the reference paper's eqs. 3-7 with the eq. 3 fix (exo-alone replays only)
   kAnatomical,  ///< shoulder z,-x,y + elbow + pronation, axes through the wearer's joints
+  kUrdf,        ///< a serial chain read from a URDF (ExoParams::geometry; exo_model/urdf_exo.h)
 };
 
-/// "seed-dh" or "anatomical"; throws exo::Error for anything else.
+/// "seed-dh" or "anatomical"; throws exo::Error for anything else ("urdf" is not a preset name:
+/// a URDF exo comes from its file).
 KinematicPreset parseKinematicPreset(const std::string& name);
 const char* toString(KinematicPreset preset);
 
@@ -60,11 +63,33 @@ struct SeedDhLengths {
   double fullarm{0.250}; ///< eq. 7
 };
 
-/// A frame fixed on an exo link: cuff mounts, the handle, the end effector.
+/// A frame fixed on an exo link: cuff mounts, the handle, the end effector, a URDF link's frame.
 struct ExoFrameSpec {
   std::string name;
-  int link{4};                        ///< 0..4
+  int link{4};                        ///< 0..numJoints()-1
   Vector3 p_L{Vector3::Zero()};       ///< origin in the link frame [m]
+  Matrix3 R_LF{Matrix3::Identity()};  ///< axes in the link frame (a cuff's axes: its strap axes)
+};
+
+/// How joint i of a URDF exo hangs link i from link i-1 (from the base for i = 0): the link frame
+/// C_i is X_{P C}(q) = X_{P J} M(q), with M a rotation by q about `axis` (revolute) or a
+/// translation by q along it (prismatic; q in metres), as URDF defines it.
+struct ExoJointGeometry {
+  ChainJointKind kind{ChainJointKind::kRevolute};
+  Matrix3 R_PJ{Matrix3::Identity()};  ///< joint frame in the parent link frame (URDF <origin>)
+  Vector3 p_PJ{Vector3::Zero()};      ///< [m]
+  Vector3 axis{Vector3::UnitZ()};     ///< unit axis in J
+};
+
+/// A joint with no actuator: a spring, a damper and Coulomb friction about a rest value (an
+/// alignment mechanism's passive joint, a cuff's slide). Its encoder is still read; the
+/// controllers' command on it is dropped by the actuator model.
+struct PassiveJointParams {
+  bool passive{false};
+  double stiffness{0.0};  ///< [N m/rad] or [N/m]
+  double damping{0.0};    ///< [N m s/rad] or [N s/m]
+  double friction{0.0};   ///< Coulomb level [N m] or [N], smoothed as the actuators' (tanh)
+  double rest{0.0};       ///< [rad] or [m]
 };
 
 struct ExoParams {
@@ -75,6 +100,10 @@ struct ExoParams {
   double upperArmCuffDistance{0.14};  ///< upper-arm cuff centre below the shoulder [m]
   double forearmCuffDistance{0.16};   ///< forearm cuff centre below the elbow [m]
   double handleOffset{0.07};          ///< palm (handle) beyond the wrist [m]
+  /// kUrdf: one entry per joint (the presets build their joints from the lengths above). The
+  /// file it was read from, for messages and summaries.
+  std::vector<ExoJointGeometry> geometry;
+  std::string source;
 
   /// Joint names, in joint order: the names of every output (CSV columns, summary keys) and of
   /// the per-joint YAML keys. The presets use kJointNames. Link i is the body joint i carries.
@@ -82,6 +111,8 @@ struct ExoParams {
   std::vector<LinkInertia> links = std::vector<LinkInertia>(kNumJoints);      ///< one per joint
   std::vector<ActuatorParams> actuators = std::vector<ActuatorParams>(kNumJoints);
   std::vector<JointRange> limits = std::vector<JointRange>(kNumJoints);
+  /// Empty (every joint actuated) or one per joint.
+  std::vector<PassiveJointParams> passive;
 
   double stopStiffness{200.0};    ///< joint-stop stiffness [N·m/rad]
   double stopDissipation{1.0};    ///< Hunt-Crossley dissipation of the stops [s/rad]
@@ -107,6 +138,17 @@ struct ExoParams {
   int numJoints() const { return static_cast<int>(jointNames.size()); }
   /// Index of the joint called `name`, or -1.
   int findJoint(const std::string& name) const;
+  /// Whether joint i has no actuator (passive[i].passive).
+  bool isPassive(int i) const { return !passive.empty() && passive[static_cast<std::size_t>(i)].passive; }
+  /// The reflected rotor inertia on joint i's diagonal of M when the model includes it (0 for a
+  /// passive joint) [kg m^2] or [kg].
+  double armature(int i) const {
+    return reflectedInertia && !isPassive(i) ? actuators[static_cast<std::size_t>(i)].reflectedInertia() : 0.0;
+  }
+  /// Whether joint i is prismatic (URDF exos only).
+  bool isPrismatic(int i) const {
+    return !geometry.empty() && geometry[static_cast<std::size_t>(i)].kind == ChainJointKind::kPrismatic;
+  }
 };
 
 /// Default parameters of a preset. Link lengths of the anatomical preset may be adjusted to the
@@ -116,6 +158,9 @@ ExoParams makeExoParams(KinematicPreset preset, double upperArmLength = 0.28,
 
 /// Recomputes the default link inertias and frames of `p` for its current lengths.
 void applyDefaultGeometry(ExoParams& p);
+
+/// The rotation of URDF's roll-pitch-yaw angles: R = Rz(yaw) Ry(pitch) Rx(roll) [rad].
+Matrix3 rotationFromRpy(const Vector3& rpy);
 
 /// Inertia about the COM of a solid cylinder of mass m, length len and radius rad whose axis is
 /// `axis` (0 = x, 1 = y, 2 = z) of the link frame [kg m^2].

@@ -48,6 +48,10 @@ void scaleAlong(LinkInertia& L, int axis, double oldLength, double newLength) {
 
 void applyLengthErrors(ExoParams& p, double dUpper, double dFore) {
   if (dUpper == 0.0 && dFore == 0.0) return;
+  EXO_THROW_UNLESS(p.preset != KinematicPreset::kUrdf,
+                   "nominal_model_errors.upper_arm_length and forearm_length do not apply to a URDF exo (it has no "
+                   "named segment lengths): expected 0, got {} and {} m",
+                   dUpper, dFore);
   if (p.preset == KinematicPreset::kAnatomical) {
     // The elbow sits at -upperArmLength on link 2's y; links 3 and 4 hang from it, the handle and
     // end effector at -(forearmLength + handleOffset) on link 4 (exo_params.cpp).
@@ -166,10 +170,7 @@ NominalModel::NominalModel(const ExoParams& params, const NominalModelErrors& er
   d.armature.resize(n);
   d.lastQ.setConstant(n, std::nan(""));
   d.lastQdot.setConstant(n, std::nan(""));
-  for (int i = 0; i < n; ++i)
-    d.armature[i] = params.reflectedInertia
-                        ? d.params.actuators[static_cast<std::size_t>(i)].reflectedInertia()
-                        : 0.0;
+  for (int i = 0; i < n; ++i) d.armature[i] = d.params.armature(i);
   // The private system: rigid links only. Rotors are added analytically (armature), friction and
   // stops are not part of M, C, G.
   ExoParams rigid = d.params;

@@ -106,11 +106,14 @@ json metricDefinitions() {
                 "(contact width x pi x diameter) [kPa]: rms, peak, time above comfort.shear_discomfort "
                 "and comfort.shear_pain [s]"},
       {"params", "every parameter the controller ran with (registry defaults with the scenario's "
-                 "overrides; per-joint parameters as lists of 5), itself a valid params block"},
+                 "overrides; per-joint parameters as lists with one value per exo joint), itself a valid params block"},
       {"tuning", "where the default parameters came from: method, evaluations, subjects, scenarios, "
                  "duration per run, conditions, objective, source, and for a tuned controller the rest of its "
                  "data file's record (subject_list, seed, scenario_files, date, commit, command); "
                  "'overridden' lists the scenario's changes"},
+      {"initial_posture", "exo URDF runs whose cuffs are placed on the human by distance: the exo's solved initial "
+                          "joint values (exo_q, by joint name), the straps' residual spring force [N] and torque "
+                          "[N m] per cuff at it, their energy [J] and the solver's iterations"},
       {"status", "ok | safety_stop (the protective stop latched; the run went on in damping "
                  "mode, so its metrics mix control and damping mode: reported apart, see "
                  "protective_stops) | diverged | non-finite state | integrator failed | evaluation_limit (the "
@@ -166,6 +169,15 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
   j["status_message"] = r.message;
   j["safety_stop"] = r.stop ? json{{"t", r.stop->t}, {"cause", r.stop->cause}} : json(nullptr);
   if (!r.gainSource.empty()) j["gain_source"] = r.gainSource;
+  if (r.initialPosture) {
+    const coupling::ExoPostureFit& f = *r.initialPosture;
+    json q = json::object(), force = json::object(), torque = json::object();
+    for (int i = 0; i < f.q.size(); ++i) q[s.exoJoints[static_cast<std::size_t>(i)]] = f.q[i];
+    for (std::size_t c = 0; c < f.force.size() && c < s.cuffNames.size(); ++c)
+      force[s.cuffNames[c]] = f.force[c], torque[s.cuffNames[c]] = f.torque[c];
+    j["initial_posture"] = {{"exo_q", q}, {"strap_force_residual", force}, {"strap_torque_residual", torque},
+                            {"strap_energy", f.energy}, {"iterations", f.iterations}};
+  }
   j["simulated_time"] = s.t.empty() ? 0.0 : s.t.back() - s.t.front();
   j["wall_time"] = r.wallSeconds;
   const bool ok = r.completed() && s.t.size() >= 2;
@@ -227,7 +239,7 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
   return j;
 }
 
-json describeController(const ControllerSpec& spec) {
+json describeController(const ControllerSpec& spec, const std::vector<std::string>& jointNames) {
   const control::ControllerInfo& info = control::findControllerInfo(spec.name);
   auto numbers = [](const control::ParamValues& p) {
     json j = json::object();
@@ -243,7 +255,7 @@ json describeController(const ControllerSpec& spec) {
   tuning.update({{"method", t.method}, {"evaluations", t.evaluations}, {"subjects", t.subjects},
                  {"scenarios", t.scenarios}, {"duration", t.duration}, {"conditions", t.conditions},
                  {"objective", t.objective}, {"source", t.source}, {"overridden", overridden}});
-  return {{"params", numbers(control::effectiveParams(info.fields, spec.params))},
+  return {{"params", numbers(control::effectiveParams(info.fields, spec.params, jointNames))},
           {"safety_params", numbers(control::effectiveParams(control::safetyFields(), spec.safety))},
           {"tuning", tuning}};
 }
@@ -434,7 +446,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     names.push_back(results[i].controller);
   }
   for (std::size_t i = 1; i < results.size(); ++i)
-    controllers[results[i].controller].update(describeController(specs[i - 1]));
+    controllers[results[i].controller].update(describeController(specs[i - 1], results[i].series.exoJoints));
   summary["controllers"] = controllers;
   // Protective stops, counted and listed apart (their metrics include the damping mode).
   json stopped = json::array(), failed = json::array();

@@ -39,7 +39,8 @@ nlohmann::json calcRunSummary(const RunResult& run, const RunResult& humanOnly);
 nlohmann::json humanOnlySummary(const RunResult& humanOnly);
 /// A controller's `params` (every effective parameter, numbers), `safety_params` and `tuning`
 /// (the provenance of its defaults) for summary.json.
-nlohmann::json describeController(const ControllerSpec& spec);
+nlohmann::json describeController(const ControllerSpec& spec,
+                                  const std::vector<std::string>& jointNames = {kJointNames.begin(), kJointNames.end()});
 /// What each metric means (written into summary.json beside the numbers).
 nlohmann::json metricDefinitions();
 /// One CSV with units in the header.

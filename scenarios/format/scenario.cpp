@@ -29,7 +29,7 @@ int jointIndex(const YamlView& v) {
 
 /// Reads a parameter map against the registry's field table: unknown keys, wrong sizes and
 /// out-of-range values fail here, with the file and line.
-control::ParamValues readParams(const YamlView& v, const std::vector<control::FieldSpec>& fields) {
+control::ParamValues readParams(const YamlView& v, const std::vector<control::FieldSpec>& fields, int numJoints) {
   std::vector<std::string> keys;
   for (const auto& f : fields) keys.push_back(f.key);
   v.requireKnownKeys(keys);
@@ -41,7 +41,7 @@ control::ParamValues readParams(const YamlView& v, const std::vector<control::Fi
     std::vector<double> values;
     if (c.isSequence()) {
       if (spec.defaults.size() != 5) c.fail("expected one number");
-      values = c.asDoubles(5);
+      values = c.asDoubles(static_cast<std::size_t>(numJoints));  // one per exo joint
     } else {
       values = {c.asDouble()};
     }
@@ -55,7 +55,7 @@ control::ParamValues readParams(const YamlView& v, const std::vector<control::Fi
 
 }  // namespace
 
-ControllerSpec readControllerSpec(const YamlView& v) {
+ControllerSpec readControllerSpec(const YamlView& v, int numJoints) {
   ControllerSpec spec;
   if (v.isScalar()) {
     spec.name = v.asString();
@@ -73,8 +73,8 @@ ControllerSpec readControllerSpec(const YamlView& v) {
                               fmt::join(names, ", ")));
   }
   if (!v.isScalar()) {
-    if (auto p = v.find("params")) spec.params = readParams(*p, control::findControllerInfo(spec.name).fields);
-    if (auto p = v.find("safety")) spec.safety = readParams(*p, control::safetyFields());
+    if (auto p = v.find("params")) spec.params = readParams(*p, control::findControllerInfo(spec.name).fields, numJoints);
+    if (auto p = v.find("safety")) spec.safety = readParams(*p, control::safetyFields(), numJoints);
     if (auto p = v.find("policy")) {
       if (spec.name != "aitsmc") p->fail("only aitsmc takes a gain policy");
       spec.policy = p->asString();
@@ -213,16 +213,46 @@ Vector3 readAxes(const YamlView& v, double lo, double hi, const char* unit) {
   return x;
 }
 
-/// `cuffs: {upper_arm: {...}, forearm: {...}, handle: {...}}`, any subset, any subset of keys.
+/// `cuffs: {upper_arm: {...}, forearm: {...}, handle: {...}, NAME: {...}}`: a default cuff's keys
+/// change it, `NAME: none` removes it, a new NAME adds a cuff (exo_link, segment and distance
+/// required). 1 to 4 cuffs.
 void readCuffs(const YamlView& v, std::vector<coupling::StrapParams>& straps) {
-  std::vector<std::string> names;
-  for (const auto& st : straps) names.push_back(st.name);
-  v.requireKnownKeys(names);
+  v.requireMap();
   for (const std::string& key : v.keys()) {
     const YamlView c = v.at(key);
+    auto it = std::find_if(straps.begin(), straps.end(), [&](const auto& x) { return x.name == key; });
+    if (c.isScalar() && c.asString() == "none") {
+      if (it == straps.end()) c.fail(fmt::format("there is no cuff '{}' to remove", key));
+      straps.erase(it);
+      continue;
+    }
     c.requireKnownKeys({"stiffness", "damping", "rotational_stiffness", "rotational_damping", "model",
-                        "exponential_scale", "free_play", "contact_width", "contact_diameter"});
-    auto& st = *std::find_if(straps.begin(), straps.end(), [&](const auto& x) { return x.name == key; });
+                        "exponential_scale", "free_play", "contact_width", "contact_diameter", "exo_link", "pose",
+                        "segment", "distance"});
+    if (it == straps.end()) {
+      for (const char* k : {"exo_link", "segment", "distance"})
+        if (!c.has(k)) c.fail(fmt::format("a new cuff needs exo_link, segment and distance (missing '{}')", k));
+      coupling::StrapParams added;  // the default cuff design (Schiebl 2025, see StrapParams)
+      added.name = key;
+      added.exoFrame = key;
+      straps.push_back(added);
+      it = straps.end() - 1;
+    }
+    auto& st = *it;
+    if (auto x = c.find("exo_link")) {
+      st.exoLink = x->asString();
+      st.exoFrame = key;  // the mount frame resolveExoParams adds
+    }
+    if (auto x = c.find("pose")) {
+      if (!c.has("exo_link")) x->fail("a pose is relative to the exo_link it names: expected exo_link too");
+      x->requireKnownKeys({"xyz", "rpy"});
+      x->read("xyz", st.mountXyz);
+      x->read("rpy", st.mountRpy);
+      if (st.mountXyz.norm() > 1.0) x->at("xyz").fail("expected |xyz| <= 1 m");
+    }
+    if (auto x = c.find("segment")) st.humanSegment = x->asEnum({"upper_arm", "forearm", "hand"});
+    if (auto x = c.find("distance")) st.segmentDistance = x->asDouble(0.0, 0.5, "m");
+    if (c.has("segment") && !c.has("distance")) c.fail("a cuff placed on a segment needs its distance along it");
     if (auto x = c.find("stiffness")) st.stiffness = readAxes(*x, 1.0, 1e7, "N/m");
     if (auto x = c.find("damping")) st.damping = readAxes(*x, 0.0, 1e5, "N s/m");
     if (auto x = c.find("rotational_stiffness")) st.rotationalStiffness = readAxes(*x, 0.0, 1e4, "N m/rad");
@@ -235,6 +265,137 @@ void readCuffs(const YamlView& v, std::vector<coupling::StrapParams>& straps) {
     c.read("contact_width", st.contactWidth, 0.01, 0.3, "m");
     c.read("contact_diameter", st.contactDiameter, 0.01, 0.3, "m");
   }
+  if (straps.empty() || straps.size() > 4)
+    v.fail(fmt::format("expected 1 to 4 cuffs, got {}", straps.size()));
+}
+
+/// A link overlay `exo.links.NAME`: `inertia: mesh` with density or mass (and `meshes:
+/// collision`), or mass, com and inertia [ixx, iyy, izz, ixy, ixz, iyz] given.
+ExoLinkOverlay readLinkOverlay(const YamlView& v) {
+  v.requireKnownKeys({"inertia", "density", "mass", "com", "meshes"});
+  ExoLinkOverlay o;
+  const YamlView inertia = v.at("inertia");
+  if (inertia.isScalar()) {
+    if (inertia.asEnum({"mesh", "urdf"}) == "urdf") {
+      for (const char* k : {"density", "mass", "com", "meshes"})
+        if (v.has(k)) v.at(k).fail("expected no mass data with inertia: urdf (the file's <inertial>)");
+      return o;
+    }
+    o.source = ExoLinkOverlay::Source::kMesh;
+    if (v.has("density") == v.has("mass")) v.fail("inertia: mesh needs either density [kg/m^3] or mass [kg]");
+    if (auto x = v.find("density")) o.density = x->asDouble(1.0, 1e5, "kg/m^3");
+    if (auto x = v.find("mass")) o.mass = x->asDouble(1e-4, 100.0, "kg");
+    if (v.has("com")) v.at("com").fail("expected no com with inertia: mesh (the meshes give it)");
+    if (auto x = v.find("meshes")) o.collision = x->asEnum({"visual", "collision"}) == "collision";
+    return o;
+  }
+  o.source = ExoLinkOverlay::Source::kGiven;
+  const std::vector<double> I = inertia.asDoubles(6);
+  if (!v.has("mass") || !v.has("com")) v.fail("a given inertia needs the link's mass and com too");
+  o.given.mass = v.at("mass").asDouble(1e-4, 100.0, "kg");
+  o.given.com = v.at("com").asVector3();
+  o.given.inertiaCom << I[0], I[3], I[4], I[3], I[1], I[5], I[4], I[5], I[2];
+  if (v.has("density") || v.has("meshes")) v.fail("expected no density or meshes with a given inertia");
+  return o;
+}
+
+/// A joint overlay `exo.joints.NAME`: the drive's fields, its range, or `passive`.
+ExoJointOverlay readJointOverlay(const YamlView& v) {
+  v.requireKnownKeys({"gear_ratio", "rotor_inertia", "viscous", "coulomb", "coulomb_velocity", "bandwidth_hz",
+                      "delay", "torque_limit", "range", "passive"});
+  ExoJointOverlay o;
+  auto read = [&](const char* key, std::optional<double>& out, double lo, double hi, const char* unit) {
+    if (auto x = v.find(key)) out = x->asDouble(lo, hi, unit);
+  };
+  read("gear_ratio", o.gearRatio, 1e-3, 1e4, "");
+  read("rotor_inertia", o.rotorInertia, 0.0, 1.0, "kg m^2");
+  read("viscous", o.viscous, 0.0, 1e4, "");
+  read("coulomb", o.coulomb, 0.0, 1e4, "");
+  read("coulomb_velocity", o.coulombVelocity, 1e-4, 10.0, "");
+  read("bandwidth_hz", o.bandwidthHz, 0.0, 1e5, "Hz");
+  read("delay", o.delay, 0.0, 0.1, "s");
+  read("torque_limit", o.torqueLimit, 1e-3, 1e5, "");
+  if (auto x = v.find("range")) {
+    const std::vector<double> r = x->asDoubles(2);
+    if (!(r[0] < r[1])) x->fail(fmt::format("expected [lower, upper] with lower < upper, got [{}, {}]", r[0], r[1]));
+    o.range = JointRange{r[0], r[1]};
+  }
+  if (auto x = v.find("passive")) {
+    PassiveJointParams p;
+    p.passive = true;
+    if (!(x->isScalar() && x->asBool())) {
+      x->requireKnownKeys({"stiffness", "damping", "friction", "rest"});
+      x->read("stiffness", p.stiffness, 0.0, 1e6, "");
+      x->read("damping", p.damping, 0.0, 1e4, "");
+      x->read("friction", p.friction, 0.0, 1e4, "");
+      x->read("rest", p.rest, -1e3, 1e3, "");
+    }
+    for (const char* k : {"gear_ratio", "rotor_inertia", "bandwidth_hz", "delay", "torque_limit"})
+      if (v.has(k)) v.at(k).fail("a passive joint has no drive: expected no drive keys");
+    o.passive = p;
+  }
+  return o;
+}
+
+/// The realistic nominal-model errors for the scenario's exo: a URDF exo has no named segment
+/// lengths (no length errors) and takes the preset's joint offsets in turn over its joints.
+NominalModelErrors realisticErrorsFor(int numJoints, bool urdf) {
+  NominalModelErrors e = defaultNominalModelErrors();
+  if (!urdf) return e;
+  e.upperArmLengthError = e.forearmLengthError = 0.0;
+  const ExoVector offsets = e.jointOffset;
+  e.jointOffset.resize(numJoints);
+  for (int i = 0; i < numJoints; ++i) e.jointOffset[i] = offsets[i % offsets.size()];
+  return e;
+}
+
+/// `exo: {urdf: FILE, tip, ignore, joints, links}`: the chain is read here so that a bad file or
+/// an overlay naming no joint stops the load with the key's line.
+void readUrdfExo(const YamlView& v, Scenario& s) {
+  UrdfExoSpec spec;
+  std::filesystem::path file = v.at("urdf").asString();
+  if (file.is_relative()) file = std::filesystem::path(v.file()).parent_path() / file;
+  if (!std::filesystem::exists(file)) v.at("urdf").fail(fmt::format("URDF file '{}' not found", file.string()));
+  spec.file = file;
+  if (auto x = v.find("tip")) spec.chain.tip = x->asString();
+  if (auto x = v.find("ignore")) {
+    x->requireSequence();
+    for (std::size_t i = 0; i < x->size(); ++i) spec.chain.ignore.push_back(x->at(i).asString());
+  }
+  ExoChainDescription chain;
+  try {
+    chain = readUrdfChain(file, spec.chain);
+  } catch (const Error& e) {
+    v.at("urdf").fail(e.what());
+  }
+  if (auto j = v.find("joints")) {
+    j->requireMap();
+    for (const std::string& name : j->keys()) {
+      if (!chain.findJoint(name)) {
+        std::string names;
+        for (const auto& x : chain.joints) names += (names.empty() ? "" : ", ") + x.name;
+        j->at(name).fail(fmt::format("the URDF chain has no joint '{}' (its joints: {})", name, names));
+      }
+      spec.joints[name] = readJointOverlay(j->at(name));
+    }
+  }
+  if (auto l = v.find("links")) {
+    l->requireMap();
+    for (const std::string& name : l->keys()) {
+      bool found = false;
+      for (const auto& x : chain.links) found = found || x.name == name;
+      if (!found) l->at(name).fail(fmt::format("the URDF chain has no moving link '{}'", name));
+      spec.links[name] = readLinkOverlay(l->at(name));
+    }
+  }
+  try {
+    s.exoUrdfParams = makeUrdfExoParams(spec);
+  } catch (const Error& e) {
+    v.at("urdf").fail(e.what());
+  }
+  s.exoUrdf = spec;
+  s.exoPreset = KinematicPreset::kUrdf;
+  s.nominalErrors = realisticErrorsFor(s.exoUrdfParams->numJoints(), true);
 }
 
 /// `sensors: ideal | realistic` or a map: an optional `preset` (default realistic) the keys then
@@ -278,9 +439,9 @@ void readSensors(const YamlView& v, coupling::SensorParams& p) {
 
 /// `nominal_model_errors: ideal | realistic` or a map: an optional `preset` (default realistic)
 /// the keys then override.
-void readNominalErrors(const YamlView& v, NominalModelErrors& e) {
-  auto preset = [](const YamlView& x) {
-    return x.asEnum({"realistic", "ideal"}) == "ideal" ? NominalModelErrors{} : defaultNominalModelErrors();
+void readNominalErrors(const YamlView& v, NominalModelErrors& e, int numJoints, bool urdf) {
+  auto preset = [&](const YamlView& x) {
+    return x.asEnum({"realistic", "ideal"}) == "ideal" ? NominalModelErrors{} : realisticErrorsFor(numJoints, urdf);
   };
   if (v.isScalar()) {
     e = preset(v);
@@ -296,8 +457,14 @@ void readNominalErrors(const YamlView& v, NominalModelErrors& e) {
   v.read("upper_arm_length", e.upperArmLengthError, -0.05, 0.05, "m");
   v.read("forearm_length", e.forearmLengthError, -0.05, 0.05, "m");
   if (auto j = v.find("joint_offset")) {
-    const Vector5 x = j->isScalar() ? Vector5::Constant(j->asDouble()) : j->asVector5();
-    for (int i = 0; i < kNumJoints; ++i)
+    ExoVector x;
+    if (j->isScalar()) {
+      x = ExoVector::Constant(numJoints, j->asDouble());
+    } else {
+      const std::vector<double> d = j->asDoubles(static_cast<std::size_t>(numJoints));  // one per exo joint
+      x = Eigen::Map<const Eigen::VectorXd>(d.data(), numJoints);
+    }
+    for (int i = 0; i < numJoints; ++i)
       if (!(std::abs(x[i]) <= 0.1))
         (j->isScalar() ? *j : j->at(static_cast<std::size_t>(i)))
             .fail(fmt::format("expected a number in [-0.1, 0.1] rad, got {}", x[i]));
@@ -379,7 +546,23 @@ Scenario readScenario(const YamlView& root) {
   root.read("max_evaluations_per_period", s.maxEvaluationsPerPeriod, 1.0, 1e6);
   if (auto v = root.find("subject")) readSubject(*v, s);
   if (auto v = root.find("exo")) {
-    v->requireKnownKeys({"preset", "upper_arm_length", "forearm_length", "shoulder_offset"});
+    v->requireKnownKeys({"preset", "urdf", "tip", "ignore", "joints", "links", "base", "upper_arm_length",
+                         "forearm_length", "shoulder_offset"});
+    if (v->has("urdf")) {
+      for (const char* k : {"preset", "upper_arm_length", "forearm_length"})
+        if (v->has(k)) v->at(k).fail("a URDF exo takes its geometry from its file: expected no preset or link lengths");
+      if (exoOnly) v->at("urdf").fail("a URDF exo runs worn (mode cosim)");
+      readUrdfExo(*v, s);
+    } else {
+      for (const char* k : {"tip", "ignore", "joints", "links"})
+        if (v->has(k)) v->at(k).fail("expected exo.urdf with this key (a preset's joints are built in)");
+    }
+    if (auto b = v->find("base")) {
+      b->requireKnownKeys({"xyz", "rpy"});
+      b->read("xyz", s.exoBaseXyz);
+      b->read("rpy", s.exoBaseRpy);
+      if (s.exoBaseXyz.norm() > 1.0) b->at("xyz").fail("expected |xyz| <= 1 m");
+    }
     if (auto p = v->find("preset")) {
       if (p->asEnum({"anatomical", "seed-dh"}) == "seed-dh") {
         // seed-dh has no elbow axis and cannot be worn (docs/architecture.md correction 2).
@@ -417,7 +600,8 @@ Scenario readScenario(const YamlView& root) {
     v->read("shear_pain", s.comfort.shearPain, 1.0, 1e6, "Pa");
   }
   if (auto v = root.find("sensors")) readSensors(*v, s.sensors);
-  if (auto v = root.find("nominal_model_errors")) readNominalErrors(*v, s.nominalErrors);
+  if (auto v = root.find("nominal_model_errors")) readNominalErrors(*v, s.nominalErrors, s.exoUrdfParams ? s.exoUrdfParams->numJoints() : kNumJoints,
+                      s.exoUrdfParams.has_value());
   if (auto v = root.find("initial_state")) {
     v->requireKnownKeys({"neutral", "q_offset", "qdot", "initial_velocity_scale"});
     v->read("neutral", s.neutral);
@@ -480,7 +664,7 @@ Scenario readScenario(const YamlView& root) {
   if (auto v = root.find("controllers")) {
     v->requireSequence();
     for (std::size_t i = 0; i < v->size(); ++i) {
-      ControllerSpec c = readControllerSpec(v->at(i));
+      ControllerSpec c = readControllerSpec(v->at(i), s.exoUrdfParams ? s.exoUrdfParams->numJoints() : kNumJoints);
       for (const auto& other : s.controllers)
         if (other.name == c.name) v->at(i).fail(fmt::format("controller '{}' listed twice", c.name));
       s.controllers.push_back(std::move(c));
@@ -656,7 +840,10 @@ Scenario loadScenarioString(const std::string& text, const std::string& sourceNa
 }
 
 InitialState resolveInitialState(const Scenario& s) {
-  const ExoParams exo = makeExoParams(s.exoPreset);  // ranges do not depend on lengths
+  // Ranges do not depend on lengths. The posture is the human's: with a URDF exo (whose posture is
+  // solved from it) it is clipped into the anatomical exo's ranges, the human's usable workspace.
+  const ExoParams exo =
+      makeExoParams(s.exoPreset == KinematicPreset::kUrdf ? KinematicPreset::kAnatomical : s.exoPreset);
   InitialState out;
   const Vector5 q = s.neutral + s.qOffset;
   for (int i = 0; i < kNumJoints; ++i) {
@@ -694,8 +881,37 @@ CuffPlacement resolveCuffPlacement(const Scenario& s) {
   return out;
 }
 
+namespace {
+
+/// Each mounted cuff's frame: its exo_link frame composed with its pose, named after the cuff.
+void mountCuffs(const Scenario& s, ExoParams& p) {
+  if (s.mode != RunMode::kCoSimulation) return;
+  for (const coupling::StrapParams& st : s.straps) {
+    if (st.exoLink.empty()) continue;
+    const int f = p.findFrame(st.exoLink);
+    std::string names;
+    for (const ExoFrameSpec& x : p.frames) names += (names.empty() ? "" : ", ") + x.name;
+    EXO_THROW_UNLESS(f >= 0, "cuffs.{}.exo_link: the exo has no link or frame '{}' (its frames: {})", st.name, st.exoLink,
+                     names);
+    const ExoFrameSpec on = p.frames[static_cast<std::size_t>(f)];
+    const Matrix3 R = rotationFromRpy(st.mountRpy);
+    ExoFrameSpec mount{st.name, on.link, on.p_L + on.R_LF * st.mountXyz, on.R_LF * R};
+    const int existing = p.findFrame(st.name);
+    if (existing >= 0) p.frames[static_cast<std::size_t>(existing)] = mount;
+    else p.frames.push_back(mount);
+  }
+}
+
+}  // namespace
+
 ExoParams resolveExoParams(const Scenario& s) {
   if (s.exoPreset == KinematicPreset::kSeedDh) return makeExoParams(KinematicPreset::kSeedDh);
+  if (s.exoPreset == KinematicPreset::kUrdf) {
+    EXO_DEMAND(s.exoUrdfParams.has_value(), "a URDF exo's parameters are read with the scenario");
+    ExoParams p = *s.exoUrdfParams;
+    mountCuffs(s, p);
+    return p;
+  }
   const human::HumanParams subject = resolveSubject(s);
   ExoParams p = makeExoParams(KinematicPreset::kAnatomical, s.exoUpperArmLength.value_or(subject.upper_arm.length),
                               s.exoForearmLength.value_or(subject.forearm.length));
@@ -704,6 +920,7 @@ ExoParams resolveExoParams(const Scenario& s) {
     p.upperArmCuffDistance = c.upperArm;
     p.forearmCuffDistance = c.forearm;
     applyDefaultGeometry(p);
+    mountCuffs(s, p);
   }
   return p;
 }
@@ -728,7 +945,7 @@ std::vector<double> vec(const V& v) {
   return out;
 }
 
-/// Registry parameter values as the loader reads them: one number, or a list of 5.
+/// Registry parameter values as the loader reads them: one number, or one per exo joint.
 nlohmann::json paramsJson(const control::ParamValues& p) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [k, v] : p) j[k] = v.size() == 1 ? nlohmann::json(v[0]) : nlohmann::json(v);
@@ -754,7 +971,39 @@ nlohmann::json toJson(const Scenario& s) {
   // The subject in full (not only its preset name), so that the resolved scenario stands alone.
   j["subject"] = {{"source", s.subject},
                   {"params", yamlToJson(YAML::Load(human::toYaml(resolveSubject(s))))}};
-  json exo = {{"preset", toString(s.exoPreset)}, {"shoulder_offset", vec(s.exoShoulderOffset)}};
+  json exo = {{"shoulder_offset", vec(s.exoShoulderOffset)}};
+  if (!s.exoBaseXyz.isZero(0) || !s.exoBaseRpy.isZero(0)) exo["base"] = {{"xyz", vec(s.exoBaseXyz)}, {"rpy", vec(s.exoBaseRpy)}};
+  if (s.exoUrdf) {
+    // The file and every joint's and link's resolved data, so the document stands alone.
+    const ExoParams& p = *s.exoUrdfParams;
+    exo["urdf"] = std::filesystem::absolute(s.exoUrdf->file).lexically_normal().string();
+    if (s.exoUrdf->chain.tip) exo["tip"] = *s.exoUrdf->chain.tip;
+    if (!s.exoUrdf->chain.ignore.empty()) exo["ignore"] = s.exoUrdf->chain.ignore;
+    json joints = json::object(), links = json::object();
+    const ExoChainDescription chain = readUrdfChain(s.exoUrdf->file, s.exoUrdf->chain);
+    for (int i = 0; i < p.numJoints(); ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const ActuatorParams& a = p.actuators[ui];
+      json jo = {{"range", {p.limits[ui].lower, p.limits[ui].upper}}, {"viscous", a.viscous}, {"coulomb", a.coulomb},
+                 {"coulomb_velocity", a.coulombVelocity}};
+      if (p.isPassive(i)) {
+        const PassiveJointParams& q = p.passive[ui];
+        jo["passive"] = {{"stiffness", q.stiffness}, {"damping", q.damping}, {"friction", q.friction}, {"rest", q.rest}};
+      } else {
+        jo.update({{"gear_ratio", a.gearRatio}, {"rotor_inertia", a.rotorInertia}, {"bandwidth_hz", a.bandwidthHz},
+                   {"delay", a.delay}, {"torque_limit", a.torqueLimit}});
+      }
+      joints[p.jointNames[ui]] = jo;
+      const LinkInertia& L = p.links[ui];
+      const Matrix3& I = L.inertiaCom;
+      links[chain.links[ui].name] = {{"mass", L.mass}, {"com", vec(L.com)},
+                                     {"inertia", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}}};
+    }
+    exo["joints"] = joints;
+    exo["links"] = links;
+  } else {
+    exo["preset"] = toString(s.exoPreset);
+  }
   if (s.exoUpperArmLength) exo["upper_arm_length"] = *s.exoUpperArmLength;  // else the subject's
   if (s.exoForearmLength) exo["forearm_length"] = *s.exoForearmLength;
   j["exo"] = exo;
@@ -770,6 +1019,13 @@ nlohmann::json toJson(const Scenario& s) {
                         {"free_play", st.freePlay},
                         {"contact_width", st.contactWidth},
                         {"contact_diameter", st.contactDiameter}};
+    for (const auto& st : s.straps) {
+      json& c = cuffs[st.name];
+      if (!st.exoLink.empty()) c.update({{"exo_link", st.exoLink}, {"pose", {{"xyz", vec(st.mountXyz)}, {"rpy", vec(st.mountRpy)}}}});
+      if (st.segmentDistance) c.update({{"segment", st.humanSegment}, {"distance", *st.segmentDistance}});
+    }
+    for (const auto& d : coupling::defaultStraps())  // a removed default cuff stays removed
+      if (!cuffs.contains(d.name)) cuffs[d.name] = "none";
     j["cuffs"] = cuffs;
   }
   if (!exoOnly) {
@@ -853,9 +1109,14 @@ nlohmann::json resolvedJson(const Scenario& s) {
   json j = {{"file", s.file}, {"q0", vec(init.q)}, {"qdot0", vec(init.qdot)}, {"clipped_joints", clipped}};
   if (s.mode == RunMode::kCoSimulation) {
     const ExoParams exo = resolveExoParams(s);
-    j["exo_upper_arm_length"] = exo.upperArmLength;
-    j["exo_forearm_length"] = exo.forearmLength;
-    j["cuff_distances"] = {{"upper_arm", exo.upperArmCuffDistance}, {"forearm", exo.forearmCuffDistance}};
+    if (exo.preset == KinematicPreset::kUrdf) {
+      j["exo_urdf"] = exo.source;
+      j["exo_joints"] = exo.jointNames;
+    } else {
+      j["exo_upper_arm_length"] = exo.upperArmLength;
+      j["exo_forearm_length"] = exo.forearmLength;
+      j["cuff_distances"] = {{"upper_arm", exo.upperArmCuffDistance}, {"forearm", exo.forearmCuffDistance}};
+    }
     const human::HumanParams h = resolveSubject(s);
     j["subject"] = {{"name", h.name}, {"sex", human::toString(h.sex)}, {"body_mass", h.body_mass},
                     {"height", h.height}, {"strength_factor", h.strength_factor},

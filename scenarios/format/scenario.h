@@ -15,6 +15,7 @@
 #include "control/param_table.h"
 #include "exo_model/exo_params.h"
 #include "exo_model/nominal_model.h"
+#include "exo_model/urdf_exo.h"
 #include "core/types.h"
 #include "coupling/coupling_params.h"
 #include "human_model/human_params.h"
@@ -101,6 +102,13 @@ struct Scenario {
   KinematicPreset exoPreset{KinematicPreset::kAnatomical};
   std::optional<double> exoUpperArmLength, exoForearmLength;  ///< [m]
   Vector3 exoShoulderOffset{Vector3::Zero()};  ///< misalignment of the exo shoulder centre [m]
+  /// The exo base's pose in ground (`exo.base`: xyz [m], URDF roll-pitch-yaw [rad]); the
+  /// shoulder offset adds to xyz.
+  Vector3 exoBaseXyz{Vector3::Zero()}, exoBaseRpy{Vector3::Zero()};
+  /// A URDF exo (`exo.urdf`, relative to the scenario): the file and its overlays, and the
+  /// parameters read from them when the scenario is loaded (so a bad file stops the load).
+  std::optional<UrdfExoSpec> exoUrdf;
+  std::optional<ExoParams> exoUrdfParams;
   /// Cuff placement: the cuff centres' distance below the shoulder / the elbow [m]. When not set
   /// (the default), each subject is strapped in at fraction x its segment length plus a shift in
   /// +-spread drawn from the subject's name (resolveCuffPlacement): it varies per subject and is
@@ -154,7 +162,8 @@ Scenario loadScenarioString(const std::string& text, const std::string& sourceNa
 
 /// One `controllers:` entry: a name, or {name, params, safety, policy} checked against the
 /// registry (also used by the training configuration).
-ControllerSpec readControllerSpec(const YamlView& v);
+/// `numJoints`: the exo's (a per-joint parameter takes 1 number or one per joint).
+ControllerSpec readControllerSpec(const YamlView& v, int numJoints = kNumJoints);
 
 /// The initial exo posture q(0) [rad] after clipping into the exo joint ranges, and which
 /// joints were clipped.
@@ -171,7 +180,9 @@ human::HumanParams resolveSubject(const Scenario& s);
 Scenario withSubject(Scenario s, const human::HumanParams& p);
 
 /// The plant exo of a run: the preset, anatomical lengths from the scenario or the subject, and
-/// (co-simulation) the cuff frames where resolveCuffPlacement puts them.
+/// (co-simulation) the cuff frames where resolveCuffPlacement puts them; or the URDF exo. A cuff
+/// with an exo_link gets a frame of its own name there (its exo_link's frame composed with its
+/// pose).
 ExoParams resolveExoParams(const Scenario& s);
 
 /// Where the cuffs sit on the human (co-simulation): the explicit distances, else fraction x the

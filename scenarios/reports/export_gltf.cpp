@@ -10,6 +10,7 @@
 #include "coupling/world.h"
 #include "meshes/assets.h"
 #include "meshes/gltf_export.h"
+#include "meshes/mesh_generator.h"
 #include "scenarios/reports/csv_table.h"
 #include "scenarios/format/scenario.h"
 #include "scenarios/run/plan.h"
@@ -32,6 +33,17 @@ Matrix3 rotationTakingZTo(const Vector3& axis) {
   return Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis).toRotationMatrix();
 }
 
+/// A capsule from a to b (link frame), radius r: a URDF link drawn as the bar between its joints.
+meshes::TriangleMesh bar(const Vector3& a, const Vector3& b, double r) {
+  const double len = std::max((b - a).norm(), 2.2 * r);
+  meshes::CapsuleParams cp;
+  cp.radius = r;
+  cp.length = len;
+  const Vector3 dir = (b - a).norm() > 1e-9 ? Vector3((b - a).normalized()) : Vector3(Vector3::UnitY());
+  return meshes::transformed(meshes::makeCapsule(cp), Eigen::Quaterniond::FromTwoVectors(Vector3::UnitY(), dir).toRotationMatrix(),
+                             0.5 * (a + b));
+}
+
 }  // namespace
 
 struct RunGeometry::Impl {
@@ -42,6 +54,7 @@ struct RunGeometry::Impl {
   std::vector<std::string> cuffNames;
   std::vector<ExoFrameSpec> cuffFrames;  // the exo side of each cuff
   ExoFrameSpec cuffUpper, cuffFore;
+  bool urdf{false};  // a URDF exo: generic link bars, one cuff node per cuff
 };
 
 RunGeometry::RunGeometry(const fs::path& summaryFile, const nlohmann::json& summary) : m(std::make_unique<Impl>()) {
@@ -65,6 +78,7 @@ RunGeometry::RunGeometry(const fs::path& summaryFile, const nlohmann::json& summ
                   Vector5::Zero());
   m->state = m->world->state();
 
+  m->urdf = wp.exo.preset == KinematicPreset::kUrdf;
   // Meshes in node frames (docs/conventions.md: link/segment frames, segments along -y).
   meshes::DefaultAssetParams ap;
   ap.exoUpperArmLength = wp.exo.upperArmLength;
@@ -79,6 +93,27 @@ RunGeometry::RunGeometry(const fs::path& summaryFile, const nlohmann::json& summ
   };
   const Vector3 exoColor(0.35, 0.45, 0.6), humanColor(0.85, 0.65, 0.5), cuffColor(0.9, 0.5, 0.1);
   std::vector<meshes::GltfNode>& nodes = m->nodes;
+  if (m->urdf) {
+    // A URDF exo: each link a bar from its origin to its child joint's origin (the last link: to
+    // its farthest frame), named by its joint; each cuff a forearm cuff at its frame.
+    const int n = wp.exo.numJoints();
+    for (int k = 0; k < n; ++k) {
+      Vector3 end = Vector3::Zero();
+      if (k + 1 < n) {
+        end = wp.exo.geometry[static_cast<std::size_t>(k + 1)].p_PJ;
+      } else {
+        for (const ExoFrameSpec& f : wp.exo.frames)
+          if (f.link == k && f.p_L.norm() > end.norm()) end = f.p_L;
+      }
+      nodes.push_back({fmt::format("exo_link{}_{}", k, wp.exo.jointNames[static_cast<std::size_t>(k)]),
+                       bar(Vector3::Zero(), end, 0.018), exoColor});
+    }
+    nodes.push_back({"human_upper_arm", asset.at("human_upper_arm"), humanColor});
+    nodes.push_back({"human_forearm", asset.at("human_forearm"), humanColor});
+    nodes.push_back({"human_hand", asset.at("human_hand"), humanColor});
+    for (const std::string& c : m->cuffNames) nodes.push_back({"cuff_" + c, asset.at("exo_forearm_cuff"), cuffColor});
+    return;
+  }
   nodes.push_back({"exo_link0_shoulder_flexion", housing(Vector3::UnitZ(), Vector3(0, 0, 0.12)), exoColor});
   nodes.push_back({"exo_link1_shoulder_abduction", housing(-Vector3::UnitX(), Vector3(-0.12, 0, 0)), exoColor});
   meshes::TriangleMesh upper = meshes::transformed(asset.at("exo_upper_arm_link"), Matrix3::Identity(), beside);
@@ -102,6 +137,7 @@ RunGeometry::~RunGeometry() = default;
 
 const std::vector<meshes::GltfNode>& RunGeometry::nodes() const { return m->nodes; }
 const std::vector<std::string>& RunGeometry::cuffNames() const { return m->cuffNames; }
+const std::vector<std::string>& RunGeometry::exoJoints() const { return m->wp.exo.jointNames; }
 
 std::vector<meshes::Pose> RunGeometry::posesAt(const ExoVector& qExo, const Vector5& qHuman) {
   coupling::World& world = *m->world;
@@ -114,6 +150,11 @@ std::vector<meshes::Pose> RunGeometry::posesAt(const ExoVector& qExo, const Vect
   const auto& matter = world.exo().matter();
   for (auto b : {world.human().upper_arm, world.human().forearm, world.human().hand})
     p.push_back(toPose(matter.getMobilizedBody(b).getBodyTransform(state)));
+  if (m->urdf) {
+    for (const ExoFrameSpec& f : m->cuffFrames)
+      p.push_back(toPose(world.exo().getLinkPose(state, f.link) * toTransform(f.R_LF, f.p_L)));
+    return p;
+  }
   p.push_back(toPose(world.exo().getLinkPose(state, m->cuffUpper.link) * SimTK::Transform(toVec3(m->cuffUpper.p_L))));
   p.push_back(toPose(world.exo().getLinkPose(state, m->cuffFore.link) * SimTK::Transform(toVec3(m->cuffFore.p_L))));
   return p;
@@ -152,18 +193,15 @@ std::string exportRunGltf(const fs::path& runDir, const fs::path& out, const Glt
   const std::vector<meshes::GltfNode>& nodes = geometry.nodes();
 
   const int tCol = csv.column("t [s]", csvFile);
-  std::array<int, 5> exoCol{}, humCol{};
-  for (int i = 0; i < 5; ++i) {
-    exoCol[static_cast<std::size_t>(i)] = csv.column(std::string("exo_q_") + kJointNames[static_cast<std::size_t>(i)] + " ", csvFile);
-    humCol[static_cast<std::size_t>(i)] = csv.column(std::string("human_q_") + kJointNames[static_cast<std::size_t>(i)] + " ", csvFile);
-  }
+  const std::vector<std::string>& exoJoints = geometry.exoJoints();
+  std::vector<int> exoCol, humCol;
+  for (const std::string& j : exoJoints) exoCol.push_back(csv.column("exo_q_" + j + " ", csvFile));
+  for (const char* j : kJointNames) humCol.push_back(csv.column(std::string("human_q_") + j + " ", csvFile));
   auto posesAt = [&](const std::vector<double>& row) {
-    ExoVector qe(5);
+    ExoVector qe(static_cast<Eigen::Index>(exoCol.size()));
     Vector5 qh;
-    for (int i = 0; i < 5; ++i) {
-      qe[i] = row[static_cast<std::size_t>(exoCol[static_cast<std::size_t>(i)])];
-      qh[i] = row[static_cast<std::size_t>(humCol[static_cast<std::size_t>(i)])];
-    }
+    for (std::size_t i = 0; i < exoCol.size(); ++i) qe[static_cast<Eigen::Index>(i)] = row[static_cast<std::size_t>(exoCol[i])];
+    for (int i = 0; i < 5; ++i) qh[i] = row[static_cast<std::size_t>(humCol[static_cast<std::size_t>(i)])];
     return geometry.posesAt(qe, qh);
   };
 

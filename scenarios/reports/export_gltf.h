@@ -43,6 +43,8 @@ class RunGeometry {
   std::vector<meshes::Pose> posesAt(const ExoVector& qExo, const Vector5& qHuman);
   /// The cuffs, in the world's order, and the ground position [m] of each one's exo-side origin
   /// at the last posesAt() posture.
+  /// The exo's joint names (its CSV columns exo_q_NAME).
+  const std::vector<std::string>& exoJoints() const;
   const std::vector<std::string>& cuffNames() const;
   std::vector<Vector3> cuffOrigins() const;
 

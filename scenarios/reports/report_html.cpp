@@ -213,24 +213,23 @@ json runMotion(const fs::path& summaryFile, const json& summary, const std::vect
   static const char* const kJoints[] = {"shoulder_flexion", "shoulder_abduction", "shoulder_rotation",
                                         "elbow_flexion", "pronation"};
   json perController = json::object();
+  const std::vector<std::string>& exoJoints = geometry.exoJoints();
+  const auto nExo = static_cast<Eigen::Index>(exoJoints.size());
   for (const auto& r : runs) {
-    std::array<int, 5> qe{}, qh{};
-    for (int i = 0; i < 5; ++i) {
-      qe[static_cast<std::size_t>(i)] = r.csv.column(std::string("exo_q_") + kJoints[i] + " ", r.file);
-      qh[static_cast<std::size_t>(i)] = r.csv.column(std::string("human_q_") + kJoints[i] + " ", r.file);
-    }
+    std::vector<int> qe;
+    std::array<int, 5> qh{};
+    for (const std::string& j : exoJoints) qe.push_back(r.csv.column("exo_q_" + j + " ", r.file));
+    for (int i = 0; i < 5; ++i) qh[static_cast<std::size_t>(i)] = r.csv.column(std::string("human_q_") + kJoints[i] + " ", r.file);
     std::vector<std::array<int, 3>> fcol;
     for (const auto& c : cuffs)
       fcol.push_back({r.csv.column("cuff_" + c + "_fGx ", r.file), r.csv.column("cuff_" + c + "_fGy ", r.file),
                       r.csv.column("cuff_" + c + "_fGz ", r.file)});
     json poses = json::array(), origins = json::array(), forces = json::array();
     for (std::size_t k : frames) {
-      ExoVector a(5);
+      ExoVector a(nExo);
       Vector5 b;
-      for (int i = 0; i < 5; ++i) {
-        a[i] = r.value(k, qe[static_cast<std::size_t>(i)]);
-        b[i] = r.value(k, qh[static_cast<std::size_t>(i)]);
-      }
+      for (Eigen::Index i = 0; i < nExo; ++i) a[i] = r.value(k, qe[static_cast<std::size_t>(i)]);
+      for (int i = 0; i < 5; ++i) b[i] = r.value(k, qh[static_cast<std::size_t>(i)]);
       json p = json::array();
       for (const auto& pose : geometry.posesAt(a, b)) {
         for (int d = 0; d < 3; ++d) p.push_back(rounded(pose.p_GN[d], 5));

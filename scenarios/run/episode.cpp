@@ -30,7 +30,15 @@ Episode::Episode(RunPlan plan) : m_plan(std::move(plan)), m_wall0(std::chrono::s
   }
   m_result.withHuman = p.world.withHuman;
   m_result.comfort = p.comfort;
-  m_world->reset(p.exoQ0, p.exoQdot0, p.q0, p.qdot0,
+  ExoVector exoQ0 = p.exoQ0, exoQdot0 = p.exoQdot0;
+  if (exoQ0.size() == 0 && p.world.withExo) {  // solved from the human's posture (setInitialState)
+    m_result.initialPosture = m_world->fitExoPosture(p.q0, p.qdot0);
+    exoQ0 = m_result.initialPosture->q;
+    exoQdot0 = m_result.initialPosture->qdot;
+  } else if (exoQ0.size() == 0) {
+    exoQ0 = exoQdot0 = ExoVector::Zero(m_world->numExoJoints());  // no exo in the world
+  }
+  m_world->reset(exoQ0, exoQdot0, p.q0, p.qdot0,
                  p.human ? p.human->activations0 : human::MuscleVector::Zero(),
                  p.human ? p.human->torqueActivations0 : human::TorqueActuatorVector::Zero());
 

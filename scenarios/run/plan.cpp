@@ -71,9 +71,16 @@ coupling::WorldParams resolveWorldParams(const Scenario& s, bool withExo, bool w
   wp.withExo = withExo;
   wp.withHuman = withHuman;
   wp.straps = s.straps;
+  if (withExo && withHuman)  // before anything else about the cuffs: the mount a default cuff needs
+    for (const auto& st : wp.straps)
+      EXO_THROW_UNLESS(wp.exo.findFrame(st.exoFrame) >= 0,
+                       "cuff {}: the exo has no frame '{}' (mount it with cuffs.{}.exo_link, or remove it with "
+                       "cuffs.{}: none)",
+                       st.name, st.exoFrame, st.name, st.name);
   wp.sensors = s.sensors;
   wp.strapPosture = resolveInitialState(s).q;
-  wp.exoShoulderOffset = s.exoShoulderOffset;
+  wp.exoShoulderOffset = s.exoBaseXyz + s.exoShoulderOffset;
+  wp.exoBaseRotation = rotationFromRpy(s.exoBaseRpy);
   wp.integrator.kind = coupling::parseIntegratorKind(s.integrator);
   wp.integrator.accuracy = s.accuracy;
   if (!s.dynamics.empty()) wp.integrator.dynamics = coupling::parseDynamics(s.dynamics);
@@ -167,18 +174,36 @@ void validate(const RunPlan& p) {
                      p.scenario, p.human->commandEvery);
   EXO_THROW_UNLESS(p.q0.allFinite() && p.qdot0.allFinite() && p.exoQ0.allFinite() && p.exoQdot0.allFinite(),
                    "scenario {}: non-finite initial state", p.scenario);
-  EXO_THROW_UNLESS(p.exoQ0.size() == p.world.exo.numJoints() && p.exoQdot0.size() == p.world.exo.numJoints(),
+  EXO_THROW_UNLESS((p.exoQ0.size() == p.world.exo.numJoints() && p.exoQdot0.size() == p.world.exo.numJoints()) ||
+                       (p.exoQ0.size() == 0 && p.exoQdot0.size() == 0),
                    "scenario {}: the exo's initial state has {} values for {} joints", p.scenario, p.exoQ0.size(),
                    p.world.exo.numJoints());
   EXO_THROW_UNLESS(p.humanDeviationLimit > 0, "scenario {}: human.deviation_limit must be > 0 rad", p.scenario);
 }
 
+bool solvesExoPosture(const coupling::WorldParams& wp) {
+  if (!wp.withExo || !wp.withHuman) return false;
+  for (const auto& st : wp.straps)
+    if (st.segmentDistance) return true;
+  return false;
+}
+
 void setInitialState(RunPlan& plan, const Vector5& q, const Vector5& qdot) {
-  EXO_THROW_UNLESS(plan.world.exo.numJoints() == kNumJoints,
-                   "scenario {}: the initial posture of an exo of {} joints cannot be copied from the human's",
-                   plan.scenario, plan.world.exo.numJoints());
   plan.q0 = q;
   plan.qdot0 = qdot;
+  if (!plan.world.withExo) {  // no exo in the world: its state is never used
+    plan.exoQ0 = plan.exoQdot0 = ExoVector::Zero(plan.world.exo.numJoints());
+    return;
+  }
+  if (solvesExoPosture(plan.world)) {  // the world fits the exo to the human (World::fitExoPosture)
+    plan.exoQ0.resize(0);
+    plan.exoQdot0.resize(0);
+    return;
+  }
+  EXO_THROW_UNLESS(plan.world.exo.numJoints() == kNumJoints,
+                   "scenario {}: the initial posture of an exo of {} joints cannot be copied from the human's: place "
+                   "its cuffs on the human (cuffs.NAME.segment and distance) so that it is solved",
+                   plan.scenario, plan.world.exo.numJoints());
   plan.exoQ0 = q;
   plan.exoQdot0 = qdot;
 }

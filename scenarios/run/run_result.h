@@ -8,6 +8,7 @@
 #include "control/safety.h"
 #include "core/types.h"
 #include "coupling/coupling_params.h"
+#include "coupling/world.h"
 
 namespace exo::scenarios {
 
@@ -57,6 +58,8 @@ struct RunResult {
   bool withHuman{true};           ///< false in exo-only mode (no effort, no tracking error)
   coupling::ComfortThresholds comfort;  ///< the scenario's, for the comfort metrics
   double wallSeconds{0};
+  /// The exo's initial posture when the world solved it (cuffs placed on the human by distance).
+  std::optional<coupling::ExoPostureFit> initialPosture;
   RunSeries series;
   bool completed() const { return status == "ok" || status == "safety_stop"; }
 };

@@ -30,30 +30,6 @@ WorldParams recursiveWorld(const human::HumanParams& subject, Rng& rng) {
   return p;
 }
 
-/// dy/dt from the Simbody system at the world's current state (its state() with every input
-/// applied), in the plant's layout: [q_e, q_h, u_e, u_h, z], human in convention coordinates.
-Y simbodyDerivative(const World& w, const Vector5& exoTorque) {
-  SimTK::State s = w.state();
-  w.exo().setActuatorTorques(s, exoTorque);
-  w.system().realize(s, SimTK::Stage::Acceleration);
-  const auto& matter = w.exo().matter();
-  const Vector5 sign(1, -1, 1, 1, 1);
-  const std::array<int, 5> hu = {matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s),
-                                 matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s) + 1,
-                                 matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s) + 2,
-                                 matter.getMobilizedBody(w.human().forearm).getFirstUIndex(s),
-                                 matter.getMobilizedBody(w.human().hand).getFirstUIndex(s)};
-  const RecursivePlant::Layout L = RecursivePlant::layoutFor(w.numExoJoints());
-  Y d = Y::Zero(L.size);
-  d.segment(L.qExo, w.numExoJoints()) = w.exo().getQDot(s);
-  d.segment<5>(L.qHuman) = w.human().getJointSpeeds(s);
-  d.segment(L.uExo, w.numExoJoints()) = w.exo().getQDotDot(s);
-  for (int j = 0; j < 5; ++j) d[L.uHuman + j] = sign[j] * s.getUDot()[hu[static_cast<std::size_t>(j)]];
-  EXO_DEMAND(s.getNZ() == human::kNumActivations, "unexpected z");
-  for (int i = 0; i < human::kNumActivations; ++i) d[L.z + i] = s.getZDot()[i];
-  return d;
-}
-
 double checkDerivatives(const human::HumanParams& subject, std::uint64_t seed, int samples) {
   Rng rng = makeRng(seed);
   World w(recursiveWorld(subject, rng));
@@ -98,7 +74,7 @@ double checkDerivatives(const human::HumanParams& subject, std::uint64_t seed, i
     for (std::size_t site = 0; site < 3; ++site) plant.setLoadForce(site, F[site]);
     Y ydot;
     plant.calcDerivative(plant.y(), ydot);
-    const Y ref = simbodyDerivative(w, u);
+    const Y ref = test::simbodyDerivative(w, u);
     const double e = (ydot - ref).cwiseAbs().maxCoeff() / std::max(1.0, ref.cwiseAbs().maxCoeff());
     worst = std::max(worst, e);
     EXPECT_LT(e, 1e-10) << subject.name << " sample " << n << "\nplant   " << ydot.transpose() << "\nsimbody " << ref.transpose();

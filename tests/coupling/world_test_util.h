@@ -1,4 +1,5 @@
 #pragma once
+#include "core/error.h"
 #include "core/rng.h"
 #include "coupling/world.h"
 #include "human_model/human_params.h"
@@ -28,6 +29,32 @@ inline Vector5 randomPosture(Rng& rng) {
   Vector5 q = neutralPosture();
   for (int i = 0; i < 5; ++i) q[i] += sampleUniform(rng, -0.25, 0.25);
   return q;
+}
+
+/// dy/dt from the Simbody system at the world's current state (its state() with every input
+/// applied), in the plant's layout: [q_e, q_h, u_e, u_h, z], human in convention coordinates.
+inline coupling::RecursivePlant::Y simbodyDerivative(const coupling::World& w, const ExoVector& exoTorque) {
+  using coupling::RecursivePlant;
+  using Y = RecursivePlant::Y;
+  SimTK::State s = w.state();
+  w.exo().setActuatorTorques(s, exoTorque);
+  w.system().realize(s, SimTK::Stage::Acceleration);
+  const auto& matter = w.exo().matter();
+  const Vector5 sign(1, -1, 1, 1, 1);
+  const std::array<int, 5> hu = {matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s),
+                                 matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s) + 1,
+                                 matter.getMobilizedBody(w.human().upper_arm).getFirstUIndex(s) + 2,
+                                 matter.getMobilizedBody(w.human().forearm).getFirstUIndex(s),
+                                 matter.getMobilizedBody(w.human().hand).getFirstUIndex(s)};
+  const RecursivePlant::Layout L = RecursivePlant::layoutFor(w.numExoJoints());
+  Y d = Y::Zero(L.size);
+  d.segment(L.qExo, w.numExoJoints()) = w.exo().getQDot(s);
+  d.segment<5>(L.qHuman) = w.human().getJointSpeeds(s);
+  d.segment(L.uExo, w.numExoJoints()) = w.exo().getQDotDot(s);
+  for (int j = 0; j < 5; ++j) d[L.uHuman + j] = sign[j] * s.getUDot()[hu[static_cast<std::size_t>(j)]];
+  EXO_DEMAND(s.getNZ() == human::kNumActivations, "unexpected z");
+  for (int i = 0; i < human::kNumActivations; ++i) d[L.z + i] = s.getZDot()[i];
+  return d;
 }
 
 }  // namespace exo::test

@@ -39,6 +39,15 @@ TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
     for (const auto& tau : r.series.tauTrue) ASSERT_TRUE(tau.allFinite());
     // Aligned start (docs/architecture.md "The run path"): same q and q', straps at rest at q(0), so no cuff
     // force and no interaction torque at t = 0.
+    if (s.exoUrdf) {  // a URDF exo: its posture is solved, its residual spring force is what the cuffs start with
+      ASSERT_TRUE(r.initialPosture.has_value()) << e.path();
+      ASSERT_EQ(r.series.cuffNames.size(), s.straps.size()) << e.path();
+      for (std::size_t c = 0; c < s.straps.size(); ++c)
+        EXPECT_NEAR(r.series.cuffForce[c].front().norm(), r.initialPosture->force[c], 1e-6 * (1 + r.initialPosture->force[c]))
+            << e.path() << " cuff " << c;
+      EXPECT_EQ(r.series.exoJoints, s.exoUrdfParams->jointNames) << e.path();
+      continue;
+    }
     for (const auto& f : r.series.cuffForce) EXPECT_LT(f.front().norm(), 1e-9) << e.path();
     EXPECT_LT(r.series.tauTrue.front().norm(), 1e-9) << e.path();
     if (s.mode == RunMode::kCoSimulation) {
@@ -54,7 +63,7 @@ TEST(ScenarioRuns, EveryShippedScenarioRunsOneSecondWithGravityCompensation) {
   // The scenarios issue #8 asks for.
   for (const char* n : {"paper_scenario1", "paper_scenario2", "paper_scenario1_exo_only", "paper_scenario2_exo_only",
                         "elbow_sinusoid_0p5hz", "elbow_sinusoid_1hz", "shoulder_elevation_reach", "drinking_adl",
-                        "spastic_hold", "misaligned_cuff"})
+                        "spastic_hold", "misaligned_cuff", "urdf_shoulder_elbow_4dof", "urdf_self_aligning"})
     EXPECT_TRUE(names.count(n)) << n;
 }
 
