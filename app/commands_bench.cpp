@@ -270,6 +270,43 @@ int runBenchWorld(const BenchWorldOptions& opt) {
   }
   const double defaultRtf = simulated / bestCpu, defaultRtfWall = simulated / bestWall;
 
+  // 1b. The shipped URDF exos, the same way (itsmc, the default world's settings, best of 3): the
+  // 4-DOF, the self-aligning (a passive slider), and the exported anatomical exo on the default
+  // scenario.
+  nlohmann::json urdfRows = nlohmann::json::array();
+  const std::filesystem::path scenarioDir(EXOZERO_SCENARIO_DIR);
+  const std::vector<std::pair<std::filesystem::path, std::vector<std::string>>> urdfRuns = {
+      {scenarioDir / "urdf_shoulder_elbow_4dof.yaml", {}},
+      {scenarioDir / "urdf_self_aligning.yaml", {}},
+      {scenarioDir / "paper_scenario1.yaml", {"exo={urdf: ../exos/anatomical.urdf}"}}};
+  for (const auto& [urdfFile, sets] : opt.defaultOnly ? decltype(urdfRuns){} : urdfRuns) {
+    const scenarios::Scenario us = scenarios::loadScenario(urdfFile, sets);
+    scenarios::PlanOptions po;
+    po.controller = scenarios::findControllerSpec(us, "itsmc");
+    po.duration = std::min(defaultT, us.duration);
+    po.record = false;
+    double best = 1e300, sim = 0;
+    std::string status;
+    for (int rep = 0; rep < 3; ++rep) {
+      const Timed r = timePlan(scenarios::compilePlan(us, po), CLOCK_PROCESS_CPUTIME_ID);
+      best = std::min(best, r.cpu);
+      sim = r.simulated;
+      status = r.result.status;
+    }
+    urdfRows.push_back({{"scenario", urdfFile.filename().string()},
+                        {"set", sets},
+                        {"exo", us.exoUrdfParams->source},
+                        {"joints", us.exoUrdfParams->numJoints()},
+                        {"simulated_seconds", sim},
+                        {"realtime_factor_cpu", sim / best},
+                        {"ratio_to_default", (sim / best) / defaultRtf},
+                        {"status", status}});
+    if (!opt.json)
+      fmt::print("URDF exo {} ({} joints, {}): {:.1f}x real time (CPU), {:.2f} of the default world's\n",
+                 us.exoUrdfParams->source, us.exoUrdfParams->numJoints(), urdfFile.filename().string(), sim / best,
+                 (sim / best) / defaultRtf);
+  }
+
   // 2. The comparison metrics against the full-fidelity reference.
   nlohmann::json metrics = nlohmann::json::object();
   double metricError = 0;
@@ -414,6 +451,7 @@ int runBenchWorld(const BenchWorldOptions& opt) {
                                       {"hardware_threads", cores},
                                       {"load_average_1min", load},
                                       {"configurations", rows},
+                                      {"urdf_exos", urdfRows},
                                       {"simbody_floor", floor},
                                       {"recursive_floor", floorRecursive},
                                       {"thread_scaling", scaling}}.dump(2));

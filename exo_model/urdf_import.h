@@ -1,6 +1,6 @@
 #pragma once
-/// Reading a serial exo chain from a URDF file (issue 26, item 1; docs/urdf.md). Additive: nothing
-/// in the world calls it yet. The parser (urdfdom) and the line numbers of errors (tinyxml2 on the
+/// Reading a serial exo chain from a URDF file (issue 26, item 1; docs/urdf.md); what the world
+/// runs is built from it by exo_model/urdf_exo.h. The parser (urdfdom) and the line numbers of errors (tinyxml2 on the
 /// same text) stay inside urdf_import.cpp; this header exposes plain data.
 ///
 /// Frames (URDF convention, R = the URDF root link's frame):

@@ -20,9 +20,10 @@ SUBJECTS = ["male50", "female50"]
 
 def run(exozero, out, subject, offset, exo):
     xyz = "[{}, {}, {}]".format(*offset)
-    sets = ["--set", f"subject={subject}"]
+    sets = ["--set", f"subject={subject}", "--set", "controllers=[itsmc]"]
     if exo == "rigid":
-        sets += ["--set", "exo={urdf: exos/anatomical.urdf, base: {xyz: %s}}" % xyz]
+        sets += ["--set", "exo={urdf: ../exos/anatomical.urdf, base: {xyz: %s}}" % xyz,
+                 "--set", "cuffs.upper_arm.exo_link=upper_arm", "--set", "cuffs.forearm.exo_link=forearm"]
     else:
         sets += ["--set", f"exo.base.xyz={xyz}"]
     d = os.path.join(out, f"{exo}_{subject}_{offset[0]}_{offset[1]}_{offset[2]}")

@@ -105,7 +105,7 @@ class Tour(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             root = pathlib.Path(tmp)
             # A copy of the repository's layout: the data the commands read, the build they run.
-            for name in ("scenarios", "policies"):
+            for name in ("scenarios", "policies", "exos"):
                 (root / name).symlink_to(SOURCE / name)
             (root / "build").symlink_to(BUILD)
             for cmd in commands:
@@ -115,6 +115,9 @@ class Tour(unittest.TestCase):
                     args = shlex.split(cmd)
                     if "--out" in args:
                         out = root / args[args.index("--out") + 1]
+                        if out.suffix == ".urdf":  # export-urdf writes one file
+                            self.assertTrue(out.is_file(), f"{cmd}: wrote no {out}")
+                            continue
                         self.assertTrue((out / "summary.json").exists() or (out / "policy.policy").exists(),
                                         f"{cmd}: wrote nothing into {out}")
                         if (out / "summary.json").exists():

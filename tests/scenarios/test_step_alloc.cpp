@@ -25,10 +25,17 @@ RunPlan mainJobPlan(const std::string& controller, const std::string& scenario =
 
 TEST(StepAllocation, TheWorldsControlPeriodDoesNotAllocate) {
   ASSERT_TRUE(test::allocationCountingWorks());
-  for (const std::string scenario : {"paper_scenario1.yaml", "elbow_sinusoid_1hz.yaml", "misaligned_cuff.yaml"}) {
+  // With the URDF exos too: 4 joints, and 6 with a passive slider (the prismatic chain code).
+  for (const std::string scenario : {"paper_scenario1.yaml", "elbow_sinusoid_1hz.yaml", "misaligned_cuff.yaml",
+                                     "urdf_shoulder_elbow_4dof.yaml", "urdf_self_aligning.yaml"}) {
     const RunPlan plan = mainJobPlan("itsmc", scenario);
     coupling::World w(plan.world);
-    w.reset(plan.exoQ0, plan.exoQdot0, plan.q0, plan.qdot0, plan.human->activations0, plan.human->torqueActivations0);
+    ExoVector q0 = plan.exoQ0, qd0 = plan.exoQdot0;
+    if (q0.size() == 0) {  // solved from the human's posture (once, at set-up)
+      const coupling::ExoPostureFit fit = w.fitExoPosture(plan.q0, plan.qdot0);
+      q0 = fit.q, qd0 = fit.qdot;
+    }
+    w.reset(q0, qd0, plan.q0, plan.qdot0, plan.human->activations0, plan.human->torqueActivations0);
     ExoVector u = ExoVector::Constant(w.numExoJoints(), 0.3);
     for (int k = 0; k < 20; ++k) ASSERT_EQ(w.step(), coupling::StepStatus::kOk);  // first-call sizing
     const long before = test::allocationCount();
