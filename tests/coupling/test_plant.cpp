@@ -107,20 +107,10 @@ std::vector<TruthSnapshot> runEngine(Dynamics dynamics, IntegratorKind kind, int
   human::MotorController* hp = &human;
   w.reset(test::neutralPosture(), Vector5::Zero(), std::nullopt, std::nullopt,
           hp->holdingSolution(test::neutralPosture()).muscle_activation);
-  std::vector<TruthSnapshot> out;
-  for (int k = 0; k < periods; ++k) {
-    const double t = w.time();
-    w.setExoCommand(ctrl->controller().update(w.observe()));
-    const TruthSnapshot& tr = w.truth();
-    w.setHumanControls(human.update({t, tr.humanQ, tr.humanQDot, tr.activations, tr.torqueActivations}));
+  return test::stepClosedLoop(w, ctrl->controller(), human, periods, [&](double t) {
     w.setExternalForce(0, Vector3(3 * std::sin(7 * t), 2 * std::cos(5 * t), 1.0));
     w.setExternalForce(1, Vector3(0.0, 5 * std::sin(3 * t), 0.0));
-    const StepStatus st = w.step();
-    EXPECT_EQ(st, StepStatus::kOk) << w.statusMessage();
-    if (st != StepStatus::kOk) break;
-    out.push_back(w.truth());
-  }
-  return out;
+  });
 }
 
 TEST(RecursivePlant, TrajectoryMatchesTheSimbodyEngineStepForStep) {

@@ -103,18 +103,7 @@ std::vector<TruthSnapshot> runShipped(int which, Dynamics dynamics, int periods)
   human::MotorController human(p.human, human::IntendedMotion(q0).reach(q0 + Vector5::Constant(0.15), 0.8));
   const ExoPostureFit fit = w.fitExoPosture(q0);
   w.reset(fit.q, fit.qdot, q0, Vector5::Zero(), human.holdingSolution(q0).muscle_activation);
-  std::vector<TruthSnapshot> out;
-  for (int k = 0; k < periods; ++k) {
-    const double t = w.time();
-    w.setExoCommand(ctrl->controller().update(w.observe()));
-    const TruthSnapshot& tr = w.truth();
-    w.setHumanControls(human.update({t, tr.humanQ, tr.humanQDot, tr.activations, tr.torqueActivations}));
-    const StepStatus st = w.step();
-    EXPECT_EQ(st, StepStatus::kOk) << w.statusMessage();
-    if (st != StepStatus::kOk) break;
-    out.push_back(w.truth());
-  }
-  return out;
+  return test::stepClosedLoop(w, ctrl->controller(), human, periods, [](double) {});
 }
 
 TEST(UrdfWorld, TrajectoryMatchesTheSimbodyEngineStepForStep) {

@@ -1,4 +1,8 @@
 #pragma once
+#include <gtest/gtest.h>
+
+#include <vector>
+
 #include "core/error.h"
 #include "core/rng.h"
 #include "coupling/world.h"
@@ -55,6 +59,27 @@ inline coupling::RecursivePlant::Y simbodyDerivative(const coupling::World& w, c
   EXO_DEMAND(s.getNZ() == human::kNumActivations, "unexpected z");
   for (int i = 0; i < human::kNumActivations; ++i) d[L.z + i] = s.getZDot()[i];
   return d;
+}
+
+/// Steps a world in closed loop, `periods` control periods: the controller on the world's
+/// observation, the human's motor control on the truth, `beforeStep(t)` (loads), then the step;
+/// returns the truth of every period (stops at the first failed step, which it reports).
+template <class Ctrl, class Human, class BeforeStep>
+std::vector<coupling::TruthSnapshot> stepClosedLoop(coupling::World& w, Ctrl& ctrl, Human& human, int periods,
+                                                    BeforeStep beforeStep) {
+  std::vector<coupling::TruthSnapshot> out;
+  for (int k = 0; k < periods; ++k) {
+    const double t = w.time();
+    w.setExoCommand(ctrl.update(w.observe()));
+    const coupling::TruthSnapshot& tr = w.truth();
+    w.setHumanControls(human.update({t, tr.humanQ, tr.humanQDot, tr.activations, tr.torqueActivations}));
+    beforeStep(t);
+    const coupling::StepStatus st = w.step();
+    EXPECT_EQ(st, coupling::StepStatus::kOk) << w.statusMessage();
+    if (st != coupling::StepStatus::kOk) break;
+    out.push_back(w.truth());
+  }
+  return out;
 }
 
 }  // namespace exo::test
