@@ -59,7 +59,8 @@ struct Timed {
   double simulated{0}, wall{0}, cpu{0};
   std::uint64_t steps{0}, evaluations{0};
   long periods{0};
-  Vector5 exoQ{Vector5::Zero()}, humanQ{Vector5::Zero()};
+  ExoVector exoQ;
+  Vector5 humanQ{Vector5::Zero()};
   scenarios::RunResult result;
 };
 
