@@ -94,6 +94,14 @@ std::vector<StrapParams> defaultStraps() {
   return {upper, fore, handle};
 }
 
+void checkCuffMounts(const ExoParams& exo, const std::vector<StrapParams>& straps) {
+  for (const StrapParams& sp : straps)
+    EXO_THROW_UNLESS(exo.findFrame(sp.exoFrame) >= 0,
+                     "cuff {}: the exo has no frame '{}' (mount it with cuffs.{}.exo_link, or remove it with "
+                     "cuffs.{}: none)",
+                     sp.name, sp.exoFrame, sp.name, sp.name);
+}
+
 ExternalLoadSite resolveLoadSite(const ExoParams& exo, const std::string& n, const Vector3& point) {
   ExternalLoadSite site;
   site.name = n;
@@ -194,6 +202,7 @@ World::World(const WorldParams& p)
   }
   if (p.withHuman) m_human = human::addHumanToSystem(m_matter, m_forces, p.human);
   if (p.withExo && p.withHuman) {
+    checkCuffMounts(p.exo, p.straps);
     // Either every cuff is placed on the human by segment and distance (the exo posture is then
     // solved), or none is (the exo shares the human's joints and copies its posture).
     for (const StrapParams& sp : p.straps) m_solvesPosture = m_solvesPosture || sp.segmentDistance.has_value();
@@ -206,11 +215,7 @@ World::World(const WorldParams& p)
                      "distance on the human (cuffs.NAME.segment, cuffs.NAME.distance)",
                      p.straps.empty() ? std::string("(none)") : p.straps.front().name, p.exo.numJoints());
     for (const StrapParams& sp : p.straps) {
-      const int f = p.exo.findFrame(sp.exoFrame);
-      EXO_THROW_UNLESS(f >= 0,
-                       "cuff {}: the exo has no frame '{}' (mount it with cuffs.{}.exo_link, or remove it with "
-                       "cuffs.{}: none)",
-                       sp.name, sp.exoFrame, sp.name, sp.name);
+      const int f = p.exo.findFrame(sp.exoFrame);  // exists: checkCuffMounts above
       const ExoFrameSpec& spec = p.exo.frames[static_cast<std::size_t>(f)];
       SimTK::MobilizedBodyIndex hb;
       if (sp.humanSegment == "upper_arm") hb = m_human->upper_arm;

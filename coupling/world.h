@@ -69,6 +69,9 @@ struct ExternalLoadSite {
 /// "exo_link0".."exo_link4"; `point` is in that body's frame (exo frames: from the frame origin).
 ExternalLoadSite resolveLoadSite(const ExoParams& exo, const std::string& body, const Vector3& point);
 
+/// Throws exo::Error naming the first cuff whose exo frame (StrapParams::exoFrame) the exo lacks.
+void checkCuffMounts(const ExoParams& exo, const std::vector<StrapParams>& straps);
+
 struct WorldParams {
   ExoParams exo;                      ///< the plant exo
   human::HumanParams human;

@@ -889,10 +889,11 @@ void mountCuffs(const Scenario& s, ExoParams& p) {
   for (const coupling::StrapParams& st : s.straps) {
     if (st.exoLink.empty()) continue;
     const int f = p.findFrame(st.exoLink);
-    std::string names;
-    for (const ExoFrameSpec& x : p.frames) names += (names.empty() ? "" : ", ") + x.name;
-    EXO_THROW_UNLESS(f >= 0, "cuffs.{}.exo_link: the exo has no link or frame '{}' (its frames: {})", st.name, st.exoLink,
-                     names);
+    if (f < 0) {
+      std::string names;
+      for (const ExoFrameSpec& x : p.frames) names += (names.empty() ? "" : ", ") + x.name;
+      EXO_THROW("cuffs.{}.exo_link: the exo has no link or frame '{}' (its frames: {})", st.name, st.exoLink, names);
+    }
     const ExoFrameSpec on = p.frames[static_cast<std::size_t>(f)];
     const Matrix3 R = rotationFromRpy(st.mountRpy);
     ExoFrameSpec mount{st.name, on.link, on.p_L + on.R_LF * st.mountXyz, on.R_LF * R};

@@ -71,12 +71,7 @@ coupling::WorldParams resolveWorldParams(const Scenario& s, bool withExo, bool w
   wp.withExo = withExo;
   wp.withHuman = withHuman;
   wp.straps = s.straps;
-  if (withExo && withHuman)  // before anything else about the cuffs: the mount a default cuff needs
-    for (const auto& st : wp.straps)
-      EXO_THROW_UNLESS(wp.exo.findFrame(st.exoFrame) >= 0,
-                       "cuff {}: the exo has no frame '{}' (mount it with cuffs.{}.exo_link, or remove it with "
-                       "cuffs.{}: none)",
-                       st.name, st.exoFrame, st.name, st.name);
+  if (withExo && withHuman) coupling::checkCuffMounts(wp.exo, wp.straps);  // before the posture's checks
   wp.sensors = s.sensors;
   wp.strapPosture = resolveInitialState(s).q;
   wp.exoShoulderOffset = s.exoBaseXyz + s.exoShoulderOffset;
