@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string_view>
 
-#include "core/atomic_file.h"
 #include "core/yaml_strict.h"
 
 namespace exo {
@@ -50,7 +49,7 @@ std::size_t findInvalidUtf8(const std::string& text) {
 
 YamlView YamlView::loadFile(const std::filesystem::path& path) {
   EXO_THROW_UNLESS(std::filesystem::exists(path), "{}: file not found", path.string());
-  return loadString(readFile(path), path.string());
+  return loadString(readYamlFile(path), path.string());
 }
 
 YamlView YamlView::loadString(const std::string& text, const std::string& sourceName) {

@@ -4,13 +4,14 @@
 
 #include <algorithm>
 #include <cctype>
-#include <functional>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string_view>
-#include <unordered_map>
 
 #include "core/error.h"
 #include "core/yaml_reader.h"
@@ -51,6 +52,14 @@ std::size_t decode(const std::string& t, std::size_t i, char32_t& cp) {
 /// Text level: UTF-8, c-printable (YAML 1.2 production [1]) and no BOM after the start. Returns
 /// the byte offset of every character (libyaml's marks count characters), plus the end.
 std::vector<std::size_t> checkCharacters(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxYamlBytes) {  // at the first byte past the bound
+    Pos p;
+    for (std::size_t i = 0; i < kMaxYamlBytes; ++i)
+      if (text[i] == '\n') p = {p.line + 1, 0};
+      else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++p.column;
+    failAt(source, p, "", fmt::format("the text is longer than {} bytes (4 MiB), the most a YAML configuration "
+                                      "file may hold", kMaxYamlBytes));
+  }
   std::vector<std::size_t> offsets;
   offsets.reserve(text.size() + 1);
   Pos p;
@@ -79,9 +88,17 @@ std::vector<std::size_t> checkCharacters(const std::string& text, const std::str
   return offsets;
 }
 
+/// The byte offset of character `index` (libyaml's marks count characters; the text is UTF-8).
+std::size_t byteOf(const std::string& text, std::size_t index) {
+  std::size_t i = 0;
+  for (char32_t cp = 0; index > 0 && i < text.size(); --index) i += decode(text, i, cp);
+  return i;
+}
+
 struct LibyamlParser {
   yaml_parser_t p;
-  LibyamlParser(const std::string& text) {
+  const std::string& text;
+  explicit LibyamlParser(const std::string& t) : text(t) {
     yaml_parser_initialize(&p);
     yaml_parser_set_input_string(&p, reinterpret_cast<const unsigned char*>(text.data()), text.size());
   }
@@ -89,20 +106,28 @@ struct LibyamlParser {
   LibyamlParser(const LibyamlParser&) = delete;
   LibyamlParser& operator=(const LibyamlParser&) = delete;
 
-  /// A scanner error starts where its construct starts (a simple key, a quoted scalar: the
-  /// context mark); a parser error is at the token it did not expect (the problem mark).
+  /// An error is where the offending character is: libyaml's problem mark (a tab, a character
+  /// that starts no token, the token the parser did not expect). Where the problem is something
+  /// missing (a simple key without ':', a quote never closed: the mark is where libyaml gave up,
+  /// often the next line or the end of the text), it is at the construct that lacks it (the
+  /// context mark). The other mark, if it differs, is named in the message.
   [[noreturn]] void fail(const std::string& source) const {
-    const char* problem = p.problem ? p.problem : "syntax error";
+    const std::string problem = p.problem ? p.problem : "syntax error";
     if (p.error == YAML_READER_ERROR)
       throw Error(oneLine(fmt::format("{}: YAML syntax error: {} (byte {})", source, problem, p.problem_offset + 1)));
-    const bool atContext = p.error == YAML_SCANNER_ERROR && p.context != nullptr;
+    const bool missing = problem == "could not find expected ':'" || problem == "found unexpected end of stream";
+    const bool atContext = p.error == YAML_SCANNER_ERROR && p.context != nullptr && missing;
     const Pos at = pos(atContext ? p.context_mark : p.problem_mark);
     std::string msg = fmt::format("YAML syntax error: {}", problem);
     if (p.context) {
-      const Pos c = pos(p.context_mark);
-      msg += atContext ? fmt::format(" ({})", p.context)
-                       : fmt::format(" ({} that starts at line {} column {})", p.context, c.line + 1, c.column + 1);
+      const Pos c = pos(p.context_mark), q = pos(p.problem_mark);
+      const bool same = c.line == q.line && c.column == q.column;
+      msg += atContext || same ? fmt::format(" ({})", p.context)
+                               : fmt::format(" ({} that starts at line {} column {})", p.context, c.line + 1, c.column + 1);
     }
+    const std::size_t b = byteOf(text, p.problem_mark.index);
+    if (problem.find("tab character") != std::string::npos || (b < text.size() && text[b] == '\t'))
+      msg += "; YAML indents with spaces, never tabs";
     failAt(source, at, "", msg);
   }
 };
@@ -179,14 +204,20 @@ struct LNode {
   std::string value;
   std::vector<std::shared_ptr<LNode>> items;  // sequence: entries; map: key, value, key, value...
   Pos at;
-  bool anchored{false};
+  // What an alias of this node expands to: nodes, bytes of values, levels of collections.
+  std::size_t nodes{1}, bytes{0}, depth{0};
 };
 using LNodePtr = std::shared_ptr<LNode>;
 
 bool isPlainNull(const std::string& v) { return v.empty() || v == "~" || v == "null" || v == "Null" || v == "NULL"; }
 
-/// Events to a tree: one document, no duplicate keys, aliases defined before and outside, a
-/// bounded expansion, no explicit tags.
+/// A key's name in a path; a long one is cut (the paths of 64 levels of long keys stay small).
+std::string pathName(const std::string& key) {
+  return key.size() <= 64 ? key : key.substr(0, 61) + "...";
+}
+
+/// Events to a tree: one document, no duplicate keys, aliases defined before and outside, the
+/// bounds of yaml_strict.h (counted as the events arrive, aliases expanded), no explicit tags.
 LNodePtr compose(const std::string& text, const std::string& source) {
   LibyamlParser parser(text);
   struct Frame {
@@ -198,19 +229,9 @@ LNodePtr compose(const std::string& text, const std::string& source) {
   std::vector<Frame> stack;
   std::map<std::string, LNodePtr> anchors;
   std::set<std::string> open;  // anchors of collections not yet ended
-  std::unordered_map<const LNode*, std::size_t> sizes;
-  std::size_t expanded = 0;
+  std::size_t nodes = 0, bytes = 0;  // the document so far, aliases expanded
   int documents = 0;
   LNodePtr root;
-  auto sizeOf = [&](const LNodePtr& n) {
-    const std::function<std::size_t(const LNode*)> rec = [&](const LNode* x) -> std::size_t {
-      if (auto it = sizes.find(x); it != sizes.end()) return it->second;
-      std::size_t s = 1;
-      for (const auto& c : x->items) s += rec(c.get());
-      return sizes[x] = s;
-    };
-    return rec(n.get());
-  };
   auto childPath = [&]() -> std::string {
     if (stack.empty()) return "";
     const Frame& f = stack.back();
@@ -218,7 +239,7 @@ LNodePtr compose(const std::string& text, const std::string& source) {
     const auto& it = f.node->items;
     if (it.size() % 2 == 1) {  // a value: its key's name
       const LNode& k = *it.back();
-      const std::string name = k.kind == LNode::kScalar ? k.value : "?";
+      const std::string name = k.kind == LNode::kScalar ? pathName(k.value) : "?";
       return f.path.empty() ? name : f.path + "." + name;
     }
     return f.path;  // a key: named by its map
@@ -228,13 +249,16 @@ LNodePtr compose(const std::string& text, const std::string& source) {
     if (stack.empty()) { root = n; return; }
     Frame& f = stack.back();
     if (f.node->kind == LNode::kMap && f.node->items.size() % 2 == 0 && n->kind == LNode::kScalar) {
-      const std::string key = f.path.empty() ? n->value : f.path + "." + n->value;
+      const std::string key = f.path.empty() ? pathName(n->value) : f.path + "." + pathName(n->value);
       auto [it, inserted] = f.keys.emplace(n->value, at);
       if (!inserted)
         failAt(source, at, key, fmt::format("duplicate key (first at line {} column {}); YAML 1.2 keys are unique",
                                             it->second.line + 1, it->second.column + 1));
     }
     f.node->items.push_back(n);
+    f.node->nodes += n->nodes;
+    f.node->bytes += n->bytes;
+    f.node->depth = std::max(f.node->depth, n->depth + 1);
   };
   auto checkTag = [&](const yaml_char_t* tag, const yaml_mark_t& m) {
     if (tag)
@@ -242,10 +266,28 @@ LNodePtr compose(const std::string& text, const std::string& source) {
              fmt::format("explicit tag '{}' is not supported (write the plain value)",
                          shortTag(reinterpret_cast<const char*>(tag))));
   };
-  auto count = [&](std::size_t n, const yaml_mark_t& m) {
-    expanded += n;
-    if (expanded > kMaxYamlNodes)
-      failAt(source, pos(m), childPath(), fmt::format("aliases expand the document past {} nodes", kMaxYamlNodes));
+  // Node n joins the document at m with its nodes, bytes of values and levels (an alias: what it
+  // names; `alias` is its name for the message).
+  auto count = [&](const LNode& n, const yaml_mark_t& m, const std::string& alias) {
+    auto what = [&] {
+      return alias.empty() ? std::string("the document has") : fmt::format("alias '*{}' expands the document to", alias);
+    };
+    if (stack.size() + n.depth > kMaxYamlDepth) {
+      std::string key = childPath();  // 64 levels of "[0]": its ends say enough
+      if (key.size() > 80) key = key.substr(0, 38) + "..." + key.substr(key.size() - 38);
+      failAt(source, pos(m), key,
+             fmt::format("{} lists and maps nested deeper than {} levels, the most a YAML configuration file may "
+                         "have", what(), kMaxYamlDepth));
+    }
+    nodes += n.nodes;
+    if (nodes > kMaxYamlNodes)
+      failAt(source, pos(m), childPath(),
+             fmt::format("{} more than {} nodes, the most a YAML configuration file may have", what(), kMaxYamlNodes));
+    bytes += n.bytes;
+    if (bytes > kMaxYamlBytes)
+      failAt(source, pos(m), childPath(),
+             fmt::format("{} more than {} bytes of values (4 MiB), the most a YAML configuration file may have",
+                         what(), kMaxYamlBytes));
   };
   for (;;) {
     yaml_event_t e;
@@ -265,7 +307,7 @@ LNodePtr compose(const std::string& text, const std::string& source) {
         auto it = anchors.find(name);
         if (it == anchors.end())
           failAt(source, pos(e.start_mark), childPath(), fmt::format("alias '*{}' has no anchor '&{}' before it", name, name));
-        count(sizeOf(it->second), e.start_mark);
+        count(*it->second, e.start_mark, name);
         attach(it->second, pos(e.start_mark));
         break;
       }
@@ -275,7 +317,8 @@ LNodePtr compose(const std::string& text, const std::string& source) {
         n->value.assign(reinterpret_cast<const char*>(e.data.scalar.value), e.data.scalar.length);
         n->kind = e.data.scalar.style == YAML_PLAIN_SCALAR_STYLE && isPlainNull(n->value) ? LNode::kNull : LNode::kScalar;
         n->at = pos(e.start_mark);
-        count(1, e.start_mark);
+        n->bytes = n->value.size();
+        count(*n, e.start_mark, "");
         if (e.data.scalar.anchor) anchors[reinterpret_cast<const char*>(e.data.scalar.anchor)] = n;
         attach(n, n->at);
         break;
@@ -287,7 +330,8 @@ LNodePtr compose(const std::string& text, const std::string& source) {
         auto n = std::make_shared<LNode>();
         n->kind = seq ? LNode::kSequence : LNode::kMap;
         n->at = pos(e.start_mark);
-        count(1, e.start_mark);
+        n->depth = 1;
+        count(*n, e.start_mark, "");  // itself; attach() adds its entries' counts for an alias of it
         const yaml_char_t* a = seq ? e.data.sequence_start.anchor : e.data.mapping_start.anchor;
         Frame f{n, childPath(), a ? reinterpret_cast<const char*>(a) : "", {}};
         if (!f.anchor.empty()) { anchors[f.anchor] = n; open.insert(f.anchor); }
@@ -334,7 +378,7 @@ void compareTrees(const LNode& l, const YAML::Node& y, const std::string& source
   if (!same)
     failAt(source, l.at, path, fmt::format("yaml-cpp and the YAML 1.2 grammar read this node differently ({} vs {}); "
                                          "write it in plainer YAML", describe(y), describe(l)));
-  if (depth > 10000) return;  // both parsers bound the depth far below this
+  EXO_DEMAND(depth <= kMaxYamlDepth, "compareTrees: depth {} past the bound compose() checked", depth);
   if (l.kind == LNode::kSequence) {
     for (std::size_t i = 0; i < l.items.size(); ++i)
       compareTrees(*l.items[i], y[i], source, fmt::format("{}[{}]", path, i), depth + 1);
@@ -351,6 +395,19 @@ void compareTrees(const LNode& l, const YAML::Node& y, const std::string& source
 }
 
 }  // namespace
+
+std::string readYamlFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXO_THROW_UNLESS(in.good(), "{}: cannot open file: {}", path.string(), std::strerror(errno));
+  std::string text;
+  char chunk[65536];
+  while (text.size() <= kMaxYamlBytes && in) {  // a longer text is refused at its byte kMaxYamlBytes + 1
+    in.read(chunk, static_cast<std::streamsize>(std::min(sizeof chunk, kMaxYamlBytes + 1 - text.size())));
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  EXO_THROW_UNLESS(!in.bad(), "{}: read failed", path.string());
+  return text;
+}
 
 LibyamlVerdict checkWithLibyaml(const std::string& text, const std::string& source) {
   try {

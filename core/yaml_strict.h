@@ -8,8 +8,13 @@
 ///   - a bare line without ':' at the end of a map (`y` after `x: 1` becomes `y: null`),
 ///   - empty entries in flow lists (`[1,,2]` becomes [1, null, 2]),
 ///   - C0/C1 control characters, DEL, U+FFFE/U+FFFF (silently dropped) and a BOM inside the text,
-///   - aliases of the node that contains them (yaml-cpp builds a cycle: endless recursion) and
-///     aliases that expand the document past kMaxYamlNodes nodes (exponential "billion laughs"),
+///   - aliases of the node that contains them (yaml-cpp builds a cycle: endless recursion),
+///   - documents past the bounds below: more text than kMaxYamlBytes, collections nested deeper
+///     than kMaxYamlDepth, and, with every alias expanded into what it names (a "billion laughs"
+///     document grows exponentially), more than kMaxYamlNodes nodes, kMaxYamlBytes bytes of
+///     values or kMaxYamlDepth levels; they are counted on libyaml's events, before any tree is
+///     built, so such a document is refused in milliseconds and little memory (100 000 nested
+///     '[' once took 14 GB and over a minute here: every level copied its parent's key path),
 ///   - explicit tags (`!!int 1.5` reads 1.5; undefined handles `!e!x` are accepted),
 ///   - a comment without whitespace before '#' after a quoted value, a flow end, a comma or a
 ///     block scalar indicator (`"x"#c`, `[1]#c`, `|#c`),
@@ -21,14 +26,23 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 namespace exo {
 
-/// Documents whose aliases expand past this many nodes are refused (configuration files have a
-/// few hundred).
+/// The bounds of a YAML text (the shipped configuration files have at most 4 kB, a few hundred
+/// nodes and 6 levels). Bytes: the text, and its values' bytes with the aliases expanded.
+inline constexpr std::size_t kMaxYamlBytes = std::size_t{4} << 20;  // 4 MiB
+/// Lists and maps inside each other (the top-level map is level 1), aliases expanded.
+inline constexpr std::size_t kMaxYamlDepth = 64;
+/// Nodes (scalars, lists, maps; each alias counts the nodes it names).
 inline constexpr std::size_t kMaxYamlNodes = 100000;
+
+/// Reads a YAML file for loadYamlStrictly: at most kMaxYamlBytes + 1 bytes (a longer file is
+/// refused there, without reading the rest). Throws exo::Error naming the file if it cannot be read.
+std::string readYamlFile(const std::filesystem::path& path);
 
 /// Throws exo::Error (one line, "SOURCE:LINE:COL: ...") if `text` is not a strict single YAML 1.2
 /// document; otherwise returns the document as yaml-cpp reads it (a Null node for an empty text).

@@ -829,7 +829,7 @@ void requireUtf8(const std::string& text, const std::string& source) {
 
 Scenario loadScenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   EXO_THROW_UNLESS(std::filesystem::exists(path), "{}: file not found", path.string());
-  return loadScenarioString(readFile(path), path.string(), overrides);
+  return loadScenarioString(readYamlFile(path), path.string(), overrides);
 }
 
 Scenario loadScenarioString(const std::string& text, const std::string& sourceName,

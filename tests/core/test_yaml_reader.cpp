@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <vector>
 
@@ -142,7 +145,7 @@ TEST(YamlStrict, AliasesThatExpandPastTheNodeLimitAreRefused) {
     text += "]\n";
   }
   const std::string msg = errorOf([&] { exo::YamlView::loadString(text, "mem.yaml"); });
-  EXPECT_NE(msg.find("aliases expand the document past 100000 nodes"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("alias '*l3' expands the document to more than 100000 nodes"), std::string::npos) << msg;
   // Counted by hand: every node read counts 1, an alias the size of what it names. Lines 1-4
   // (the root, l0..l3) make 13 + 112 + 1112 + 11112 = 12349 nodes; line 5 adds its key and list
   // (12351), then 11111 per alias of l3: the 8th crosses 1e5 (12351 + 8 x 11111 = 101239). It
@@ -188,4 +191,103 @@ TEST(YamlStrict, LibyamlVerdictAgreesWithTheReader) {
     EXPECT_EQ(v.error.rfind(c.where, 0), 0u) << c.name << ": " << v.error;
   }
   EXPECT_TRUE(exo::checkWithLibyaml("a: [1, 2]\nb: {c: d}\n", "m").ok);
+}
+
+namespace {
+
+/// "mem.yaml:L:C:" of byte `b` of `text`, counted here (columns in characters, 1-based).
+std::string positionOf(const std::string& text, std::size_t b) {
+  const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<long>(b), '\n'));
+  const std::size_t start = b == 0 ? 0 : text.rfind('\n', b - 1) == std::string::npos ? 0 : text.rfind('\n', b - 1) + 1;
+  std::size_t column = 1;
+  for (std::size_t i = start; i < b; ++i) column += (static_cast<unsigned char>(text[i]) & 0xC0) != 0x80;
+  return fmt::format("mem.yaml:{}:{}:", line, column);
+}
+
+}  // namespace
+
+// Issue 27 item 5: a 200 kB scenario of 100 000 nested '[' took 14 GB and over a minute (under a
+// 4 GB limit: std::bad_alloc, no file named). The bound is counted on libyaml's events, so the
+// refusal comes at the 65th '[' whatever follows it.
+TEST(YamlStrict, NestingDeeperThan64LevelsIsRefusedAtTheFirstLevelPastIt) {
+  const std::string brackets = std::string(100000, '[') + std::string(100000, ']') + "\n";
+  const std::string msg = errorOf([&] { exo::YamlView::loadString(brackets, "mem.yaml"); });
+  EXPECT_EQ(msg.rfind(positionOf(brackets, exo::kMaxYamlDepth), 0), 0u) << msg.substr(0, 300);
+  EXPECT_NE(msg.find("lists and maps nested deeper than 64 levels"), std::string::npos) << msg.substr(0, 300);
+  EXPECT_FALSE(exo::checkWithLibyaml(brackets, "mem.yaml").ok);
+  // 64 levels load; the innermost is an empty list.
+  const auto doc = exo::YamlView::loadString(std::string(64, '[') + std::string(64, ']'), "mem.yaml");
+  YAML::Node n = doc.node();
+  for (int i = 1; i < 64; ++i) n = n[0];
+  EXPECT_TRUE(n.IsSequence());
+  EXPECT_EQ(n.size(), 0u);
+  // Block maps count the same: key i at indentation 2 i, the 65th map starts on line 65.
+  std::string block;
+  for (int i = 0; i < 65; ++i) block += std::string(static_cast<std::size_t>(2 * i), ' ') + "k:\n";
+  block += std::string(130, ' ') + "v\n";
+  const std::string m2 = errorOf([&] { exo::YamlView::loadString(block, "mem.yaml"); });
+  EXPECT_EQ(m2.rfind(fmt::format("mem.yaml:65:{}:", 2 * 64 + 1), 0), 0u) << m2.substr(0, 300);
+  EXPECT_NE(m2.find("nested deeper than 64 levels"), std::string::npos) << m2.substr(0, 300);
+  EXPECT_EQ(m2.find('\n'), std::string::npos);
+}
+
+TEST(YamlStrict, AnAliasThatNestsTheDocumentPast64LevelsIsRefusedAtTheAlias) {
+  // a names a list 63 levels deep inside the top-level map (64 levels); b's list holds it once
+  // more one level down: 65.
+  const std::string text = "a: &a " + std::string(63, '[') + std::string(63, ']') + "\nb: [*a]\n";
+  const std::string msg = errorOf([&] { exo::YamlView::loadString(text, "mem.yaml"); });
+  EXPECT_EQ(msg.rfind(positionOf(text, text.find("*a")) + " key 'b[0]': alias '*a' expands the document to lists and "
+                      "maps nested deeper than 64 levels", 0), 0u) << msg;
+  EXPECT_NO_THROW(exo::YamlView::loadString("a: &a " + std::string(63, '[') + std::string(63, ']') + "\nb: *a\n", "m"));
+}
+
+TEST(YamlStrict, AliasesThatExpandPastTheByteLimitAreRefused) {
+  // A 1 MiB value and five aliases of it: past 4 MiB of values at the third alias (the keys 'a'
+  // and 'b', the value and three copies make 2 + 4 MiB bytes).
+  const std::string text = "a: &a " + std::string(std::size_t{1} << 20, 'x') + "\nb: [*a, *a, *a, *a, *a]\n";
+  const std::string msg = errorOf([&] { exo::YamlView::loadString(text, "mem.yaml"); });
+  const std::size_t third = text.find("*a", text.find("*a", text.find("*a") + 1) + 1);
+  EXPECT_EQ(msg.rfind(positionOf(text, third) + " key 'b[2]': alias '*a' expands the document to more than 4194304 "
+                      "bytes of values", 0), 0u) << msg;
+  // Two copies are fine.
+  EXPECT_EQ(exo::YamlView::loadString("a: &a " + std::string(std::size_t{1} << 20, 'x') + "\nb: [*a, *a]\n", "m")
+                .at("b").at(1).asString().size(), std::size_t{1} << 20);
+}
+
+TEST(YamlStrict, ATextLongerThan4MiBIsRefusedAtItsFirstBytePastTheBound) {
+  // Lines of 99 characters, a two-byte character in each: the bound falls inside a line.
+  std::string text = "a: |\n";
+  while (text.size() <= exo::kMaxYamlBytes) text += "  \xc3\xa9" + std::string(95, 'x') + "\n";
+  const std::string msg = errorOf([&] { exo::YamlView::loadString(text, "mem.yaml"); });
+  EXPECT_EQ(msg.rfind(positionOf(text, exo::kMaxYamlBytes) + " the text is longer than 4194304 bytes", 0), 0u) << msg;
+  // A file is read only up to the bound, and refused the same way.
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "exozero_yaml_too_long.yaml";
+  std::ofstream(file, std::ios::binary) << text << text;
+  EXPECT_EQ(exo::readYamlFile(file).size(), exo::kMaxYamlBytes + 1);
+  const std::string m2 = errorOf([&] { exo::YamlView::loadFile(file); });
+  EXPECT_EQ(m2, file.string() + msg.substr(std::string("mem.yaml").size()));
+  std::filesystem::remove(file);
+  // Up to the bound a text loads: n lines of 100 bytes give a value of n x 98 (the indentation off).
+  text.resize(exo::kMaxYamlBytes);
+  text.resize(text.rfind('\n') + 1);
+  const std::size_t n = (text.size() - 5) / 100;
+  EXPECT_EQ(exo::YamlView::loadString(text, "mem.yaml").at("a").asString().size(), n * 98);
+}
+
+// Issue 27 item 5: a tab that indents line 4 was reported at 3:11, where the value before it starts.
+TEST(YamlStrict, ATabIsReportedWhereTheTabIs) {
+  for (const std::string& text : {std::string("name: tab\nsubject:\n  preset: male50\n\tduration: 1\n"),
+                                  std::string("name: tab\nsubject:\n  preset: male50\n  \tduration: 1\n"),
+                                  std::string("a:\n  b: 1\n\tc: 2\n"), std::string("a:\n\t- 1\n"),
+                                  std::string("a: |\n  x\n\ty\n")}) {
+    const std::string msg = errorOf([&] { exo::YamlView::loadString(text, "mem.yaml"); });
+    EXPECT_EQ(msg.rfind(positionOf(text, text.find('\t')) + " YAML syntax error: ", 0), 0u) << msg;
+    EXPECT_NE(msg.find("YAML indents with spaces, never tabs"), std::string::npos) << msg;
+  }
+  // A missing ':' or closing quote stays at the construct that lacks it (the line of the key,
+  // the opening quote), not where libyaml gave up looking.
+  EXPECT_EQ(errorOf([] { exo::YamlView::loadString("a: 1\nb: \"abc\n", "mem.yaml"); })
+                .rfind("mem.yaml:2:4: YAML syntax error: found unexpected end of stream (while scanning a quoted scalar)", 0), 0u);
+  EXPECT_EQ(errorOf([] { exo::YamlView::loadString("x: 1\ny\n", "mem.yaml"); })
+                .rfind("mem.yaml:2:1: YAML syntax error: could not find expected ':'", 0), 0u);
 }
