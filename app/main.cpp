@@ -537,7 +537,7 @@ void addAnalyzeCommand(CLI::App& app) {
   });
 }
 
-/// `exozero scenario check FILE...`: load and validate without running.
+/// `exozero scenario check FILE...`: load and compile every plan (policy files verified) without running.
 void addScenarioCommand(CLI::App& app) {
   auto files = std::make_shared<std::vector<std::string>>();
   CLI::App* cmd = app.add_subcommand("scenario", "Scenario files");
@@ -549,6 +549,7 @@ void addScenarioCommand(CLI::App& app) {
   check->callback([files, sets] {
     for (const auto& f : *files) {
       const auto sc = exo::scenarios::loadScenario(f, *sets);
+      exo::scenarios::checkPlans(sc, sc.controllers);
       std::cout << f << ": ok (" << sc.name << ", "
                 << (sc.mode == exo::scenarios::RunMode::kExoOnly ? "exo only, " : "") << sc.duration << " s, "
                 << sc.controllers.size() << " controllers, subject " << sc.subject << ")\n";

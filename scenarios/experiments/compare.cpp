@@ -414,6 +414,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     for (std::size_t k = 0; k < i; ++k)
       EXO_THROW_UNLESS(specs[i].name != specs[k].name, "compare: controller '{}' listed twice", specs[i].name);
   EXO_THROW_UNLESS(opt.threads >= 1 && opt.threads <= 64, "--threads must be in [1, 64], got {}", opt.threads);
+  checkPlans(sc, specs, opt.duration);  // every policy verified before the human-alone baseline runs
   // Fail on an unwritable output before spending minutes simulating.
   std::optional<AtomicDirectory> dir;
   if (!opt.out.empty()) dir.emplace(opt.out);

@@ -152,6 +152,20 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
 
   std::vector<Scenario> scenarios;
   for (const auto& p : o.scenarios) scenarios.push_back(loadScenario(p));
+  auto specFor = [&](const Scenario& s, const std::string& c) {
+    ControllerSpec spec = findControllerSpec(s, c);
+    if (c == "aitsmc") {
+      spec.policy = policy.string();
+      spec.policyKey = o.policy.empty() ? "" : "--policy";
+    }
+    return spec;
+  };
+  // Every plan compiles (the policy read and verified) before any output exists or any run starts.
+  for (const Scenario& s : scenarios) {
+    std::vector<ControllerSpec> specs;
+    for (const std::string& c : o.controllers) specs.push_back(specFor(s, c));
+    checkPlans(s, specs, o.duration);
+  }
   std::vector<Subject> subjects;
   const human::PopulationSampler sampler(o.seed);
   for (int i = 0; i < o.sampledSubjects; ++i) {
@@ -206,9 +220,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
       const RunResult base = runHumanOnly(s, o.duration);
       json metrics;
       for (const std::string& c : o.controllers) {
-        ControllerSpec spec = findControllerSpec(s, c);
-        if (c == "aitsmc") spec.policy = policy.string();
-        const RunResult r = runController(s, spec, o.duration);
+        const RunResult r = runController(s, specFor(s, c), o.duration);
         metrics[c] = reduceRun(calcRunSummary(r, base));
         if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
       }

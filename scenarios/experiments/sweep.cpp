@@ -70,6 +70,7 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
   else
     for (const auto& n : opt.controllers) specs.push_back(findControllerSpec(s, n));
   EXO_THROW_UNLESS(!specs.empty(), "sweep: no controllers to run");
+  checkPlans(s, specs, opt.duration);  // every policy verified before a checkpoint or a run exists
 
   const std::size_t nf = std::max<std::size_t>(1, opt.frequencies.size());
   std::vector<SweepJob> jobs(subjects.size() * nf);

@@ -82,6 +82,7 @@ ControllerSpec readControllerSpec(const YamlView& v, int numJoints) {
         const std::filesystem::path file = std::filesystem::path(v.file()).parent_path() / spec.policy;
         if (!std::filesystem::exists(file)) p->fail(fmt::format("policy file '{}' does not exist", file.string()));
         spec.policy = file.lexically_normal().string();
+        spec.policyKey = p->where();
       }
     }
   }

@@ -56,6 +56,9 @@ struct ControllerSpec {
   /// "" = policies/aitsmc_default.policy when it exists and its pins match, else the fixed
   /// gains; "fixed" = the fixed gains k1, k2, k3.
   std::string policy;
+  /// Where `policy` was set ("FILE:LINE:COL: key 'controllers[1].policy'"; "" if not from a
+  /// file): an unreadable policy file's error starts with it.
+  std::string policyKey{};
 };
 
 /// The paper's numbers for one controller (Tables 1-2), for relative comparisons only.

@@ -153,6 +153,20 @@ control::Gains LearnedGainPolicy::decide(const control::PolicyFrame& frame) {
   return actionToGains(m_action, m_layout, m_fixed);
 }
 
+void requireGainPolicyPins(const learning::Policy& policy, const std::filesystem::path& path,
+                           const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
+                           const ExoVector& torqueLimit) {
+  EXO_THROW_UNLESS(torqueLimit.size() == kNumJoints,
+                   "{}: a learned gain policy observes the anatomical exo's {} joints; this exo has {}", path.string(),
+                   kNumJoints, torqueLimit.size());
+  try {
+    const GainLayout layout = policyLayout(policy);
+    policy.requirePins(gainPolicyPins(p, controlPeriod, policyPeriod, layout, torqueLimit), "this aitsmc controller");
+  } catch (const Error& e) {
+    EXO_THROW("{}: {}", path.string(), e.what());
+  }
+}
+
 std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,
                                                        const control::ItsmcParams& p,
                                                        double controlPeriod, double policyPeriod,
@@ -161,12 +175,7 @@ std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::pa
                    "{}: a learned gain policy observes the anatomical exo's {} joints; this exo has {}", path.string(),
                    kNumJoints, torqueLimit.size());
   auto policy = std::make_shared<const learning::Policy>(learning::Policy::load(path));
-  try {
-    const GainLayout layout = policyLayout(*policy);
-    policy->requirePins(gainPolicyPins(p, controlPeriod, policyPeriod, layout, torqueLimit), "this aitsmc controller");
-  } catch (const Error& e) {
-    EXO_THROW("{}: {}", path.string(), e.what());
-  }
+  requireGainPolicyPins(*policy, path, p, controlPeriod, policyPeriod, torqueLimit);
   return policy;
 }
 

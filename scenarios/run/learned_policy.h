@@ -79,8 +79,14 @@ class LearnedGainPolicy final : public control::GainPolicy {
   Eigen::VectorXd m_frame, m_action;
 };
 
-/// Loads a policy file and checks its pins against the aitsmc settings it will run with; a
-/// mismatch is one line naming the file and every differing pin.
+/// Checks a read policy's pins against the aitsmc settings it will run with; a mismatch is one
+/// line naming `path` and every differing pin.
+void requireGainPolicyPins(const learning::Policy& policy, const std::filesystem::path& path,
+                           const control::ItsmcParams& p, double controlPeriod, double policyPeriod,
+                           const ExoVector& torqueLimit);
+
+/// Loads a policy file (a truncated or corrupt file or a wrong checksum is one line naming the
+/// file) and checks its pins (requireGainPolicyPins).
 std::shared_ptr<const learning::Policy> loadGainPolicy(const std::filesystem::path& path,
                                                        const control::ItsmcParams& p,
                                                        double controlPeriod, double policyPeriod,

@@ -26,14 +26,20 @@ human::IntendedMotion makeMotion(const Scenario& s, const Vector5& q0, double du
 }
 
 /// aitsmc's gain policy: a policy file (checked against this controller's pins), the shipped
-/// default where it exists and fits, or the fixed gains (ControllerSpec::policy).
+/// default where it exists and fits, or the fixed gains (ControllerSpec::policy). A policy file
+/// that cannot be read (truncated, corrupt, a wrong checksum) is an error, the default's too.
 void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan& c, std::string& gainSource) {
   if (spec.policy == "fixed") return;
   const control::ItsmcParams p = itsmcParams(spec);
   const ExoVector limits = actuatorTorqueLimits(c.belief);
   if (!spec.policy.empty()) {
-    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(spec.policy, p, s.controlPeriod, s.policyPeriod, limits),
-                                                   "PPO policy " + spec.policy, p.gains());
+    try {
+      c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(spec.policy, p, s.controlPeriod, s.policyPeriod, limits),
+                                                     "PPO policy " + spec.policy, p.gains());
+    } catch (const Error& e) {  // named by the scenario key that chose the file
+      if (spec.policyKey.empty()) throw;
+      EXO_THROW("{}: {}", spec.policyKey, e.what());
+    }
     return;
   }
   const std::filesystem::path def = defaultPolicyPath();
@@ -41,9 +47,16 @@ void resolvePolicy(const Scenario& s, const ControllerSpec& spec, ControllerPlan
     gainSource = fmt::format("fixed gains k1, k2, k3: no policy file {}", def.string());
     return;
   }
+  std::shared_ptr<const learning::Policy> policy;
   try {
-    c.policy = std::make_shared<LearnedGainPolicy>(loadGainPolicy(def, p, s.controlPeriod, s.policyPeriod, limits),
-                                                   "PPO policy " + def.filename().string(), p.gains());
+    policy = std::make_shared<const learning::Policy>(learning::Policy::load(def));
+  } catch (const Error& e) {
+    EXO_THROW("scenario {}: aitsmc without a policy key uses the default gain policy, which cannot be read: {} "
+              "(policy: fixed runs the fixed gains)", s.name, e.what());
+  }
+  try {
+    requireGainPolicyPins(*policy, def, p, s.controlPeriod, s.policyPeriod, limits);
+    c.policy = std::make_shared<LearnedGainPolicy>(policy, "PPO policy " + def.filename().string(), p.gains());
   } catch (const Error& e) {  // the default only applies where its pins match
     gainSource = fmt::format("fixed gains k1, k2, k3: the default policy does not fit ({})", e.what());
   }

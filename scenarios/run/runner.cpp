@@ -26,4 +26,18 @@ RunResult runHumanOnly(const Scenario& s, std::optional<double> duration) {
   return runPlan(compilePlan(s, std::move(opt)));
 }
 
+void checkPlans(const Scenario& s, const std::vector<ControllerSpec>& controllers, std::optional<double> duration) {
+  if (s.mode == RunMode::kCoSimulation) {
+    PlanOptions opt;
+    opt.duration = duration;
+    compilePlan(s, std::move(opt));
+  }
+  for (const ControllerSpec& c : controllers) {
+    PlanOptions opt;
+    opt.controller = c;
+    opt.duration = duration;
+    compilePlan(s, std::move(opt));
+  }
+}
+
 }  // namespace exo::scenarios

@@ -5,6 +5,7 @@
 /// compiled into a run plan (scenarios/run/plan.h) and the plan run by the loop
 /// (scenarios/run/episode.h).
 #include <optional>
+#include <vector>
 
 #include "scenarios/format/scenario.h"
 #include "scenarios/run/run_result.h"
@@ -17,5 +18,12 @@ RunResult runController(const Scenario& s, const ControllerSpec& controller,
 /// The same human, task and disturbances without the exo. An exo-only scenario has no human:
 /// the result is empty with status "not applicable".
 RunResult runHumanOnly(const Scenario& s, std::optional<double> duration = std::nullopt);
+
+/// Compiles, without running them, the plans runHumanOnly and runController would run for each
+/// of `controllers`: names resolved, expressions compiled, every policy file read, its checksum
+/// verified and its pins checked. Throws the first plan's error. `exozero scenario check` is this;
+/// compare, sweep and evaluate call it before any run starts or any output exists.
+void checkPlans(const Scenario& s, const std::vector<ControllerSpec>& controllers,
+                std::optional<double> duration = std::nullopt);
 
 }  // namespace exo::scenarios

@@ -11,6 +11,9 @@
 #include <iterator>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <vector>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "exo_model/exo_builder.h"
@@ -264,6 +267,94 @@ TEST(Cli, EveryWrongOptionValueIsOneLineNamingTheOptionAndWhy) {
     EXPECT_NE(r.out.find(expect), std::string::npos) << args << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": " << r.out;
   }
+}
+
+/// A scenario beside `policy` whose only controller is aitsmc with that policy file.
+std::string writeAitsmcScenario(const std::filesystem::path& dir, const std::string& policy) {
+  const std::string file = (dir / "aitsmc.yaml").string();
+  std::ofstream(file) << "duration: 0.2\ncontrollers:\n  - {name: aitsmc, policy: " << policy << "}\n";
+  return file;
+}
+
+// Issue 27 item 5: `scenario check` accepted an aitsmc policy file that was truncated, corrupt or
+// had a wrong checksum, and `run` refused it only after the human-alone baseline had run. Now
+// check refuses it naming the scenario key, and compare, sweep and evaluate refuse it before any
+// run (no progress line) and before any output directory exists.
+TEST(Cli, ABadPolicyFileIsRefusedByCheckAndBeforeAnyRunByCompareSweepAndEvaluate) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "exozero_bad_policy";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string good = readText(kSource + "/policies/aitsmc_default.policy");
+  const std::string stored = good.substr(good.rfind(' ') + 1, 16);  // the checksum line's digits
+  std::string truncated = good.substr(0, good.size() / 2), corrupt = good, wrongSum = good;
+  if (truncated.back() == '\n') truncated.pop_back();  // cut inside a line
+  corrupt[good.find("0x1.", good.find("\nparams ")) + 2] = '0';    // one parameter halved, near enough
+  wrongSum[good.size() - 2] = good[good.size() - 2] == '0' ? '1' : '0';
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"truncated.policy", truncated, ": truncated (no final checksum line)"},
+      {"corrupt.policy", corrupt, ": checksum mismatch (stored " + stored + ", computed "},
+      {"wrong_sum.policy", wrongSum, ": checksum mismatch (stored " + wrongSum.substr(wrongSum.size() - 17, 16)}};
+  // The positive control: the intact file passes the same check.
+  std::ofstream(dir / "good.policy") << good;
+  const Result ok = run("scenario check " + writeAitsmcScenario(dir, "good.policy"));
+  EXPECT_EQ(ok.status, 0) << ok.out;
+  for (const auto& [name, text, reason] : cases) {
+    std::ofstream(dir / name) << text;
+    const std::string sc = writeAitsmcScenario(dir, name);
+    const std::string policy = "file '" + (dir / name).lexically_normal().string() + "'";  // as the reader names it
+    // Line 3, the value of `policy:` (column counted in the line written above).
+    const std::string line3 = "  - {name: aitsmc, policy: " + name + "}";
+    const std::string where = fmt::format("{}:3:{}: key 'controllers[0].policy': ", sc, line3.find(name) + 1);
+    const Result check = run("scenario check " + sc);
+    EXPECT_EQ(check.status, 1) << check.out;
+    EXPECT_EQ(check.out.rfind("exozero: error: " + where + policy + reason, 0), 0u) << check.out;
+    EXPECT_EQ(std::count(check.out.begin(), check.out.end(), '\n'), 1) << check.out;
+    const fs::path out = dir / "out";
+    for (const std::string& cmd : {"compare " + sc + " --out " + out.string(),
+                                   "run " + sc + " --out " + out.string(),
+                                   "sweep " + sc + " --subjects 1 --out " + out.string(),
+                                   "evaluate --scenarios " + sc + " --policy " + (dir / name).string() +
+                                       " --controllers aitsmc --subjects 1 --no-presets --out " + out.string()}) {
+      const Result r = run(cmd);
+      EXPECT_EQ(r.status, 1) << cmd << ": " << r.out;
+      // One line: the error. A run would have printed its progress line first (human_only, 1/1 ...).
+      EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << cmd << ": " << r.out;
+      EXPECT_EQ(r.out.rfind("exozero: error: ", 0), 0u) << cmd << ": " << r.out;
+      EXPECT_NE(r.out.find(policy + reason), std::string::npos) << cmd << ": " << r.out;
+      EXPECT_FALSE(fs::exists(out)) << cmd;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// The default policy (aitsmc without a policy key) applies only where its pins match, else the
+// fixed gains run; a default file that cannot be read is an error, not a silent fall-back.
+TEST(Cli, AnUnreadableDefaultPolicyIsAnErrorNotTheFixedGains) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "exozero_bad_default_policy";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string good = readText(kSource + "/policies/aitsmc_default.policy");
+  std::string truncated = good.substr(0, good.size() / 2);
+  if (truncated.back() == '\n') truncated.pop_back();  // cut inside a line
+  std::ofstream(dir / "truncated.policy") << truncated;
+  const std::string sc = (dir / "aitsmc.yaml").string();
+  std::ofstream(sc) << "name: default_policy\nduration: 0.2\ncontrollers: [aitsmc]\n";
+  const std::string env = "EXOZERO_POLICY=" + (dir / "truncated.policy").string() + " ";
+  const std::string cmd = env + EXOZERO_BINARY + " scenario check " + sc + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 1) << out;
+  EXPECT_EQ(out, "exozero: error: scenario default_policy: aitsmc without a policy key uses the default gain policy, "
+                 "which cannot be read: file '" + (dir / "truncated.policy").string() +
+                 "': truncated (no final checksum line) (policy: fixed runs the fixed gains)\n");
+  // The shipped default is readable: the same scenario checks.
+  const Result r = run("scenario check " + sc);
+  EXPECT_EQ(r.status, 0) << r.out;
+  fs::remove_all(dir);
 }
 
 TEST(Cli, SweepResumesToTheSameSummaryAndAnalyzeReadsIt) {
