@@ -70,23 +70,23 @@ class RemoveScratchDir : public ::testing::Environment {
     ::testing::AddGlobalTestEnvironment(new RemoveScratchDir);
 
 TEST(FuzzCorpus, ScenarioLoaderCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_scenario", exo::fuzz::checkScenarioLoader), 36);
+  expectShippedCorpus(replayCorpus("corpus_scenario", exo::fuzz::checkScenarioLoader), 41);
 }
 
 TEST(FuzzCorpus, SubjectLoaderCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_subject", exo::fuzz::checkSubjectLoader), 2);
+  expectShippedCorpus(replayCorpus("corpus_subject", exo::fuzz::checkSubjectLoader), 5);
 }
 
 TEST(FuzzCorpus, ExoParamsCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_exo", exo::fuzz::checkExoParams), 4);
+  expectShippedCorpus(replayCorpus("corpus_exo", exo::fuzz::checkExoParams), 7);
 }
 
 TEST(FuzzCorpus, TrainingConfigCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_training", exo::fuzz::checkTrainingConfig), 3);
+  expectShippedCorpus(replayCorpus("corpus_training", exo::fuzz::checkTrainingConfig), 6);
 }
 
 TEST(FuzzCorpus, PolicyFileCorpusEndsInACleanErrorOrAValidResult) {
-  expectShippedCorpus(replayCorpus("corpus_policy", exo::fuzz::checkPolicyFile), 1);
+  expectShippedCorpus(replayCorpus("corpus_policy", exo::fuzz::checkPolicyFile), 4);
 }
 
 TEST(FuzzCorpus, UrdfImportCorpusEndsInACleanErrorOrAValidResult) {
