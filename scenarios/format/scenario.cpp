@@ -82,6 +82,7 @@ ControllerSpec readControllerSpec(const YamlView& v, int numJoints) {
         const std::filesystem::path file = std::filesystem::path(v.file()).parent_path() / spec.policy;
         if (!std::filesystem::exists(file)) p->fail(fmt::format("policy file '{}' does not exist", file.string()));
         spec.policy = file.lexically_normal().string();
+        spec.policyKey = p->where();
       }
     }
   }
@@ -908,7 +909,7 @@ void requireUtf8(const std::string& text, const std::string& source) {
 
 Scenario loadScenario(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   EXO_THROW_UNLESS(std::filesystem::exists(path), "{}: file not found", path.string());
-  return loadScenarioString(readFile(path), path.string(), overrides);
+  return loadScenarioString(readYamlFile(path), path.string(), overrides);
 }
 
 Scenario loadScenarioString(const std::string& text, const std::string& sourceName,
