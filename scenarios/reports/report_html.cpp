@@ -25,7 +25,8 @@ constexpr double kViewerFrameRate = 25.0;     // key frames per second of the 3D
 json rounded(double x, int digits = 5) {
   if (!std::isfinite(x)) return nullptr;
   if (x == 0.0) return 0.0;
-  return std::stod(fmt::format("{:.{}g}", x, digits));
+  // strtod, not stod: a subnormal (a damped hold decays to one) is a value, not an error.
+  return std::strtod(fmt::format("{:.{}g}", x, digits).c_str(), nullptr);
 }
 
 json numberOrNull(const json& j) { return j.is_number() ? rounded(j.get<double>()) : json(nullptr); }

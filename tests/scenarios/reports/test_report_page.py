@@ -168,6 +168,23 @@ class ReportPage(unittest.TestCase):
                 self.assertIn(tmp, lines[0])
                 self.assertFalse((pathlib.Path(tmp) / "report.html").exists())
 
+    def test_view_draws_a_run_whose_series_holds_subnormal_numbers(self):
+        # A protective stop's damped hold decays towards zero, and the CSV can hold values such as
+        # 1e-310; the page rounds them like any other number instead of failing.
+        with tempfile.TemporaryDirectory() as tmp:
+            run = pathlib.Path(tmp) / "run"
+            shutil.copytree(self.run_dir, run)
+            (run / "report.html").unlink()
+            csv = run / "itsmc.csv"
+            lines = csv.read_text().splitlines()
+            cells = lines[5].split(",")
+            cells[1] = "1e-310"
+            lines[5] = ",".join(cells)
+            csv.write_text("\n".join(lines) + "\n")
+            exozero("view", str(run))
+            data = page_data(run / "report.html")
+            self.assertIsInstance(data, dict)
+
 
 if __name__ == "__main__":
     unittest.main()
