@@ -44,6 +44,13 @@ const std::vector<FieldBinding<SafetyParams>>& SafetyParams::table() {
       field("missed_cycles", "-", 1.0, 1e6, &P::missedCycles, "missed control periods in a row that degrade"),
       field("ramp_time", "s", 0.0, 10.0, &P::rampTime, "torque ramp into the degraded mode or the stop"),
       field("degraded_damping", "N m s/rad", 0.0, 100.0, &P::degradedDamping, "damping of the degraded mode"),
+      field("observer_gain", "1/s", 0.0, 1e3, &P::observerGain, "momentum observer gain K_O (0 = observer off)"),
+      field("observer_start", "s", 0.0, 1e3, &P::observerStart,
+            "the observer starts at the first clean sample after this (the encoder velocity has settled)"),
+      field("momentum_residual", "N m", 0.0, 1e3, &P::momentumResidual,
+            "observer residual (torque the model does not explain) that fires"),
+      field("momentum_residual_share", "-", 0.0, 10.0, &P::momentumResidualShare,
+            "share of the reported drive torque added to momentum_residual"),
   };
   return t;
 }
@@ -77,6 +84,12 @@ void SafetyLayer::reset() {
   m_sameCount.clear();
   m_torqueCount.assign(static_cast<std::size_t>(n), 0);
   m_badEncoder.assign(static_cast<std::size_t>(n), false);
+  m_driveOff.assign(static_cast<std::size_t>(n), false);
+  m_observing = false;
+  m_observedT = 0;
+  m_momentumIntegral.setZero(n);
+  m_residual.setZero(n);
+  m_lastM.setZero(n, n);
   std::fill(m_fired.begin(), m_fired.end(), false);
   m_events.clear();
   m_transitions.clear();
@@ -99,7 +112,8 @@ void SafetyLayer::fire(double t, Check check, int signal, const std::string& sig
   m_fired[slot] = true;
   static const char* const names[kNumChecks] = {
       "load_cell_nan", "load_cell_stale", "load_cell_range", "load_cell_rate", "load_cell_frozen", "encoder_nan",
-      "encoder_stale", "encoder_mismatch", "encoder_velocity_mismatch", "actuator_mismatch", "missed_cycles",
+      "encoder_stale", "encoder_mismatch", "encoder_velocity_mismatch", "actuator_mismatch", "momentum_residual",
+      "missed_cycles",
       "velocity_limit", "range_limit", "cuff_force_limit"};
   enter(t, to, cause);
   m_events.push_back({t, names[check], signalName, cause, m_state});
@@ -222,6 +236,9 @@ bool SafetyLayer::checkSignals(const Observation& obs) {
       }
     }
   }
+  if (monitor && clean && m_p.observerGain > 0 && m_state == SafetyState::kOk && t >= m_p.observerStart &&
+      obs.uMeasured.size() == n)
+    observeMomentum(obs);
   // Limits, on the signals that passed.
   for (int i = 0; i < n; ++i) {
     if (m_badEncoder[static_cast<std::size_t>(i)]) continue;
@@ -249,6 +266,45 @@ bool SafetyLayer::checkSignals(const Observation& obs) {
   return clean;
 }
 
+void SafetyLayer::observeMomentum(const Observation& obs) {
+  // p = M(q) q', and p' = u + tau_int + C(q, q')^T q' - G(q) - f(q'). With M' = C + C^T,
+  // C^T q' = M' q' - C q', M' by the difference of the last two samples' M. The residual
+  // r = K_O (p - integral of (u + tau_int + C^T q' - G - f + r)) follows the torque the model
+  // does not explain with the lag 1/K_O, without an acceleration (De Luca & Mattone 2003).
+  const ExoDynamics& model = *m_setup.model;
+  const ExoMatrix M = model.calcMassMatrix(obs.q);
+  const ExoVector p = M * obs.qdot;
+  if (!m_observing) {  // the first clean sample starts the observer with r = 0
+    m_momentumIntegral = p;
+    m_residual.setZero();
+    m_lastM = M;
+    m_observing = true;
+    m_observedT = obs.t;
+    return;
+  }
+  const double dt = obs.t - m_observedT;  // a period, or more after missed cycles
+  m_observedT = obs.t;
+  const ExoVector ctq = ((M - m_lastM) / dt) * obs.qdot - model.calcCoriolis(obs.q, obs.qdot);
+  m_lastM = M;
+  m_momentumIntegral +=
+      dt * (obs.uMeasured + obs.tauInt + ctq - model.calcGravity(obs.q) - model.calcFriction(obs.qdot) + m_residual);
+  m_residual = m_p.observerGain * (p - m_momentumIntegral);
+  for (int i = 0; i < m_residual.size(); ++i) {
+    if (m_setup.torqueLimit[i] <= 0) continue;  // a passive joint: its spring is not in the model
+    const double tol = m_p.momentumResidual + m_p.momentumResidualShare * std::abs(obs.uMeasured[i]);
+    const double r = std::abs(m_residual[i]);
+    m_margins.momentumResidual = std::max(m_margins.momentumResidual, tol > 0 ? r / tol : 0.0);
+    if (r > tol) {
+      const std::string& joint = m_setup.jointNames[static_cast<std::size_t>(i)];
+      m_driveOff[static_cast<std::size_t>(i)] = true;
+      fire(obs.t, kMomentumResidual, i, joint,
+           fmt::format("joint {} moves as if {:.3g} N m acted beyond the drive's reported {:.3g} N m", joint,
+                       m_residual[i], obs.uMeasured[i]),
+           SafetyState::kStop);
+    }
+  }
+}
+
 ExoVector SafetyLayer::modeTorque(const Observation& obs) {
   // The encoders the layer still trusts: a faulty joint encoder's motor-side one, else the last
   // finite reading at rest.
@@ -264,7 +320,10 @@ ExoVector SafetyLayer::modeTorque(const Observation& obs) {
   }
   m_lastQ = q;
   const double D = m_state == SafetyState::kStop ? m_p.stopDamping : m_p.degradedDamping;
-  return m_setup.model->calcGravity(q) - D * qd;
+  ExoVector u = m_setup.model->calcGravity(q) - D * qd;
+  for (int i = 0; i < u.size(); ++i)
+    if (m_driveOff[static_cast<std::size_t>(i)]) u[i] = 0;  // safe torque off on a drive not trusted
+  return u;
 }
 
 ExoVector SafetyLayer::update(const Observation& obs) {

@@ -48,6 +48,12 @@ struct SafetyParams {
   double missedCycles{3};       ///< a gap of this many missed control periods or more degrades
   double rampTime{0.02};        ///< torque ramp into a mode [s]
   double degradedDamping{2.0};  ///< D_deg [N·m·s/rad]
+  /// The momentum observer (De Luca & Mattone 2003): its residual r estimates, per joint, the torque
+  /// that the nominal model, the drives' reported torques and the load cells do not explain.
+  double observerGain{50.0};    ///< K_O [1/s]: r follows that torque with time constant 1/K_O; 0 = off
+  double observerStart{0.01};   ///< the observer starts at the first clean sample after this [s]
+  double momentumResidual{1.5}; ///< |r_i| above this plus the share below fires [N·m]
+  double momentumResidualShare{0.25}; ///< ... plus this share of |reported torque| [-]
   static const std::vector<FieldBinding<SafetyParams>>& table();
 };
 
@@ -78,7 +84,8 @@ struct SafetyTransition {
 /// The largest value of each check's statistic over the run, as a share of its threshold (1 would
 /// fire): how close healthy runs come to a false alarm (docs/faults.md, validation).
 struct SafetyMargins {
-  double loadCellRate{0}, sampleAge{0}, frozen{0}, encoderMismatch{0}, velocityMismatch{0}, torqueMismatch{0};
+  double loadCellRate{0}, sampleAge{0}, frozen{0}, encoderMismatch{0}, velocityMismatch{0}, torqueMismatch{0},
+      momentumResidual{0};
 };
 
 class SafetyLayer final : public Controller {
@@ -95,14 +102,16 @@ class SafetyLayer final : public Controller {
   const std::vector<SafetyEvent>& events() const { return m_events; }
   const std::vector<SafetyTransition>& transitions() const { return m_transitions; }
   const SafetyMargins& margins() const { return m_margins; }
+  /// The momentum observer's residual r [N·m] (zero until it starts).
+  const ExoVector& momentumResidual() const { return m_residual; }
   const SafetyParams& params() const { return m_p; }
   Controller& inner() { return *m_inner; }
 
  private:
   enum Check : int {
     kLoadCellNan, kLoadCellStale, kLoadCellRange, kLoadCellRate, kLoadCellFrozen, kEncoderNan, kEncoderStale,
-    kEncoderMismatch, kEncoderVelocityMismatch, kActuatorMismatch, kMissedCycles, kVelocityLimit, kRangeLimit,
-    kCuffForceLimit, kNumChecks
+    kEncoderMismatch, kEncoderVelocityMismatch, kActuatorMismatch, kMomentumResidual, kMissedCycles, kVelocityLimit,
+    kRangeLimit, kCuffForceLimit, kNumChecks
   };
   /// Records the event (once per check and signal) and moves to `to` if it is worse than now.
   void fire(double t, Check check, int signal, const std::string& signalName, const std::string& cause,
@@ -111,6 +120,9 @@ class SafetyLayer final : public Controller {
   /// The checks of one instant; true when the controller may run on `obs`.
   bool checkSignals(const Observation& obs);
   ExoVector modeTorque(const Observation& obs);
+  /// One step of the momentum observer on a clean sample; fires on a joint whose residual exceeds
+  /// its bound, and takes that joint's drive off.
+  void observeMomentum(const Observation& obs);
 
   std::unique_ptr<Controller> m_inner;
   SafetyParams m_p;
@@ -127,6 +139,11 @@ class SafetyLayer final : public Controller {
   std::vector<int> m_sameCount;
   std::vector<int> m_torqueCount;
   std::vector<bool> m_badEncoder;
+  std::vector<bool> m_driveOff;  // joints whose drive the layer no longer trusts: no torque
+  bool m_observing{false};       // the observer has a state (it starts on the first clean sample)
+  double m_observedT{0};         // the sample the observer last ran at
+  ExoVector m_momentumIntegral, m_residual;
+  ExoMatrix m_lastM;
   std::vector<bool> m_fired;  // [check * signals + signal]
   int m_signals{0};
   std::vector<SafetyEvent> m_events;

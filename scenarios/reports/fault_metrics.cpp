@@ -147,7 +147,8 @@ json safetySummary(const RunResult& r) {
     const control::SafetyMargins& m = *r.safetyMargins;
     margins = {{"load_cell_rate", m.loadCellRate}, {"sample_age", m.sampleAge}, {"frozen", m.frozen},
                {"encoder_mismatch", m.encoderMismatch}, {"velocity_mismatch", m.velocityMismatch},
-               {"torque_mismatch", m.torqueMismatch}};
+               {"torque_mismatch", m.torqueMismatch},
+               {"momentum_residual", m.momentumResidual}};
   }
   return {{"state", r.safetyState}, {"transitions", tr}, {"events", ev}, {"margins", margins}};
 }

@@ -3,6 +3,7 @@
 #include "control/registry.h"
 #include "control/safety.h"
 #include "control/sliding_mode.h"
+#include "exo_model/actuator_model.h"
 #include "exo_model/nominal_model.h"
 
 namespace exo::control {
@@ -214,6 +215,130 @@ TEST(Safety, AStaleSampleDegrades) {
     stack->controller().update(o);
     // Age t - stamp > 4 ms from k = 6 (0.006 - 0.001 = 5 ms).
     EXPECT_EQ(stack->safety().state(), k >= 6 ? SafetyState::kDegraded : SafetyState::kOk) << k;
+  }
+}
+
+namespace {
+
+/// A law that swings every joint: the nominal gravity plus a PD on a sinusoid per joint (0.3 rad,
+/// 0.7-2.3 Hz), so the posture, the speeds and M(q) all change.
+class Swing final : public Controller {
+ public:
+  explicit Swing(const ExoDynamics& m) : m_model(m) {}
+  std::string name() const override { return "swing"; }
+  void reset() override {}
+  ExoVector update(const Observation& o) override {
+    ExoVector u = m_model.calcGravity(o.q);
+    for (int i = 0; i < u.size(); ++i) {
+      const double target = kStart[i] + 0.3 * std::sin(2 * M_PI * (0.7 + 0.4 * i) * o.t);
+      u[i] += 20.0 * (target - o.q[i]) - 1.0 * o.qdot[i];
+    }
+    return u;
+  }
+  static constexpr double kStart[5] = {0.5, 0.3, 0.0, 1.2, 0.0};
+
+ private:
+  const ExoDynamics& m_model;
+};
+
+struct ObserverRun {
+  std::vector<double> t;
+  std::vector<ExoVector> residual, command;
+  const SafetyLayer* safety{nullptr};
+  std::unique_ptr<ControllerStack> stack;
+};
+
+/// The exo alone, integrated by the test (RK4 at 0.1 ms of M q'' = u + d - C q' - G - f with the
+/// nominal model's terms), driven through the safety layer at 1 ms with zero-order hold; the drives
+/// are the nominal actuator model and report what they apply, and `disturbance` (not reported) acts
+/// on `joint` from `onset`.
+ObserverRun runObserved(double disturbance, int joint, double onset, double T) {
+  const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);
+  ObserverRun run;
+  run.stack = buildControllerAround([](const ControllerSetup& s) { return std::make_unique<Swing>(*s.model); },
+                                    {"swing", {}, {}}, exo, 0.001, 0.01);
+  const ExoDynamics& plant = run.stack->nominal();
+  run.safety = &run.stack->safety();
+  const int n = exo.numJoints();
+  ExoVector q(n), v = ExoVector::Zero(n);
+  for (int i = 0; i < n; ++i) q[i] = Swing::kStart[i];
+  auto accel = [&](double t, const ExoVector& qq, const ExoVector& vv, const ExoVector& u) {
+    ExoVector tau = u - plant.calcCoriolis(qq, vv) - plant.calcGravity(qq) - plant.calcFriction(vv);
+    if (t >= onset) tau[joint] += disturbance;
+    return ExoVector(plant.calcMassMatrix(qq).llt().solve(tau));
+  };
+  ExoActuatorModel drives(exo, 0.001);
+  ExoVector u = ExoVector::Zero(n);
+  const double h = 1e-4;
+  for (int k = 0; k * 0.001 <= T + 1e-12; ++k) {
+    Observation o = Observation::zeros(n);
+    o.t = 0.001 * k;
+    o.q = o.motorQ = q;
+    o.qdot = o.motorQdot = v;
+    o.uMeasured = u;  // what the drives applied over the last period
+    o.encoderStamp = o.t;
+    const ExoVector command = run.stack->controller().update(o);
+    u = drives.update(command);
+    run.t.push_back(o.t);
+    run.residual.push_back(run.safety->momentumResidual());
+    run.command.push_back(command);
+    for (int s = 0; s < 10; ++s) {  // RK4 over the period
+      const double t = o.t + s * h;
+      const ExoVector k1v = accel(t, q, v, u), k1q = v;
+      const ExoVector k2v = accel(t + h / 2, q + h / 2 * k1q, v + h / 2 * k1v, u), k2q = v + h / 2 * k1v;
+      const ExoVector k3v = accel(t + h / 2, q + h / 2 * k2q, v + h / 2 * k2v, u), k3q = v + h / 2 * k2v;
+      const ExoVector k4v = accel(t + h, q + h * k3q, v + h * k3v, u), k4q = v + h * k3v;
+      q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
+      v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
+  // The residual is the first-order response (1/K_O = 20 ms) to the torque that the model and the
+  // reported drive torques do not explain: here a step d on one joint, while every joint swings
+  // (so M(q), the Coriolis terms and their C^T q' part all change). Its continuous-time value is
+  // d (1 - exp(-K_O (t - t_onset))) on that joint and 0 elsewhere; the discrete observer (1 ms,
+  // M' by a difference) is allowed 0.02 N m plus 3 % of d from it.
+  const double K = SafetyParams().observerGain, onset = 0.3, d = 0.8;  // below the 1.5 N m bound
+  for (int joint = 0; joint < kNumJoints; ++joint) {
+    SCOPED_TRACE(joint);
+    const ObserverRun run = runObserved(d, joint, onset, 0.6);
+    double worst = 0;
+    for (std::size_t k = 0; k < run.t.size(); ++k) {
+      if (run.t[k] < 0.012) continue;  // the observer starts at 10 ms
+      const double age = run.t[k] - onset;
+      for (int i = 0; i < kNumJoints; ++i) {
+        const double expected = i == joint && age >= 0 ? d * (1 - std::exp(-K * age)) : 0.0;
+        worst = std::max(worst, std::abs(run.residual[k][i] - expected));
+      }
+    }
+    EXPECT_LT(worst, 0.02 + 0.03 * d);
+    // 0.8 N m stays below the bound.
+    for (const SafetyEvent& e : run.safety->events()) ADD_FAILURE() << e.check << " " << e.signal << ": " << e.cause;
+  }
+}
+
+TEST(Safety, AnUnexplainedTorqueAboveTheBoundStopsAndTakesThatDriveOff) {
+  // 6 N m unreported on the elbow (a drive wired backwards gives -2 u): the check fires within
+  // the time the residual needs to reach 1.5 N m + 0.25 |u| (a few ms at K_O = 50 1/s), the layer
+  // stops, and after the 20 ms ramp the elbow's command is exactly 0 while the others hold.
+  const double onset = 0.3;
+  const ObserverRun run = runObserved(6.0, 3, onset, 0.5);
+  ASSERT_FALSE(run.safety->events().empty());
+  const SafetyEvent& e = run.safety->events().front();
+  EXPECT_EQ(e.check, "momentum_residual");
+  EXPECT_EQ(e.signal, "elbow_flexion");
+  EXPECT_GE(e.t, onset);
+  EXPECT_LE(e.t, onset + 0.015);
+  EXPECT_EQ(run.safety->state(), SafetyState::kStop);
+  for (std::size_t k = 0; k < run.t.size(); ++k) {
+    if (run.t[k] < e.t + 0.02 + 1e-9) continue;
+    EXPECT_EQ(run.command[k][3], 0.0) << run.t[k];
+    EXPECT_NE(run.command[k][0], 0.0) << run.t[k];
   }
 }
 
