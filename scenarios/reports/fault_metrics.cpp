@@ -33,8 +33,12 @@ bool detects(const control::SafetyEvent& e, const coupling::FaultSpec& f, const 
         if (r.series.cuffNames[c] == cuff && r.cuffFrames[c] == e.signal) return true;
       return false;
     }
-    case FaultClass::kEncoder: return e.check.rfind("encoder", 0) == 0 && e.signal == f.target.front();
-    case FaultClass::kActuator: return e.check.rfind("actuator", 0) == 0 && e.signal == f.target.front();
+    // An encoder's or a drive's own checks, or the momentum observer on its joint (the observer
+    // checks the joint's encoder, drive and model against each other).
+    case FaultClass::kEncoder:
+      return (e.check.rfind("encoder", 0) == 0 || e.check == "momentum_residual") && e.signal == f.target.front();
+    case FaultClass::kActuator:
+      return (e.check.rfind("actuator", 0) == 0 || e.check == "momentum_residual") && e.signal == f.target.front();
   }
   return false;
 }

@@ -298,12 +298,14 @@ ObserverRun runObserved(double disturbance, int joint, double onset, double T) {
 }  // namespace
 
 TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
-  // The residual is the first-order response (1/K_O = 20 ms) to the torque that the model and the
+  // The residual is the first-order response (1/K_O = 10 ms) to the torque that the model and the
   // reported drive torques do not explain: here a step d on one joint, while every joint swings
-  // (so M(q), the Coriolis terms and their C^T q' part all change). Its continuous-time value is
-  // d (1 - exp(-K_O (t - t_onset))) on that joint and 0 elsewhere; the discrete observer (1 ms,
-  // M' by a difference) is allowed 0.02 N m plus 3 % of d from it.
-  const double K = SafetyParams().observerGain, onset = 0.3, d = 0.8;  // below the 1.5 N m bound
+  // (so M(q), the Coriolis terms and their C^T q' part all change). Sampled at 1 ms, m samples
+  // after the onset it is d (1 - (1 - K_O dt)^m) on that joint and 0 elsewhere (the discrete
+  // first-order lag). The observer integrates once per sample what the plant integrates
+  // continuously (its friction turns quickly at a velocity reversal, M' is a difference): it is
+  // allowed 0.06 N m plus 1 % of d from that (0.046 N m measured; without the C^T q' term, 0.8).
+  const double K = SafetyParams().observerGain, onset = 0.3, d = 0.8;  // below the 2 N m bound
   for (int joint = 0; joint < kNumJoints; ++joint) {
     SCOPED_TRACE(joint);
     const ObserverRun run = runObserved(d, joint, onset, 0.6);
@@ -312,11 +314,12 @@ TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
       if (run.t[k] < 0.012) continue;  // the observer starts at 10 ms
       const double age = run.t[k] - onset;
       for (int i = 0; i < kNumJoints; ++i) {
-        const double expected = i == joint && age >= 0 ? d * (1 - std::exp(-K * age)) : 0.0;
+        const double m = std::round(age / 0.001);
+        const double expected = i == joint && m > 0 ? d * (1 - std::pow(1 - K * 0.001, m)) : 0.0;
         worst = std::max(worst, std::abs(run.residual[k][i] - expected));
       }
     }
-    EXPECT_LT(worst, 0.02 + 0.03 * d);
+    EXPECT_LT(worst, 0.06 + 0.01 * d);
     // 0.8 N m stays below the bound.
     for (const SafetyEvent& e : run.safety->events()) ADD_FAILURE() << e.check << " " << e.signal << ": " << e.cause;
   }
@@ -324,7 +327,7 @@ TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
 
 TEST(Safety, AnUnexplainedTorqueAboveTheBoundStopsAndTakesThatDriveOff) {
   // 6 N m unreported on the elbow (a drive wired backwards gives -2 u): the check fires within
-  // the time the residual needs to reach 1.5 N m + 0.25 |u| (a few ms at K_O = 50 1/s), the layer
+  // the time the residual needs to reach 2 N m + 0.25 |u| (a few ms at K_O = 100 1/s), the layer
   // stops, and after the 20 ms ramp the elbow's command is exactly 0 while the others hold.
   const double onset = 0.3;
   const ObserverRun run = runObserved(6.0, 3, onset, 0.5);

@@ -61,7 +61,7 @@ TEST(Faults, EveryKindActsFromItsOnsetAndTheDetectableOnesAreDetectedInTime) {
   const std::map<FaultKind, double> bound = {
       {FaultKind::kLoadCellFreeze, 0.010}, {FaultKind::kLoadCellDropout, 0.010}, {FaultKind::kLoadCellSpike, 0.001},
       {FaultKind::kLoadCellBias, 0.001},   {FaultKind::kLoadCellNan, 0.001},     {FaultKind::kEncoderJump, 0.002},
-      {FaultKind::kActuatorTorqueLoss, 0.010}, {FaultKind::kActuatorSignInversion, 0.100},
+      {FaultKind::kActuatorTorqueLoss, 0.010}, {FaultKind::kActuatorSignInversion, 0.025},
       {FaultKind::kMissedCycles, 0.006},   {FaultKind::kDelaySpike, 0.002}};
   for (FaultKind k : coupling::allFaultKinds()) {
     SCOPED_TRACE(coupling::toString(k));
