@@ -64,6 +64,7 @@ SafetyLayer::SafetyLayer(std::unique_ptr<Controller> inner, const SafetyParams& 
                        static_cast<int>(setup.jointNames.size()) == setup.numJoints(),
                    "safety layer: {} joint ranges and {} names for {} joints", m_ranges.size(), setup.jointNames.size(),
                    setup.numJoints());
+  for (int i = 0; i < setup.numJoints(); ++i) m_passive.push_back(nominal.isPassive(i));
   m_events.reserve(32);
   m_transitions.reserve(4);
   m_fired.assign(static_cast<std::size_t>(kNumChecks * kMaxSignals), false);
@@ -290,7 +291,7 @@ void SafetyLayer::observeMomentum(const Observation& obs) {
       dt * (obs.uMeasured + obs.tauInt + ctq - model.calcGravity(obs.q) - model.calcFriction(obs.qdot) + m_residual);
   m_residual = m_p.observerGain * (p - m_momentumIntegral);
   for (int i = 0; i < m_residual.size(); ++i) {
-    if (m_setup.torqueLimit[i] <= 0) continue;  // a passive joint: its spring is not in the model
+    if (m_passive[static_cast<std::size_t>(i)]) continue;  // no drive to judge; its own spring and damper
     const double tol = m_p.momentumResidual + m_p.momentumResidualShare * std::abs(obs.uMeasured[i]);
     const double r = std::abs(m_residual[i]);
     m_margins.momentumResidual = std::max(m_margins.momentumResidual, tol > 0 ? r / tol : 0.0);

@@ -139,6 +139,7 @@ class SafetyLayer final : public Controller {
   std::vector<int> m_sameCount;
   std::vector<int> m_torqueCount;
   std::vector<bool> m_badEncoder;
+  std::vector<bool> m_passive;   // joints without a drive (the observer does not judge them)
   std::vector<bool> m_driveOff;  // joints whose drive the layer no longer trusts: no torque
   bool m_observing{false};       // the observer has a state (it starts on the first clean sample)
   double m_observedT{0};         // the sample the observer last ran at

@@ -304,7 +304,8 @@ TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
   // after the onset it is d (1 - (1 - K_O dt)^m) on that joint and 0 elsewhere (the discrete
   // first-order lag). The observer integrates once per sample what the plant integrates
   // continuously (its friction turns quickly at a velocity reversal, M' is a difference): it is
-  // allowed 0.06 N m plus 1 % of d from that (0.046 N m measured; without the C^T q' term, 0.8).
+  // allowed 0.06 N m plus 1 % of d from that (0.046 N m measured; 0.74-0.87 at K_O = 50 1/s with
+  // the C^T q' term left out).
   const double K = SafetyParams().observerGain, onset = 0.3, d = 0.8;  // below the 2 N m bound
   for (int joint = 0; joint < kNumJoints; ++joint) {
     SCOPED_TRACE(joint);
