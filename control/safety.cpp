@@ -44,7 +44,7 @@ const std::vector<FieldBinding<SafetyParams>>& SafetyParams::table() {
       field("missed_cycles", "-", 1.0, 1e6, &P::missedCycles, "missed control periods in a row that degrade"),
       field("ramp_time", "s", 0.0, 10.0, &P::rampTime, "torque ramp into the degraded mode or the stop"),
       field("degraded_damping", "N m s/rad", 0.0, 100.0, &P::degradedDamping, "damping of the degraded mode"),
-      field("observer_gain", "1/s", 0.0, 1e3, &P::observerGain, "momentum observer gain K_O (0 = observer off)"),
+      field("observer_gain", "1/s", 0.0, 1e3, &P::observerGain, "momentum observer gain K_O (0 = observer off; 100 validated, docs/faults.md)"),
       field("observer_start", "s", 0.0, 1e3, &P::observerStart,
             "the observer starts at the first clean sample after this (the encoder velocity has settled)"),
       field("momentum_residual", "N m", 0.0, 1e3, &P::momentumResidual,
@@ -321,10 +321,7 @@ ExoVector SafetyLayer::modeTorque(const Observation& obs) {
   }
   m_lastQ = q;
   const double D = m_state == SafetyState::kStop ? m_p.stopDamping : m_p.degradedDamping;
-  ExoVector u = m_setup.model->calcGravity(q) - D * qd;
-  for (int i = 0; i < u.size(); ++i)
-    if (m_driveOff[static_cast<std::size_t>(i)]) u[i] = 0;  // safe torque off on a drive not trusted
-  return u;
+  return m_setup.model->calcGravity(q) - D * qd;
 }
 
 ExoVector SafetyLayer::update(const Observation& obs) {
@@ -339,6 +336,10 @@ ExoVector SafetyLayer::update(const Observation& obs) {
     if (m_state == SafetyState::kOk) enter(obs.t, SafetyState::kDegraded, "non-finite interaction torque");
     const double s = m_p.rampTime > 0 ? std::min(1.0, (obs.t - m_modeStart) / m_p.rampTime) : 1.0;
     u = saturate((1.0 - s) * m_rampFrom + s * modeTorque(obs), m_setup.torqueLimit);
+    // A drive that is no longer trusted (it may push the wrong way) is switched off at once, a
+    // safe torque off; the others ramp into the mode.
+    for (int i = 0; i < u.size(); ++i)
+      if (m_driveOff[static_cast<std::size_t>(i)]) u[i] = 0;
   }
   m_lastOut = u;
   m_expected = m_actuator.update(u);

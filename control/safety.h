@@ -50,7 +50,7 @@ struct SafetyParams {
   double degradedDamping{2.0};  ///< D_deg [N·m·s/rad]
   /// The momentum observer (De Luca & Mattone 2003): its residual r estimates, per joint, the torque
   /// that the nominal model, the drives' reported torques and the load cells do not explain.
-  double observerGain{100.0};   ///< K_O [1/s]: r follows that torque with time constant 1/K_O; 0 = off
+  double observerGain{0.0};     ///< K_O [1/s]: r follows that torque with time constant 1/K_O; 0 = off (default, docs/faults.md)
   double observerStart{0.01};   ///< the observer starts at the first clean sample after this [s]
   double momentumResidual{2.0}; ///< |r_i| above this plus the share below fires [N·m]
   double momentumResidualShare{0.25}; ///< ... plus this share of |reported torque| [-]

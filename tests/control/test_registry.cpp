@@ -241,6 +241,8 @@ class Swing final : public Controller {
   const ExoDynamics& m_model;
 };
 
+constexpr double kObserverGain = 100.0;  // the validated gain (the observer is off by default)
+
 struct ObserverRun {
   std::vector<double> t;
   std::vector<ExoVector> residual, command;
@@ -256,7 +258,7 @@ ObserverRun runObserved(double disturbance, int joint, double onset, double T) {
   const ExoParams exo = makeExoParams(KinematicPreset::kAnatomical);
   ObserverRun run;
   run.stack = buildControllerAround([](const ControllerSetup& s) { return std::make_unique<Swing>(*s.model); },
-                                    {"swing", {}, {}}, exo, 0.001, 0.01);
+                                    {"swing", {}, {{"observer_gain", {kObserverGain}}}}, exo, 0.001, 0.01);
   const ExoDynamics& plant = run.stack->nominal();
   run.safety = &run.stack->safety();
   const int n = exo.numJoints();
@@ -306,7 +308,7 @@ TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
   // continuously (its friction turns quickly at a velocity reversal, M' is a difference): it is
   // allowed 0.06 N m plus 1 % of d from that (0.046 N m measured; 0.74-0.87 at K_O = 50 1/s with
   // the C^T q' term left out).
-  const double K = SafetyParams().observerGain, onset = 0.3, d = 0.8;  // below the 2 N m bound
+  const double K = kObserverGain, onset = 0.3, d = 0.8;  // below the 2 N m bound
   for (int joint = 0; joint < kNumJoints; ++joint) {
     SCOPED_TRACE(joint);
     const ObserverRun run = runObserved(d, joint, onset, 0.6);
@@ -329,7 +331,8 @@ TEST(Safety, MomentumObserverResidualFollowsAnUnreportedTorqueOnEveryJoint) {
 TEST(Safety, AnUnexplainedTorqueAboveTheBoundStopsAndTakesThatDriveOff) {
   // 6 N m unreported on the elbow (a drive wired backwards gives -2 u): the check fires within
   // the time the residual needs to reach 2 N m + 0.25 |u| (a few ms at K_O = 100 1/s), the layer
-  // stops, and after the 20 ms ramp the elbow's command is exactly 0 while the others hold.
+  // stops, and from then on the elbow's command is exactly 0 (its drive switched off at once, not
+  // ramped) while the others ramp into the damped hold.
   const double onset = 0.3;
   const ObserverRun run = runObserved(6.0, 3, onset, 0.5);
   ASSERT_FALSE(run.safety->events().empty());
@@ -340,7 +343,7 @@ TEST(Safety, AnUnexplainedTorqueAboveTheBoundStopsAndTakesThatDriveOff) {
   EXPECT_LE(e.t, onset + 0.015);
   EXPECT_EQ(run.safety->state(), SafetyState::kStop);
   for (std::size_t k = 0; k < run.t.size(); ++k) {
-    if (run.t[k] < e.t + 0.02 + 1e-9) continue;
+    if (run.t[k] < e.t - 1e-9) continue;
     EXPECT_EQ(run.command[k][3], 0.0) << run.t[k];
     EXPECT_NE(run.command[k][0], 0.0) << run.t[k];
   }
