@@ -402,15 +402,38 @@ void addSetOption(CLI::App* cmd, std::vector<std::string>& sets) {
 struct CompareArgs {
   std::string file, controllers, out;
   std::vector<std::string> sets;  ///< --set KEY=VALUE
+  std::string outputPeriod;       ///< --output-period S (the scenario's output.period)
   double duration{0};
   int threads{1};
   bool json{false};
   bool noPlots{false};
 };
 
+/// The scenario with the command's --set overrides and --output-period (an override of
+/// output.period, reported as the option when its value is bad).
+exo::scenarios::Scenario loadCompareScenario(const CompareArgs& a) {
+  std::vector<std::string> sets = a.sets;
+  if (a.outputPeriod.empty()) return exo::scenarios::loadScenario(a.file, sets);
+  const std::string set = "output.period=" + a.outputPeriod;
+  sets.push_back(set);
+  try {
+    return exo::scenarios::loadScenario(a.file, sets);
+  } catch (const exo::Error& e) {
+    const std::string msg = e.what(), prefix = "--set " + set;
+    if (msg.rfind(prefix, 0) != 0) throw;
+    throw exo::Error(fmt::format("--output-period {}{}", a.outputPeriod, msg.substr(prefix.size())));
+  }
+}
+
+void addOutputPeriodOption(CLI::App* cmd, std::string& value) {
+  cmd->add_option("--output-period", value,
+                  "seconds between written CSV rows, a whole multiple of the control period (the scenario's "
+                  "output.period; default every control period); metrics use every period");
+}
+
 /// Shared by `compare` and `run` (one controller).
 void runCompareCommand(const CompareArgs& a, bool durationSet) {
-  const exo::scenarios::Scenario sc = exo::scenarios::loadScenario(a.file, a.sets);
+  const exo::scenarios::Scenario sc = loadCompareScenario(a);
   exo::scenarios::CompareOptions o;
   o.plots = !a.noPlots;
   o.controllers = splitList(a.controllers);
@@ -445,6 +468,7 @@ void addCompareCommand(CLI::App& app) {
   addSetOption(cmd, a->sets);
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
+  addOutputPeriodOption(cmd, a->outputPeriod);
   cmd->callback([a, cmd] { runCompareCommand(*a, cmd->count("--duration") > 0); });
 }
 
@@ -461,9 +485,10 @@ void addRunCommand(CLI::App& app) {
   addSetOption(cmd, a->sets);
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
+  addOutputPeriodOption(cmd, a->outputPeriod);
   cmd->callback([a, name, cmd] {
     CompareArgs b = *a;
-    b.controllers = name->empty() ? exo::scenarios::loadScenario(a->file, a->sets).controllers.front().name : *name;
+    b.controllers = name->empty() ? loadCompareScenario(*a).controllers.front().name : *name;
     runCompareCommand(b, cmd->count("--duration") > 0);
   });
 }

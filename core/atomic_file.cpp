@@ -30,32 +30,65 @@ void fsyncPath(const fs::path& p, int flags) {
 
 }  // namespace
 
-void writeFileAtomically(const fs::path& path, std::string_view contents) {
+fs::path temporaryPathFor(const fs::path& path) {
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  EXO_THROW_UNLESS(!ec, "{}: cannot create directory: {}", dir.string(), ec.message());
-  const fs::path tmp = dir / (path.filename().string() + uniqueSuffix());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    EXO_THROW_UNLESS(out.good(), "{}: cannot open for writing: {}", tmp.string(),
-                     std::strerror(errno));
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out.good()) {
-      out.close();
-      fs::remove(tmp, ec);
-      EXO_THROW("{}: write failed", path.string());
-    }
-  }
+  return dir / (path.filename().string() + uniqueSuffix());
+}
+
+void renameIntoPlace(const fs::path& tmp, const fs::path& path) {
   fsyncPath(tmp, O_RDONLY);
+  std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
     EXO_THROW("{}: cannot rename temporary file into place: {}", path.string(), ec.message());
   }
-  fsyncPath(dir, O_RDONLY | O_DIRECTORY);
+  fsyncPath(path.has_parent_path() ? path.parent_path() : fs::path("."), O_RDONLY | O_DIRECTORY);
+}
+
+void writeFileAtomically(const fs::path& path, std::string_view contents) {
+  AtomicFileWriter out(path);
+  out.write(contents);
+  out.commit();
+}
+
+AtomicFileWriter::AtomicFileWriter(fs::path path) : m_path(std::move(path)) {
+  const fs::path dir = m_path.has_parent_path() ? m_path.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  EXO_THROW_UNLESS(!ec, "{}: cannot create directory: {}", dir.string(), ec.message());
+  m_tmp = temporaryPathFor(m_path);
+  m_file = std::fopen(m_tmp.c_str(), "wb");
+  EXO_THROW_UNLESS(m_file != nullptr, "{}: cannot open for writing: {}", m_tmp.string(), std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (m_file) {
+    std::fclose(m_file);
+    std::error_code ec;
+    fs::remove(m_tmp, ec);
+  }
+}
+
+void AtomicFileWriter::write(std::string_view bytes) {
+  EXO_DEMAND(m_file != nullptr, "AtomicFileWriter::write after commit");
+  EXO_THROW_UNLESS(std::fwrite(bytes.data(), 1, bytes.size(), m_file) == bytes.size(), "{}: write failed: {}",
+                   m_path.string(), std::strerror(errno));
+  m_bytes += bytes.size();
+}
+
+void AtomicFileWriter::commit() {
+  EXO_DEMAND(m_file != nullptr, "AtomicFileWriter committed twice");
+  const bool flushed = std::fflush(m_file) == 0;
+  const bool closed = std::fclose(m_file) == 0;
+  m_file = nullptr;
+  if (!flushed || !closed) {
+    std::error_code ec;
+    fs::remove(m_tmp, ec);
+    EXO_THROW("{}: write failed", m_path.string());
+  }
+  renameIntoPlace(m_tmp, m_path);
 }
 
 std::string readFile(const fs::path& path) {

@@ -20,6 +20,7 @@
 #include "scenarios/reports/metrics.h"
 #include "scenarios/reports/plots.h"
 #include "scenarios/reports/report_html.h"
+#include "scenarios/reports/run_csv.h"
 
 namespace exo::scenarios {
 
@@ -137,20 +138,19 @@ json metricDefinitions() {
 
 namespace {
 
-double humanEffort(const RunSeries& s) {
-  return calcEffort(s.t, s.activationSq, s.torqueActivationSq, s.reserveSq).total;
-}
-
 constexpr double kReserveShareWarning = 0.05;
+
+/// The run recorded its metrics over at least two instants.
+bool measured(const RunResult& r) { return r.metrics.samples() >= 2; }
 
 /// Reserve share, the deviation from the intention and the warnings of a run with a human.
 void addHumanMetrics(json& j, const RunResult& r, bool human) {
-  const RunSeries& s = r.series;
+  const RunMetrics& m = r.metrics;
   const double nan = std::nan("");
   // The deviation is reported for failed runs too: it says how far the human got from its plan.
-  const bool any = r.withHuman && s.t.size() >= 2;
-  const double share = human ? calcReserveShare(s.t, s.reserveTorque, s.humanTorque) : nan;
-  const IntentionDeviation d = any ? calcIntentionDeviation(s.t, s.humanQ, s.desiredQ) : IntentionDeviation{nan, nan};
+  const bool any = r.withHuman && measured(r);
+  const double share = human ? m.reserveShare() : nan;
+  const IntentionDeviation d = any ? m.intentionDeviation() : IntentionDeviation{nan, nan};
   j["reserve_share"] = numberOrNull(share);
   j["intention_deviation"] = {{"rms", numberOrNull(d.rms)}, {"max", numberOrNull(d.max)}};
   json warnings = json::array();
@@ -161,20 +161,48 @@ void addHumanMetrics(json& j, const RunResult& r, bool human) {
   j["warnings"] = warnings;
 }
 
+/// The whole series is in memory (RecordPlan::series).
+bool hasSeries(const RunResult& r) {
+  return r.metrics.samples() > 0 && r.series.t.size() == static_cast<std::size_t>(r.metrics.samples()) &&
+         r.series.humanQ.size() == r.series.t.size();
+}
+
 }  // namespace
 
+std::optional<double> calcTrackingDeviation(const RunResult& r, const RunResult& base) {
+  RmsDifferenceAccumulator acc;
+  if (hasSeries(r) && hasSeries(base)) {
+    if (base.series.t != r.series.t) return std::nullopt;
+    for (std::size_t k = 0; k < r.series.t.size(); ++k) acc.add(r.series.t[k], r.series.humanQ[k], base.series.humanQ[k]);
+    return acc.result();
+  }
+  if (r.humanTrace.empty() || base.humanTrace.empty()) return std::nullopt;
+  HumanTraceReader a(r.humanTrace), b(base.humanTrace);
+  double ta = 0, tb = 0;
+  Vector5 qa, qb;
+  while (true) {
+    const bool na = a.next(ta, qa), nb = b.next(tb, qb);
+    if (na != nb) return std::nullopt;  // not the same instants
+    if (!na) break;
+    if (ta != tb) return std::nullopt;
+    acc.add(ta, qa, qb);
+  }
+  return acc.result();
+}
+
 json humanOnlySummary(const RunResult& base) {
-  const bool ok = base.completed() && base.series.t.size() >= 2;
+  const bool ok = base.completed() && measured(base);
   const double nan = std::nan("");
   json j = {{"status", base.status}, {"status_message", base.message},
-            {"effort", numberOrNull(ok ? humanEffort(base.series) : nan)},
-            {"tracking_error", numberOrNull(ok ? calcRmsDifference(base.series.t, base.series.humanQ, base.series.desiredQ) : nan)}};
+            {"effort", numberOrNull(ok ? base.metrics.effort().total : nan)},
+            {"tracking_error", numberOrNull(ok ? base.metrics.trackingError() : nan)}};
   if (base.status != "not applicable") addHumanMetrics(j, base, ok);
   return j;
 }
 
 json calcRunSummary(const RunResult& r, const RunResult& base) {
   const RunSeries& s = r.series;
+  const RunMetrics& m = r.metrics;
   json j;
   j["status"] = r.status;
   j["status_message"] = r.message;
@@ -191,26 +219,25 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
   }
   j["safety"] = safetySummary(r);
   if (!r.faults.empty()) j["faults"] = faultSummaries(r);
-  j["simulated_time"] = s.t.empty() ? 0.0 : s.t.back() - s.t.front();
+  j["simulated_time"] = m.span();
   j["wall_time"] = r.wallSeconds;
-  const bool ok = r.completed() && s.t.size() >= 2;
+  const bool ok = r.completed() && measured(r);
   const double nan = std::nan("");
-  const ErrorMetrics e = ok ? calcErrorMetrics(s.t, s.tauTrue) : ErrorMetrics{nan, nan, nan};
-  const ErrorMetrics em = ok ? calcErrorMetrics(s.t, s.tauMeasured) : ErrorMetrics{nan, nan, nan};
+  const ErrorMetrics e = ok ? m.error() : ErrorMetrics{nan, nan, nan};
+  const ErrorMetrics em = ok ? m.measuredError() : ErrorMetrics{nan, nan, nan};
   j["ISE"] = numberOrNull(e.ise);
   j["ITSE"] = numberOrNull(e.itse);
   j["ACM"] = numberOrNull(e.acm);
-  j["CE"] = numberOrNull(ok ? calcControlEnergy(s.t, s.uApplied) : nan);
-  j["chattering"] = numberOrNull(ok ? calcChatteringIndex(s.t, s.uCommand) : nan);
+  j["CE"] = numberOrNull(ok ? m.controlEnergy() : nan);
+  j["chattering"] = numberOrNull(ok ? m.chattering() : nan);
   j["measured"] = {{"ISE", numberOrNull(em.ise)}, {"ITSE", numberOrNull(em.itse)}, {"ACM", numberOrNull(em.acm)}};
-  const bool baseOk = base.completed() && base.series.t.size() >= 2;
+  const bool baseOk = base.completed() && measured(base);
   const bool human = ok && r.withHuman;  // exo-only runs have no effort and no tracking error
-  const EffortMetrics ef = human ? calcEffort(s.t, s.activationSq, s.torqueActivationSq, s.reserveSq)
-                                 : EffortMetrics{nan, nan, nan, nan};
+  const EffortMetrics ef = human ? m.effort() : EffortMetrics{nan, nan, nan, nan};
   const double effort = ef.total;
-  const double track = human ? calcRmsDifference(s.t, s.humanQ, s.desiredQ) : nan;
-  const double effort0 = baseOk ? humanEffort(base.series) : nan;
-  const double track0 = baseOk ? calcRmsDifference(base.series.t, base.series.humanQ, base.series.desiredQ) : nan;
+  const double track = human ? m.trackingError() : nan;
+  const double effort0 = baseOk ? base.metrics.effort().total : nan;
+  const double track0 = baseOk ? base.metrics.trackingError() : nan;
   j["effort"] = numberOrNull(effort);
   j["effort_parts"] = {{"muscles", numberOrNull(ef.muscles)},
                        {"torque_actuators", numberOrNull(ef.torque_actuators)},
@@ -220,32 +247,33 @@ json calcRunSummary(const RunResult& r, const RunResult& base) {
   j["effort_ratio"] = numberOrNull(ratio(effort, effort0));
   j["tracking_ratio"] = numberOrNull(ratio(track, track0));
   // The same human alone, sample by sample (both runs share the control instants).
-  const bool sameTimes = human && baseOk && base.series.t == s.t;
-  j["tracking_deviation"] = numberOrNull(sameTimes ? calcRmsDifference(s.t, s.humanQ, base.series.humanQ) : nan);
-  const bool cuffData = ok && !s.cuffNames.empty() && s.nullSpaceForce.size() == s.t.size();
+  const std::optional<double> dev = human && baseOk ? calcTrackingDeviation(r, base) : std::nullopt;
+  j["tracking_deviation"] = numberOrNull(dev.value_or(nan));
+  const bool cuffData = ok && !s.cuffNames.empty() && m.cuffForces().size() == s.cuffNames.size();
   if (cuffData) {
-    std::vector<Vector3> nf(s.t.size(), Vector3::Zero());
-    for (std::size_t k = 0; k < s.t.size(); ++k) nf[k][0] = s.nullSpaceForce[k];
-    const ForceMetrics n = calcForceMetrics(s.t, nf);
+    const ForceMetrics n = m.nullSpaceForce();
     j["null_space_force"] = {{"rms", n.rms}, {"peak", n.peak}};
   } else {
     j["null_space_force"] = {{"rms", nullptr}, {"peak", nullptr}};
   }
-  auto stressJson = [&](const std::vector<double>& x, double discomfort, double pain) {
-    if (!ok || x.size() != s.t.size())
+  auto stressJson = [&](const StressAccumulator& x) {
+    if (!ok)
       return json{{"rms", nullptr}, {"peak", nullptr}, {"time_above_discomfort", nullptr}, {"time_above_pain", nullptr}};
-    const StressMetrics m = calcStressMetrics(s.t, x, discomfort, pain);
-    return json{{"rms", m.rms / 1000.0}, {"peak", m.peak / 1000.0}, {"time_above_discomfort", m.timeAboveDiscomfort},
-                {"time_above_pain", m.timeAbovePain}};
+    const StressMetrics sm = x.result();
+    return json{{"rms", sm.rms / 1000.0}, {"peak", sm.peak / 1000.0}, {"time_above_discomfort", sm.timeAboveDiscomfort},
+                {"time_above_pain", sm.timeAbovePain}};
   };
-  const coupling::ComfortThresholds& th = r.comfort;
   json cuffs = json::object();
   for (std::size_t c = 0; c < s.cuffNames.size(); ++c) {
-    const ForceMetrics f = ok ? calcForceMetrics(s.t, s.cuffForce[c]) : ForceMetrics{nan, nan, nan};
+    const bool have = ok && c < m.cuffForces().size();
+    const ForceMetrics f = have ? m.cuffForces()[c].result() : ForceMetrics{nan, nan, nan};
     cuffs[s.cuffNames[c]] = {{"ISE", numberOrNull(f.ise)}, {"rms", numberOrNull(f.rms)}, {"peak", numberOrNull(f.peak)}};
-    if (c < s.cuffPressure.size()) {
-      cuffs[s.cuffNames[c]]["pressure"] = stressJson(s.cuffPressure[c], th.pressureDiscomfort, th.pressurePain);
-      cuffs[s.cuffNames[c]]["shear"] = stressJson(s.cuffShear[c], th.shearDiscomfort, th.shearPain);
+    if (c < m.cuffPressures().size()) {
+      cuffs[s.cuffNames[c]]["pressure"] = stressJson(m.cuffPressures()[c]);
+      cuffs[s.cuffNames[c]]["shear"] = stressJson(m.cuffShears()[c]);
+    } else if (c < s.cuffPressure.size()) {  // not recorded: as a failed run's
+      cuffs[s.cuffNames[c]]["pressure"] = cuffs[s.cuffNames[c]]["shear"] =
+          json{{"rms", nullptr}, {"peak", nullptr}, {"time_above_discomfort", nullptr}, {"time_above_pain", nullptr}};
     }
   }
   j["cuffs"] = cuffs;
@@ -271,63 +299,6 @@ json describeController(const ControllerSpec& spec, const std::vector<std::strin
   return {{"params", numbers(control::effectiveParams(info.fields, spec.params, jointNames))},
           {"safety_params", numbers(control::effectiveParams(control::safetyFields(), spec.safety))},
           {"tuning", tuning}};
-}
-
-std::string formatCsv(const RunResult& r) {
-  const RunSeries& s = r.series;
-  const bool exo = r.controller != "human_only";  // the baseline has no exo columns
-  // Joint-space columns: the exo's by its joint names, the human's by kJointNames.
-  struct JointColumns {
-    const std::vector<ExoVector>* exo;
-    const std::vector<Vector5>* human;
-    std::string label;
-  };
-  std::vector<JointColumns> cols = {
-      {&s.exoQ, nullptr, "exo_q [rad]"},          {nullptr, &s.humanQ, "human_q [rad]"},
-      {nullptr, &s.desiredQ, "intended_q [rad]"}, {&s.uCommand, nullptr, "u_command [N m]"},
-      {&s.uApplied, nullptr, "u_applied [N m]"},  {&s.tauTrue, nullptr, "tau_int_true [N m]"},
-      {&s.tauMeasured, nullptr, "tau_int_measured [N m]"}};
-  if (!exo) cols = {cols[1], cols[2]};
-  const std::vector<std::string> humanJoints(kJointNames.begin(), kJointNames.end());
-  std::string out = "t [s]";
-  for (const JointColumns& c : cols) {
-    const std::string prefix = c.label.substr(0, c.label.find(' '));
-    const std::string unit = c.label.substr(c.label.find(' ') + 1);
-    for (const std::string& j : c.exo ? s.exoJoints : humanJoints) out += fmt::format(",{}_{} {}", prefix, j, unit);
-  }
-  for (const auto& c : s.cuffNames)
-    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_f{} [N]", c, a);
-  for (const auto& c : s.cuffNames)
-    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_fG{} [N]", c, a);
-  for (const auto& c : s.cuffNames)
-    for (const char* a : {"x", "y", "z"}) out += fmt::format(",cuff_{}_vG{} [m/s]", c, a);
-  out += ",activation_sq_sum [-],torque_activation_sq_sum [-],reserve_sq_sum [-]";
-  // Added after the original columns (scripts that read by name or position keep working).
-  const bool comfort = s.cuffPressure.size() == s.cuffNames.size() && !s.cuffNames.empty();
-  if (comfort) {
-    for (const auto& c : s.cuffNames) out += fmt::format(",cuff_{}_pressure [kPa],cuff_{}_shear [kPa]", c, c);
-    out += ",cuff_null_space_force [N]";
-  }
-  out += "\n";
-  for (std::size_t k = 0; k < s.t.size(); ++k) {
-    out += fmt::format("{:.6f}", s.t[k]);
-    for (const JointColumns& col : cols) {
-      if (col.exo)
-        for (const double x : (*col.exo)[k]) out += fmt::format(",{:.9g}", x);
-      else
-        for (const double x : (*col.human)[k]) out += fmt::format(",{:.9g}", x);
-    }
-    for (const auto* series : {&s.cuffForce, &s.cuffForceG, &s.cuffVelocityG})
-      for (const auto& f : *series) out += fmt::format(",{:.9g},{:.9g},{:.9g}", f[k][0], f[k][1], f[k][2]);
-    out += fmt::format(",{:.9g},{:.9g},{:.9g}", s.activationSq[k], s.torqueActivationSq[k], s.reserveSq[k]);
-    if (comfort) {
-      for (std::size_t c = 0; c < s.cuffNames.size(); ++c)
-        out += fmt::format(",{:.9g},{:.9g}", s.cuffPressure[c][k] / 1000.0, s.cuffShear[c][k] / 1000.0);
-      out += fmt::format(",{:.9g}", s.nullSpaceForce[k]);
-    }
-    out += '\n';
-  }
-  return out;
 }
 
 namespace {
@@ -417,6 +388,19 @@ std::string formatTable(const Scenario& sc, const json& summary, const std::vect
 
 }  // namespace
 
+long outputStride(const Scenario& s) {
+  if (s.outputPeriod <= 0) return 1;
+  return std::max(1L, std::lround(s.outputPeriod / s.controlPeriod));
+}
+
+std::optional<AtomicDirectory> makeTraceScratch(const Scenario& s, const std::optional<AtomicDirectory>& out) {
+  if (s.mode != RunMode::kCoSimulation) return std::nullopt;  // no human: no tracking deviation
+  // A temporary directory that is never committed: removed with its files when reset. Inside the
+  // output's temporary directory when there is one (the same disk as the run's other files).
+  const std::filesystem::path parent = out ? out->path() : std::filesystem::temp_directory_path();
+  return std::optional<AtomicDirectory>(std::in_place, parent / "human_traces");
+}
+
 CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ostream* progress) {
   std::vector<ControllerSpec> specs;
   if (opt.controllers.empty()) specs = sc.controllers;
@@ -434,10 +418,25 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
 
   // Job 0 is the human alone; jobs 1.. the controllers. Each job owns its world: the results do
   // not depend on the thread count.
+  // Each run streams its CSV into the directory as it goes (scenarios/reports/run_csv.h) and keeps
+  // only its metrics, the figures' samples and, on disk, the human's posture for the tracking
+  // deviation (docs/outputs.md "Streaming"); CompareOptions::keepRuns keeps the whole series.
+  std::optional<AtomicDirectory> scratch = makeTraceScratch(sc, dir);
+  const long stride = outputStride(sc);
+  auto recording = [&](std::size_t j, const std::string& name) {
+    RecordPlan rec;
+    rec.series = opt.keepRuns;
+    rec.previewPoints = dir && opt.plots && j > 0 ? kMaxPlotPoints : 0;
+    if (scratch && !opt.keepRuns) rec.humanTrace = scratch->path() / fmt::format("run{}.trace", j);
+    if (dir) rec.sinks.push_back(std::make_shared<CsvRunWriter>(dir->path() / (name + ".csv"), stride,
+                                                                CsvColumns{sc.outputColumns}));
+    return rec;
+  };
   std::vector<RunResult> results(specs.size() + 1);
   std::mutex mutex;
   parallelFor(results.size(), opt.threads, [&](std::size_t j) {
-    results[j] = j == 0 ? runHumanOnly(sc, opt.duration) : runController(sc, specs[j - 1], opt.duration);
+    results[j] = j == 0 ? runHumanOnly(sc, opt.duration, recording(j, "human_only"))
+                        : runController(sc, specs[j - 1], opt.duration, recording(j, specs[j - 1].name));
     std::lock_guard<std::mutex> lock(mutex);
     if (progress)
       *progress << fmt::format("  {:<10} {:<12} {:6.1f} s wall\n", results[j].controller, results[j].status,
@@ -477,6 +476,7 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
       paper["rows"][k] = {{"label", row.label}, {"ISE", row.ise}, {"ITSE", row.itse}, {"CE", row.ce}, {"ACM", row.acm}};
     summary["paper"] = paper;
   }
+  scratch.reset();  // the traces are paired: removed
 
   if (dir) {
     PlotReport plots;
@@ -495,9 +495,6 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   rep.summary = summary;
   rep.table = formatTable(sc, summary, names);
   if (dir) {
-    for (std::size_t i = 1; i < results.size(); ++i)
-      writeFileAtomically(dir->path() / (results[i].controller + ".csv"), formatCsv(results[i]));
-    if (results[0].withHuman) writeFileAtomically(dir->path() / "human_only.csv", formatCsv(results[0]));
     writeFileAtomically(dir->path() / "table.txt", rep.table);
     writeFileAtomically(dir->path() / "summary.json", summary.dump(2) + "\n");
     // The page reads the files just written, as `exozero view` does, inside the same atomic directory.

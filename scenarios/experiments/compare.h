@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_file.h"
+#include "scenarios/reports/run_csv.h"  // formatCsv
 #include "scenarios/run/runner.h"
 #include "scenarios/format/scenario.h"
 
@@ -43,8 +45,15 @@ nlohmann::json describeController(const ControllerSpec& spec,
                                   const std::vector<std::string>& jointNames = {kJointNames.begin(), kJointNames.end()});
 /// What each metric means (written into summary.json beside the numbers).
 nlohmann::json metricDefinitions();
-/// One CSV with units in the header.
-std::string formatCsv(const RunResult& run);
+/// RMS over time of |q_human(run) - q_human(base)| [rad], from the two runs' whole series in
+/// memory, else from their human traces on disk (RecordPlan::humanTrace); empty when neither
+/// has both or the two runs do not share their control instants.
+std::optional<double> calcTrackingDeviation(const RunResult& run, const RunResult& base);
+/// The run CSV's stride in control periods: output.period / control_period (1 by default).
+long outputStride(const Scenario& s);
+/// A temporary directory for the human traces of a comparison's runs (removed when destroyed,
+/// never committed), inside `out`'s temporary directory when set; empty for an exo-only scenario.
+std::optional<AtomicDirectory> makeTraceScratch(const Scenario& s, const std::optional<AtomicDirectory>& out);
 
 /// Runs everything; writes `out` atomically (a temporary directory renamed at the end) when set,
 /// with the figures when `plots` (summary.json's "plots" says whether they were rendered).

@@ -217,10 +217,18 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
       Scenario s = scenarios[si];
       s.subject = subjects[ji].params.name;
       s.subjectParams = subjects[ji].params;
-      const RunResult base = runHumanOnly(s, o.duration);
+      // Metrics online, the human's posture on disk for the tracking deviation.
+      const std::optional<AtomicDirectory> scratch = makeTraceScratch(s, std::nullopt);
+      auto recording = [&](const std::string& name) {
+        RecordPlan rec;
+        rec.series = false;
+        if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
+        return rec;
+      };
+      const RunResult base = runHumanOnly(s, o.duration, recording("human_only"));
       json metrics;
       for (const std::string& c : o.controllers) {
-        const RunResult r = runController(s, specFor(s, c), o.duration);
+        const RunResult r = runController(s, specFor(s, c), o.duration, recording(c));
         metrics[c] = reduceRun(calcRunSummary(r, base));
         if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
       }

@@ -27,10 +27,20 @@ std::string fingerprint(const std::string& text) { return fmt::format("{:016x}",
 
 json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const SweepOptions& opt,
             const human::HumanParams& subject, std::optional<double> frequency) {
-  const RunResult base = runHumanOnly(sc, opt.duration);
+  // Metrics online; the strap analysis keeps t and the cuff vectors (its spectrum needs the whole
+  // |f|); the human's posture goes to disk for the tracking deviation.
+  const std::optional<AtomicDirectory> scratch = makeTraceScratch(sc, std::nullopt);
+  auto recording = [&](const std::string& name, bool strap) {
+    RecordPlan rec;
+    rec.series = false;
+    rec.strapSeries = strap;
+    if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
+    return rec;
+  };
+  const RunResult base = runHumanOnly(sc, opt.duration, recording("human_only", false));
   json controllers = json::object();
   for (const ControllerSpec& spec : specs) {
-    const RunResult r = runController(sc, spec, opt.duration);
+    const RunResult r = runController(sc, spec, opt.duration, recording(spec.name, true));
     json m = calcRunSummary(r, base);
     m.erase("wall_time");  // the only number that differs between identical runs
     m["strap_analysis"] = analyzeRun(r, sc, opt.analysis);

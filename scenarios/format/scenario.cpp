@@ -588,11 +588,37 @@ coupling::FaultSpec readFault(const YamlView& v, const Scenario& s) {
   return coupling::faultDefaults(f, durationGiven);
 }
 
+void readOutput(const YamlView& v, Scenario& s) {
+  v.requireKnownKeys({"period", "columns"});
+  if (auto p = v.find("period")) {
+    s.outputPeriod = p->asDouble(s.controlPeriod, 3600.0, "s");
+    const double every = s.outputPeriod / s.controlPeriod;
+    if (std::abs(every - std::round(every)) > 1e-9 * every)
+      p->fail(fmt::format("expected a whole multiple of control_period ({} s), got {} s", s.controlPeriod,
+                          s.outputPeriod));
+  }
+  if (auto c = v.find("columns")) {
+    c->requireSequence();
+    if (c->size() == 0) c->fail("expected at least one column group (omit the key for every column)");
+    for (std::size_t i = 0; i < c->size(); ++i) {
+      const YamlView e = c->at(i);
+      const std::string g = e.asString();
+      const auto& groups = outputColumnGroups();
+      if (std::find(groups.begin(), groups.end(), g) == groups.end())
+        e.fail(fmt::format("unknown column group '{}'; expected one of: {}", g, fmt::join(groups, ", ")));
+      if (std::find(s.outputColumns.begin(), s.outputColumns.end(), g) != s.outputColumns.end())
+        e.fail(fmt::format("column group '{}' listed twice", g));
+      s.outputColumns.push_back(g);
+    }
+  }
+}
+
 Scenario readScenario(const YamlView& root) {
   root.requireKnownKeys({"name", "description", "mode", "duration", "control_period", "policy_period",
                          "seed", "integrator", "subject", "exo", "cuffs", "sensors",
                          "nominal_model_errors", "cuff_placement", "comfort", "initial_state", "human", "task",
-                         "disturbances", "controllers", "paper_table", "max_evaluations_per_period", "faults"});
+                         "disturbances", "controllers", "paper_table", "max_evaluations_per_period", "faults",
+                         "output"});
   Scenario s;
   s.file = root.file();
   s.name = std::filesystem::path(root.file()).stem().string();
@@ -767,6 +793,7 @@ Scenario readScenario(const YamlView& root) {
     v->requireSequence();
     for (std::size_t i = 0; i < v->size(); ++i) s.faults.push_back(readFault(v->at(i), s));
   }
+  if (auto v = root.find("output")) readOutput(*v, s);
   return s;
 }
 
@@ -1194,6 +1221,12 @@ nlohmann::json toJson(const Scenario& s) {
   }
   j["controllers"] = ctrl;
   if (!s.faults.empty()) j["faults"] = faultsJson(s.faults);
+  // Only when set, so that a scenario without it reads as before (summary.json unchanged).
+  if (s.outputPeriod > 0 || !s.outputColumns.empty()) {
+    j["output"] = json::object();
+    if (s.outputPeriod > 0) j["output"]["period"] = s.outputPeriod;
+    if (!s.outputColumns.empty()) j["output"]["columns"] = s.outputColumns;
+  }
   if (!s.paperTable.empty()) {
     json rows = json::object();
     for (const auto& [k, r] : s.paperTable)
@@ -1226,6 +1259,14 @@ nlohmann::json resolvedJson(const Scenario& s) {
                     {"spastic", h.reflex.enabled}};
   }
   return j;
+}
+
+const std::vector<std::string>& outputColumnGroups() {
+  static const std::vector<std::string> groups = {
+      "exo_q",  "human_q", "intended_q", "u_command", "u_applied", "tau_int_true", "tau_int_measured", "cuff_f",
+      "cuff_fG", "cuff_vG", "activation_sq_sum", "torque_activation_sq_sum", "reserve_sq_sum", "cuff_pressure",
+      "cuff_shear", "cuff_null_space_force"};
+  return groups;
 }
 
 }  // namespace exo::scenarios

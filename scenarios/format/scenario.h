@@ -149,6 +149,12 @@ struct Scenario {
   /// Injected faults (`faults:`, docs/faults.md), the kinds' defaults filled in; every controller
   /// run gets them, the human-alone baseline none.
   std::vector<coupling::FaultSpec> faults;
+  /// `output: {period, columns}`: the run CSV keeps every sample whose index is a multiple of
+  /// period / control_period (0: every control period, the default) and the listed column groups
+  /// (empty: all; scenarios/reports/run_csv.h csvColumnGroups). It decimates what is written,
+  /// never what is computed: the metrics use every control instant.
+  double outputPeriod{0};
+  std::vector<std::string> outputColumns;
   /// Optional: the paper's table for this scenario, keyed by our controller name.
   std::string paperTableName;
   std::map<std::string, PaperRow> paperTable;
@@ -214,6 +220,10 @@ nlohmann::json faultsJson(const std::vector<coupling::FaultSpec>& faults);
 
 /// What the loader derived and the run used: q(0), q'(0), clipped joints, exo link lengths.
 nlohmann::json resolvedJson(const Scenario& s);
+
+/// The column groups of the run CSV in file order, the names `output.columns` takes
+/// (scenarios/reports/run_csv.h writes them).
+const std::vector<std::string>& outputColumnGroups();
 
 /// The spec for `name` from the file, or the registry defaults if the file does not list it.
 ControllerSpec findControllerSpec(const Scenario& s, const std::string& name);

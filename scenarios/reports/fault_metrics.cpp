@@ -39,18 +39,14 @@ bool detects(const control::SafetyEvent& e, const coupling::FaultSpec& f, const 
   return false;
 }
 
-double maxCuffForce(const RunSeries& s, std::size_t k) {
-  double m = 0;
-  for (const auto& c : s.cuffForce) m = std::max(m, c[k].norm());
-  return m;
-}
-
 }  // namespace
 
 json faultSummaries(const RunResult& r) {
   json out = json::array();
   const RunSeries& s = r.series;
-  for (const coupling::FaultSpec& f : r.faults) {
+  const std::vector<FaultWindow>& windows = r.metrics.faultWindows();
+  for (std::size_t fi = 0; fi < r.faults.size(); ++fi) {
+    const coupling::FaultSpec& f = r.faults[fi];
     json e = {{"kind", coupling::toString(f.kind)}, {"at", f.at},
               {"duration", std::isfinite(f.duration) ? json(f.duration) : json(nullptr)}};
     e["target"] = f.target.empty() ? json(nullptr)
@@ -73,34 +69,14 @@ json faultSummaries(const RunResult& r) {
         break;
       }
     e["time_to_safe_state"] = tr ? json(tr->rampEnd - f.at) : json(nullptr);
-    // The wearer's side over [at, at + window].
-    double peakF = 0, sumF2 = 0, peakT = 0, sumT2 = 0, peakP = 0, peakS = 0, dev = 0;
-    bool range = false;
-    long n = 0;
+    // The wearer's side over [at, at + window] (RunMetrics accumulated it).
+    static const FaultWindow kNone{};
+    const FaultWindow& w = fi < windows.size() ? windows[fi] : kNone;
+    const double peakF = w.peakF, sumF2 = w.sumF2, peakT = w.peakT, sumT2 = w.sumT2, peakP = w.peakP,
+                 peakS = w.peakS, dev = w.dev;
+    const bool range = w.range;
+    const long n = w.n;
     const bool cuffs = !s.cuffNames.empty() && !s.cuffForce.empty();
-    for (std::size_t k = 0; k < s.t.size(); ++k) {
-      if (s.t[k] < f.at - 1e-9 || s.t[k] > f.at + kFaultWindow + 1e-9) continue;
-      ++n;
-      if (cuffs) {
-        double f2 = 0;
-        for (std::size_t c = 0; c < s.cuffForce.size(); ++c) {
-          const double fc = s.cuffForce[c][k].norm();
-          f2 = std::max(f2, fc * fc);
-          peakP = std::max(peakP, s.cuffPressure[c][k]);
-          peakS = std::max(peakS, s.cuffShear[c][k]);
-        }
-        peakF = std::max(peakF, std::sqrt(f2));
-        sumF2 += f2;
-      }
-      const double tau = s.tauTrue[k].norm();
-      peakT = std::max(peakT, tau);
-      sumT2 += tau * tau;
-      if (k < s.humanQ.size() && k < s.desiredQ.size() && r.withHuman)
-        dev = std::max(dev, (s.humanQ[k] - s.desiredQ[k]).cwiseAbs().maxCoeff());
-      for (int i = 0; i < s.exoQ[k].size() && static_cast<std::size_t>(i) < r.exoRanges.size(); ++i)
-        range = range || s.exoQ[k][i] < r.exoRanges[static_cast<std::size_t>(i)].lower ||
-                s.exoQ[k][i] > r.exoRanges[static_cast<std::size_t>(i)].upper;
-    }
     const double nan = std::nan("");
     const bool have = n > 0;
     e["peak_cuff_force"] = numberOrNull(have && cuffs ? peakF : nan);
@@ -120,14 +96,7 @@ json faultSummaries(const RunResult& r) {
     e["intention_deviation"] = numberOrNull(have && r.withHuman ? dev : nan);
     // The largest cuff force around the onset, for the campaign's figure.
     json trace = json::array();
-    if (cuffs && s.t.size() >= 2) {
-      const double dt = s.t[1] - s.t[0];
-      for (double tt = f.at - kFaultTraceBefore; tt <= f.at + kFaultWindow + 1e-9; tt += kFaultTraceStep) {
-        const long k = std::lround((tt - s.t.front()) / dt);
-        trace.push_back(k >= 0 && k < static_cast<long>(s.t.size()) ? json(maxCuffForce(s, static_cast<std::size_t>(k)))
-                                                                     : json(nullptr));
-      }
-    }
+    for (const double x : w.trace) trace.push_back(std::isnan(x) ? json(nullptr) : json(x));
     e["cuff_force_trace"] = {{"t0", f.at - kFaultTraceBefore}, {"dt", kFaultTraceStep}, {"peak_cuff_force", trace}};
     out.push_back(e);
   }

@@ -7,20 +7,16 @@
 
 namespace exo::scenarios {
 
-/// The window after a fault's onset the wearer's metrics are taken over [s] (issue 27: 0.5 s).
-inline constexpr double kFaultWindow = 0.5;
-/// The cuff-force trace kept per fault: from kFaultTraceBefore before the onset to the window's
-/// end, every kFaultTraceStep [s].
-inline constexpr double kFaultTraceBefore = 0.1;
-inline constexpr double kFaultTraceStep = 0.005;
+// The window after a fault's onset (kFaultWindow) and the cuff-force trace (kFaultTraceBefore,
+// kFaultTraceStep) are in scenarios/run/run_metrics.h, whose RunMetrics accumulates them online.
 
 /// One entry per injected fault: kind, target, at, duration, detected, detection_latency [s],
 /// detected_by (check and signal), reaction (the state after the detection), time_to_safe_state
 /// [s], and over [at, at + kFaultWindow]: peak_cuff_force and rms_cuff_force [N] (the largest over
 /// the cuffs), peak and rms interaction_torque [N m] (|tau_int|), peak_pressure and peak_shear
 /// [kPa] with the comfort thresholds they passed, range_exceeded (a joint left its range),
-/// intention_deviation [rad] (max), and cuff_force_trace. Window metrics are null without a
-/// recorded series.
+/// intention_deviation [rad] (max), and cuff_force_trace. Window metrics are null without
+/// recorded metrics (RunResult::metrics, accumulated online).
 nlohmann::json faultSummaries(const RunResult& r);
 
 /// {state, transitions, events, margins} of the run's safety layer.

@@ -10,6 +10,7 @@
 
 #include "core/types.h"
 #include "coupling/cuff_loads.h"
+#include "scenarios/run/run_metrics.h"  // the result structs, and their online accumulators
 
 namespace exo::scenarios {
 
@@ -18,11 +19,6 @@ double integrateTrapezoid(const std::vector<double>& t, const std::vector<double
 /// Zero-order-hold integral sum_{k<N} f_k (t_{k+1} - t_k).
 double integrateZeroOrderHold(const std::vector<double>& t, const std::vector<double>& f);
 
-struct ErrorMetrics {
-  double ise{0};   ///< int E'E dt (eq. 49) [N^2 m^2 s]
-  double itse{0};  ///< int t E'E dt (eq. 50) [N^2 m^2 s^2]
-  double acm{0};   ///< eq. 51 as written with x_d = 0: RMS(|E|) = sqrt(ISE / T) [N·m]
-};
 ErrorMetrics calcErrorMetrics(const std::vector<double>& t, const std::vector<ExoVector>& E);
 
 /// CE = int u'u dt (eq. 52) of a zero-order-hold torque [N^2 m^2 s].
@@ -32,11 +28,6 @@ double calcControlEnergy(const std::vector<double>& t, const std::vector<ExoVect
 /// mean absolute rate of change of the command summed over joints [N·m/s].
 double calcChatteringIndex(const std::vector<double>& t, const std::vector<ExoVector>& u);
 
-struct ForceMetrics {
-  double ise{0};   ///< int |f|^2 dt [N^2 s]
-  double rms{0};   ///< sqrt(ISE / T) [N]
-  double peak{0};  ///< max |f| [N]
-};
 ForceMetrics calcForceMetrics(const std::vector<double>& t, const std::vector<Vector3>& f);
 
 /// sqrt(1/T int |a - b|^2 dt): RMS of a difference of human postures (joint tracking error [rad]).
@@ -49,9 +40,6 @@ double calcMuscleEffort(const std::vector<double>& t, const std::vector<double>&
 /// The human's effort over every actuator, each activation normalised by that actuator's own
 /// capacity (muscles: F0, torque actuators: their torque limit, reserves: reserve_max_torque) and
 /// squared, integrated over time (trapezoidal) [s]; and its parts.
-struct EffortMetrics {
-  double total{0}, muscles{0}, torque_actuators{0}, reserves{0};  ///< [s]
-};
 EffortMetrics calcEffort(const std::vector<double>& t, const std::vector<double>& muscleSq,
                          const std::vector<double>& torqueActuatorSq, const std::vector<double>& reserveSq);
 
@@ -62,9 +50,6 @@ double calcReserveShare(const std::vector<double>& t, const std::vector<double>&
 
 /// The human's deviation from its own intended motion: RMS over time of |q - q_intended|
 /// (5-vector norm) and the largest single-joint deviation max_k max_j |q_j - q_intended,j| [rad].
-struct IntentionDeviation {
-  double rms{0}, max{0};
-};
 IntentionDeviation calcIntentionDeviation(const std::vector<double>& t, const std::vector<Vector5>& q,
                                           const std::vector<Vector5>& intended);
 // Cuff contact stress and the null-space cuff load are computed per instant by the run path
@@ -74,10 +59,6 @@ using coupling::calcCuffStress;
 
 /// Distribution of a stress over a run against two thresholds: RMS (trapezoidal) and peak [Pa],
 /// time above each threshold (left-rectangle sum over the control periods) [s].
-struct StressMetrics {
-  double rms{0}, peak{0};
-  double timeAboveDiscomfort{0}, timeAbovePain{0};
-};
 StressMetrics calcStressMetrics(const std::vector<double>& t, const std::vector<double>& stress,
                                 double discomfort, double pain);
 

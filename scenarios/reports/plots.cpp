@@ -119,8 +119,17 @@ std::vector<std::string> jointHeader(const std::vector<std::string>& joints, con
   return h;
 }
 
+}  // namespace
+
+const RunSeries& plottedSeries(const RunResult& r) {
+  const bool whole = r.metrics.samples() > 0 && r.series.t.size() == static_cast<std::size_t>(r.metrics.samples());
+  return whole || r.preview.t.empty() ? r.series : r.preview;
+}
+
+namespace {
+
 std::string formatRunData(const RunResult& r, Columns& cols) {
-  const RunSeries& s = r.series;
+  const RunSeries& s = plottedSeries(r);
   const std::vector<std::string>& joints = s.exoJoints;
   cols = Columns::forJoints(static_cast<int>(joints.size()));
   std::vector<std::string> h = {"t[s]"};
@@ -209,10 +218,10 @@ fs::path findOnPath(const std::string& program) {
 }
 
 std::vector<std::size_t> calcDecimation(std::size_t n, std::size_t maxPoints) {
-  EXO_THROW_UNLESS(maxPoints >= 2, "plots: at least 2 points per curve, got {}", maxPoints);
+  EXO_THROW_UNLESS(maxPoints >= 3, "plots: at least 3 points per curve, got {}", maxPoints);
   std::vector<std::size_t> idx;
   if (n == 0) return idx;
-  const std::size_t stride = n <= maxPoints ? 1 : (n - 1 + maxPoints - 3) / (maxPoints - 2);
+  const std::size_t stride = calcDecimationStride(n, maxPoints);
   for (std::size_t k = 0; k < n; k += stride) idx.push_back(k);
   if (idx.back() != n - 1) idx.push_back(n - 1);
   return idx;
@@ -224,7 +233,7 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
   const fs::path plotsDir = runDir / "plots";
   std::vector<const RunResult*> runs;
   for (const RunResult* r : allRuns)
-    if (!r->series.t.empty()) runs.push_back(r);
+    if (!plottedSeries(*r).t.empty()) runs.push_back(r);
   if (runs.empty()) {
     rep.reason = "no run has any samples";
     return rep;
@@ -236,15 +245,16 @@ PlotReport writeComparisonPlots(const fs::path& runDir, const std::string& scena
   for (std::size_t i = 0; i < runs.size(); ++i)
     writeFileAtomically(plotsDir / "data" / (runs[i]->controller + ".dat"), formatRunData(*runs[i], cols[i]));
   const RunResult* longest = *std::max_element(runs.begin(), runs.end(), [](const RunResult* a, const RunResult* b) {
-    return a->series.t.size() < b->series.t.size();
+    return plottedSeries(*a).t.back() < plottedSeries(*b).t.back();
   });
   std::vector<std::string> ih = {"t[s]"};
   const std::vector<std::string> humanJoints(kJointNames.begin(), kJointNames.end());
   for (const auto& h : jointHeader(humanJoints, "intended_q", "rad")) ih.push_back(h);
+  const RunSeries& ls = plottedSeries(*longest);
   writeFileAtomically(plotsDir / "data" / "intended.dat",
-                      formatData(ih, longest->series.t.size(), [&](std::size_t k, std::string& out) {
-                        out += fmt::format("{:.6f}", longest->series.t[k]);
-                        appendVec(out, longest->series.desiredQ[k]);
+                      formatData(ih, ls.t.size(), [&](std::size_t k, std::string& out) {
+                        out += fmt::format("{:.6f}", ls.t[k]);
+                        appendVec(out, ls.desiredQ[k]);
                       }));
   auto dataFile = [](const RunResult* r) { return "data/" + r->controller + ".dat"; };
 

@@ -65,8 +65,13 @@ std::filesystem::path findOnPath(const std::string& program);
 std::string renderFigure(const std::filesystem::path& gnuplot, const std::filesystem::path& plotsDir,
                          const std::string& stem);
 
-/// Indices 0 = k_0 < k_1 < ... = n-1 with a constant stride, at most maxPoints of them.
+/// Indices 0 = k_0 < k_1 < ... = n-1 with a constant stride (calcDecimationStride), at most
+/// maxPoints (>= 3) of them.
 std::vector<std::size_t> calcDecimation(std::size_t n, std::size_t maxPoints);
+
+/// The samples a run's figures draw: its whole series when kept, else its preview (the samples
+/// calcDecimation picks of a run of the planned length, RecordPlan::previewPoints).
+const RunSeries& plottedSeries(const RunResult& r);
 
 /// Writes the data and scripts into `runDir/plots` and renders them with gnuplot when it is on
 /// PATH. `runs` are the controllers' runs in compare order (not the human-only baseline). A

@@ -20,6 +20,9 @@ namespace {
 
 constexpr std::size_t kMaxPlotPoints = 1500;  // per curve; a constant stride keeps the shape
 constexpr double kViewerFrameRate = 25.0;     // key frames per second of the 3D viewer [1/s]
+/// At most this many key frames per controller (a long run's viewer steps more coarsely, so the
+/// page stays a few megabytes): 2 minutes at kViewerFrameRate.
+constexpr double kMaxViewerFrames = 3000.0;
 
 /// x rounded to `digits` significant digits (the page shows 4; the file stays small), or null.
 json rounded(double x, int digits = 5) {
@@ -63,16 +66,29 @@ json tableJson(const std::string& title, const std::vector<Column>& columns, con
 
 // ---- run directories (compare / run) -------------------------------------------------------
 
+/// A run CSV read back: only the rows the page shows (the plots' and the viewer's), the others
+/// scanned past.
 struct RunCsv {
   std::string controller;
   CsvTable csv;
   fs::path file;
   int column(const std::string& name) const { return csv.findColumn(name + " "); }
+  std::size_t rows() const { return csv.totalRows; }
+  /// Row `row` of the file (past the end: the last row).
   double value(std::size_t row, int col) const {
-    const auto& r = csv.rows[std::min(row, csv.rows.size() - 1)];
+    const auto& r = csv.row(std::min(row, csv.totalRows - 1));
     return col >= 0 ? r[static_cast<std::size_t>(col)] : NAN;
   }
 };
+
+/// The rows the plots show of runs whose longest has `rows` rows: a constant stride, the last row kept.
+std::vector<std::size_t> plotRows(std::size_t rows) {
+  const std::size_t stride = std::max<std::size_t>(1, (rows + kMaxPlotPoints - 1) / kMaxPlotPoints);
+  std::vector<std::size_t> idx;
+  for (std::size_t k = 0; k < rows; k += stride) idx.push_back(k);
+  if (rows > 0 && idx.back() != rows - 1) idx.push_back(rows - 1);
+  return idx;
+}
 
 json runTables(const json& summary, const fs::path& file, const std::vector<std::string>& controllers,
                const std::vector<std::string>& cuffs) {
@@ -109,21 +125,18 @@ json runFigures(const std::vector<RunCsv>& runs, const std::vector<std::string>&
   static const char* const kJoints[] = {"shoulder_flexion", "shoulder_abduction", "shoulder_rotation",
                                         "elbow_flexion", "pronation"};
   std::size_t rows = 0;
-  for (const auto& r : runs) rows = std::max(rows, r.csv.rows.size());
-  const std::size_t stride = std::max<std::size_t>(1, (rows + kMaxPlotPoints - 1) / kMaxPlotPoints);
-  std::vector<std::size_t> idx;
-  for (std::size_t k = 0; k < rows; k += stride) idx.push_back(k);
-  if (rows > 0 && idx.back() != rows - 1) idx.push_back(rows - 1);
+  for (const auto& r : runs) rows = std::max(rows, r.rows());
+  const std::vector<std::size_t> idx = plotRows(rows);
   const RunCsv* longest = &runs.front();
   for (const auto& r : runs)
-    if (r.csv.rows.size() > longest->csv.rows.size()) longest = &r;
+    if (r.rows() > longest->rows()) longest = &r;
   const int tCol = longest->column("t");
   json t = json::array();
   for (std::size_t k : idx) t.push_back(rounded(longest->value(k, tCol), 7));
 
   auto seriesOf = [&](const RunCsv& r, auto&& valueAt) {
     json v = json::array();
-    for (std::size_t k : idx) v.push_back(k < r.csv.rows.size() ? rounded(valueAt(k)) : json(nullptr));
+    for (std::size_t k : idx) v.push_back(k < r.rows() ? rounded(valueAt(k)) : json(nullptr));
     return v;
   };
   auto jointFigure = [&](const std::string& title, const std::string& prefix, const std::string& unit,
@@ -186,7 +199,8 @@ json runFigures(const std::vector<RunCsv>& runs, const std::vector<std::string>&
 
 /// The 3D viewer's data: the bodies' meshes and, per controller, their poses, the cuffs' origins
 /// and forces (in ground) at kViewerFrameRate.
-json runMotion(const fs::path& summaryFile, const json& summary, const std::vector<RunCsv>& runs) {
+json runMotion(const fs::path& summaryFile, const json& summary, const std::vector<RunCsv>& runs,
+               const std::vector<std::size_t>& frames) {
   RunGeometry geometry(summaryFile, summary);
   json nodes = json::array();
   for (const auto& n : geometry.nodes()) {
@@ -200,14 +214,6 @@ json runMotion(const fs::path& summaryFile, const json& summary, const std::vect
   const std::vector<std::string>& cuffs = geometry.cuffNames();
   const RunCsv& ref = runs.front();
   const int tCol = ref.column("t");
-  std::vector<std::size_t> frames;
-  double next = -1e300;
-  for (std::size_t k = 0; k < ref.csv.rows.size(); ++k) {
-    const double t = ref.value(k, tCol);
-    if (t + 1e-12 < next && k + 1 != ref.csv.rows.size()) continue;
-    next = t + 1.0 / kViewerFrameRate;
-    frames.push_back(k);
-  }
   json times = json::array();
   for (std::size_t k : frames) times.push_back(rounded(ref.value(k, tCol), 7));
   static const char* const kJoints[] = {"shoulder_flexion", "shoulder_abduction", "shoulder_rotation",
@@ -258,13 +264,44 @@ json runPage(const fs::path& dir, const json& summary) {
                    file.string());
   const std::vector<std::string> cuffs = strings(summary.value("cuff_order", json::array()));
   const json& sc = require(summary, "scenario", file, "the resolved scenario");
-  std::vector<RunCsv> runs;
+  // The CSVs are scanned first (rows, the first one's end time), then read keeping only the rows
+  // shown: the plots' and, chosen from the first run's times as it is read, the viewer's frames.
+  std::vector<CsvScan> scans;
+  std::size_t rows = 0;
   for (const auto& c : controllers) {
     const fs::path csv = dir / (c + ".csv");
     EXO_THROW_UNLESS(fs::exists(csv), "{}: missing (expected the time series of controller '{}')", csv.string(), c);
-    runs.push_back({c, readCsvTable(csv), csv});
-    EXO_THROW_UNLESS(!runs.back().csv.rows.empty() && runs.back().column("t") >= 0,
+    scans.push_back(scanCsv(csv));
+    const CsvScan& sc0 = scans.back();
+    EXO_THROW_UNLESS(std::any_of(sc0.header.begin(), sc0.header.end(), [](const std::string& h) { return h.rfind("t ", 0) == 0; }),
                      "{}: expected a header with 't [s]' and at least one row", csv.string());
+    rows = std::max(rows, sc0.rows);
+  }
+  const std::vector<std::size_t> shown = plotRows(rows);
+  const double frameStep = scans.front().lastFirst / kMaxViewerFrames > 1.0 / kViewerFrameRate
+                               ? scans.front().lastFirst / kMaxViewerFrames
+                               : 1.0 / kViewerFrameRate;
+  std::vector<std::size_t> frames;
+  std::vector<RunCsv> runs;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const fs::path csv = dir / (controllers[i] + ".csv");
+    const std::size_t n = scans[i].rows;
+    auto listed = [](const std::vector<std::size_t>& v, std::size_t k) { return std::binary_search(v.begin(), v.end(), k); };
+    double next = -1e300;
+    auto keep = [&](std::size_t k, double t) {
+      bool frame = false;
+      if (i == 0) {  // the viewer's frames, from the first run's times
+        if (!(t + 1e-12 < next && k + 1 != n)) {
+          next = t + frameStep;
+          frames.push_back(k);
+          frame = true;
+        }
+      } else {
+        frame = listed(frames, k);
+      }
+      return frame || k + 1 == n || listed(shown, k);
+    };
+    runs.push_back({controllers[i], readCsvTable(csv, keep), csv});
   }
   json page;
   page["kind"] = "run";
@@ -276,8 +313,17 @@ json runPage(const fs::path& dir, const json& summary) {
   page["t"] = plots["t"];
   page["figures"] = plots["figures"];
   page["notes"] = json::array();
-  if (sc.value("mode", std::string("cosim")) == "cosim") {
-    page["motion"] = runMotion(file, summary, runs);
+  // The viewer needs the joint angles and the ground-frame cuff forces (output.columns may leave them out).
+  bool viewerColumns = true;
+  for (const auto& r : runs) {
+    viewerColumns = viewerColumns && r.csv.findColumn("exo_q_") >= 0 && r.csv.findColumn("human_q_") >= 0;
+    for (const auto& c : cuffs) viewerColumns = viewerColumns && r.csv.findColumn("cuff_" + c + "_fGx ") >= 0;
+  }
+  if (sc.value("mode", std::string("cosim")) == "cosim" && !viewerColumns) {
+    page["notes"].push_back("No 3D viewer: the CSVs lack the joint angles or the ground-frame cuff forces "
+                            "(the scenario's output.columns left them out).");
+  } else if (sc.value("mode", std::string("cosim")) == "cosim") {
+    page["motion"] = runMotion(file, summary, runs, frames);
   } else {
     page["notes"].push_back("No 3D viewer: an exo-only run has no human and no cuffs.");
   }

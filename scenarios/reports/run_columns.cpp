@@ -3,65 +3,36 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "scenarios/reports/run_csv.h"
 
 namespace exo::scenarios {
 
 std::vector<RunColumn> runColumns(const RunResult& r) {
   const RunSeries& s = r.series;
   const std::size_t n = s.t.size();
+  // The same columns as the run CSV (scenarios/reports/run_csv.h), in its order.
+  const std::vector<RunColumnSpec> specs = runColumnSpecs(s.layout(r.controller));
   std::vector<RunColumn> out;
-  out.push_back({"t", "s", s.t});
-  // The same columns as formatCsv (compare.cpp), in its order.
-  const bool exo = r.controller != "human_only";
-  const std::vector<std::string> humanJoints(kJointNames.begin(), kJointNames.end());
-  auto joints = [&](const auto& v, const std::vector<std::string>& names, const char* prefix, const char* unit) {
-    EXO_DEMAND(v.size() == n, "series {} has {} samples, t has {}", prefix, v.size(), n);
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      RunColumn c{fmt::format("{}_{}", prefix, names[i]), unit, {}};
-      c.values.reserve(n);
-      for (const auto& x : v) c.values.push_back(x[static_cast<Eigen::Index>(i)]);
-      out.push_back(std::move(c));
-    }
-  };
-  if (exo) joints(s.exoQ, s.exoJoints, "exo_q", "rad");
-  joints(s.humanQ, humanJoints, "human_q", "rad");
-  joints(s.desiredQ, humanJoints, "intended_q", "rad");
-  if (exo) {
-    joints(s.uCommand, s.exoJoints, "u_command", "N m");
-    joints(s.uApplied, s.exoJoints, "u_applied", "N m");
-    joints(s.tauTrue, s.exoJoints, "tau_int_true", "N m");
-    joints(s.tauMeasured, s.exoJoints, "tau_int_measured", "N m");
+  for (const RunColumnSpec& c : specs) {
+    out.push_back({c.name, c.unit, {}});
+    out.back().values.reserve(n);
   }
-  auto vectors = [&](const std::vector<std::vector<Vector3>>& v, const char* tag, const char* unit) {
-    for (std::size_t c = 0; c < s.cuffNames.size(); ++c)
-      for (int a = 0; a < 3; ++a) {
-        RunColumn col{fmt::format("cuff_{}_{}{}", s.cuffNames[c], tag, "xyz"[a]), unit, {}};
-        col.values.reserve(n);
-        for (const auto& x : v[c]) col.values.push_back(x[a]);
-        out.push_back(std::move(col));
-      }
-  };
-  vectors(s.cuffForce, "f", "N");
-  vectors(s.cuffForceG, "fG", "N");
-  vectors(s.cuffVelocityG, "vG", "m/s");
-  out.push_back({"activation_sq_sum", "-", s.activationSq});
-  out.push_back({"torque_activation_sq_sum", "-", s.torqueActivationSq});
-  out.push_back({"reserve_sq_sum", "-", s.reserveSq});
-  if (s.cuffPressure.size() == s.cuffNames.size() && !s.cuffNames.empty()) {
-    for (std::size_t c = 0; c < s.cuffNames.size(); ++c) {
-      RunColumn p{fmt::format("cuff_{}_pressure", s.cuffNames[c]), "kPa", {}};
-      RunColumn sh{fmt::format("cuff_{}_shear", s.cuffNames[c]), "kPa", {}};
-      for (double x : s.cuffPressure[c]) p.values.push_back(x / 1000.0);
-      for (double x : s.cuffShear[c]) sh.values.push_back(x / 1000.0);
-      out.push_back(std::move(p));
-      out.push_back(std::move(sh));
-    }
-    out.push_back({"cuff_null_space_force", "N", s.nullSpaceForce});
+  for (std::size_t k = 0; k < n; ++k) {
+    const RunSample x = s.sample(k);
+    for (std::size_t i = 0; i < specs.size(); ++i) out[i].values.push_back(columnValue(x, specs[i]));
   }
   if (s.gainK1.size() == n && n > 0) {
-    joints(s.gainK1, s.exoJoints, "gain_k1", "N m");
-    joints(s.gainK2, s.exoJoints, "gain_k2", "N^0.5 m^0.5");
-    joints(s.gainK3, s.exoJoints, "gain_k3", "-");
+    auto joints = [&](const std::vector<ExoVector>& v, const char* prefix, const char* unit) {
+      for (std::size_t i = 0; i < s.exoJoints.size(); ++i) {
+        RunColumn c{fmt::format("{}_{}", prefix, s.exoJoints[i]), unit, {}};
+        c.values.reserve(n);
+        for (const auto& x : v) c.values.push_back(x[static_cast<Eigen::Index>(i)]);
+        out.push_back(std::move(c));
+      }
+    };
+    joints(s.gainK1, "gain_k1", "N m");
+    joints(s.gainK2, "gain_k2", "N^0.5 m^0.5");
+    joints(s.gainK3, "gain_k3", "-");
   }
   return out;
 }

@@ -45,21 +45,21 @@ Episode::Episode(RunPlan plan) : m_plan(std::move(plan)), m_wall0(std::chrono::s
                  p.human ? p.human->activations0 : human::MuscleVector::Zero(),
                  p.human ? p.human->torqueActivations0 : human::TorqueActuatorVector::Zero());
 
-  RunSeries& ser = m_result.series;
-  ser.exoJoints = p.world.exo.jointNames;
+  RunLayout layout{m_result.controller, p.world.exo.jointNames, {}};
   if (p.world.withExo && p.world.withHuman)
-    for (const auto& st : p.world.straps) ser.cuffNames.push_back(st.name), m_result.cuffFrames.push_back(st.exoFrame);
-  ser.cuffForce.resize(ser.cuffNames.size());
-  ser.cuffPressure.resize(ser.cuffNames.size());
-  ser.cuffShear.resize(ser.cuffNames.size());
-  ser.cuffForceG.resize(ser.cuffNames.size());
-  ser.cuffVelocityG.resize(ser.cuffNames.size());
+    for (const auto& st : p.world.straps) layout.cuffNames.push_back(st.name), m_result.cuffFrames.push_back(st.exoFrame);
+  m_result.series = RunSeries(layout);
   if (p.record) {
-    const auto n = static_cast<std::size_t>(p.periods + 1);
-    for (auto* v : {&ser.exoQ, &ser.uCommand, &ser.uApplied, &ser.tauTrue, &ser.tauMeasured}) v->reserve(n);
-    for (auto* v : {&ser.humanQ, &ser.desiredQ}) v->reserve(n);
-    ser.t.reserve(n);
-    ser.activationSq.reserve(n);
+    m_recorder = std::make_unique<RunRecorder>(
+        p.recording, layout, RunMetrics(layout, p.comfort, p.world.withHuman, p.world.faults, p.world.exo.limits),
+        static_cast<std::size_t>(p.periods + 1));
+    const std::size_t nc = layout.cuffNames.size();
+    for (auto* v : {&m_sample.cuffForce, &m_sample.cuffForceG, &m_sample.cuffVelocityG}) v->resize(nc);
+    m_sample.cuffPressure.resize(nc);
+    m_sample.cuffShear.resize(nc);
+    const auto rows = 6 * static_cast<Eigen::Index>(p.world.straps.size());
+    m_Jstack.resize(rows, m_world->numExoJoints());
+    m_Wstack.resize(rows);
   }
   beginInstant();
 }
@@ -84,59 +84,63 @@ const Observation& Episode::observe() {
 }
 
 void Episode::record(double t, const ExoVector& u, const Observation& obs) {
-  RunSeries& ser = m_result.series;
+  RunSample& x = m_sample;
   const coupling::TruthSnapshot& tr = m_world->truth();
   const bool withExo = m_stack != nullptr;
-  if (withExo && m_result.controller == "aitsmc") {
+  x.k = m_k;
+  x.hasGains = withExo && m_result.controller == "aitsmc";
+  if (x.hasGains) {
     const control::ControllerDiagnostics& d = m_stack->controller().diagnostics();
-    ser.gainK1.push_back(d.k1);
-    ser.gainK2.push_back(d.k2);
-    ser.gainK3.push_back(d.k3);
+    x.gainK1 = d.k1;
+    x.gainK2 = d.k2;
+    x.gainK3 = d.k3;
   }
-  ser.t.push_back(t);
-  ser.exoQ.push_back(tr.exoQ);  // human-only: no exo (zeros)
+  x.t = t;
+  x.exoQ = tr.exoQ;  // human-only: no exo (zeros)
   if (m_human) {
-    ser.humanQ.push_back(tr.humanQ);
-    ser.desiredQ.push_back(m_plan.human->motion.evaluate(t).q);
+    x.humanQ = tr.humanQ;
+    x.desiredQ = m_plan.human->motion.evaluate(t).q;
   } else {  // exo alone: no human (zeros), the posture q(0) stands for the intended one
-    ser.humanQ.push_back(Vector5::Zero());
-    ser.desiredQ.push_back(m_plan.q0);
+    x.humanQ = Vector5::Zero();
+    x.desiredQ = m_plan.q0;
   }
-  ser.uCommand.push_back(u);
-  ser.tauTrue.push_back(tr.tauInt);  // zero without the exo
-  ser.tauMeasured.push_back(obs.tauInt);
-  if (withExo && m_human) {
-    const auto n = static_cast<Eigen::Index>(tr.cuffs.size());
-    Eigen::MatrixXd Jstack(6 * n, m_world->numExoJoints());
-    Eigen::VectorXd Wstack(6 * n);
+  x.uCommand = u;
+  x.tauTrue = tr.tauInt;  // zero without the exo
+  x.tauMeasured = obs.tauInt;
+  x.hasCuffs = withExo && m_human;
+  if (x.hasCuffs) {
     for (std::size_t c = 0; c < tr.cuffs.size(); ++c) {
       const coupling::CuffWrench& w = tr.cuffs[c];
-      ser.cuffForce[c].push_back(w.w_C.tail<3>());
-      ser.cuffForceG[c].push_back(w.force_G);
-      ser.cuffVelocityG[c].push_back(tr.cuffVelocityG[c]);
+      x.cuffForce[c] = w.w_C.tail<3>();
+      x.cuffForceG[c] = w.force_G;
+      x.cuffVelocityG[c] = tr.cuffVelocityG[c];
       const coupling::StrapParams& sp = m_plan.world.straps[c];
       const coupling::CuffStress st = coupling::calcCuffStress(w.w_C, sp.contactWidth, sp.contactDiameter);
-      ser.cuffPressure[c].push_back(st.pressure);
-      ser.cuffShear[c].push_back(st.shear);
+      x.cuffPressure[c] = st.pressure;
+      x.cuffShear[c] = st.shear;
       const auto r = 6 * static_cast<Eigen::Index>(c);
-      Jstack.middleRows<6>(r) = tr.cuffJacobians[c];
-      Wstack.segment<3>(r) = w.torque_G;
-      Wstack.segment<3>(r + 3) = w.force_G;
+      m_Jstack.middleRows<6>(r) = tr.cuffJacobians[c];
+      m_Wstack.segment<3>(r) = w.torque_G;
+      m_Wstack.segment<3>(r + 3) = w.force_G;
     }
-    ser.nullSpaceForce.push_back(coupling::calcNullSpaceWrenchNorm(Jstack, Wstack, coupling::kNullSpaceLengthScale));
+    x.nullSpaceForce = coupling::calcNullSpaceWrenchNorm(m_Jstack, m_Wstack, coupling::kNullSpaceLengthScale);
   }
   if (m_human) {
-    ser.activationSq.push_back(tr.activations.squaredNorm());
-    ser.torqueActivationSq.push_back(tr.torqueActivations.squaredNorm());
-    ser.reserveSq.push_back(m_humanControls.reserve.squaredNorm());
+    x.activationSq = tr.activations.squaredNorm();
+    x.torqueActivationSq = tr.torqueActivations.squaredNorm();
+    x.reserveSq = m_humanControls.reserve.squaredNorm();
     // The plan in force over the period that just ended (zero at t = 0).
     const human::StaticOptimizationResult& so = m_human->lastSolution();
-    ser.reserveTorque.push_back(so.reserve_torque.cwiseAbs().sum());
-    ser.humanTorque.push_back(so.actuator_torque.cwiseAbs().sum() + so.reserve_torque.cwiseAbs().sum());
+    x.reserveTorque = so.reserve_torque.cwiseAbs().sum();
+    x.humanTorque = so.actuator_torque.cwiseAbs().sum() + so.reserve_torque.cwiseAbs().sum();
   } else {
-    for (auto* v : {&ser.activationSq, &ser.torqueActivationSq, &ser.reserveSq, &ser.reserveTorque, &ser.humanTorque})
-      v->push_back(0.0);
+    x.activationSq = x.torqueActivationSq = x.reserveSq = x.reserveTorque = x.humanTorque = 0.0;
   }
+}
+
+void Episode::emit() {
+  m_sample.uApplied = m_stack ? m_world->appliedExoTorque() : ExoVector::Zero(m_world->numExoJoints());
+  m_recorder->add(m_sample);
 }
 
 void Episode::advance() {
@@ -147,11 +151,10 @@ void Episode::advance() {
   // A missed control cycle (a fault): the controller does not run, the drives hold the last command.
   if (m_stack) u = m_world->faults().missedCycle(t) ? m_lastCommand : m_stack->controller().update(obs);
   m_lastCommand = u;
-  if (m_plan.record) record(t, u, obs);
+  if (m_recorder) record(t, u, obs);
   m_observed = false;
-  RunSeries& ser = m_result.series;
   if (m_k == m_plan.periods) {
-    if (m_plan.record) ser.uApplied.push_back(m_stack ? m_world->appliedExoTorque() : ExoVector::Zero(m_world->numExoJoints()));
+    if (m_recorder) emit();
     m_finished = true;
     return;
   }
@@ -170,7 +173,7 @@ void Episode::advance() {
   }
   const coupling::StepStatus status = m_world->step();
   ++m_k;
-  if (m_plan.record) ser.uApplied.push_back(m_stack ? m_world->appliedExoTorque() : ExoVector::Zero(m_world->numExoJoints()));
+  if (m_recorder) emit();
   if (status != coupling::StepStatus::kOk) {
     m_result.status = coupling::toString(status);
     m_result.message = m_world->statusMessage();
@@ -197,6 +200,10 @@ bool Episode::checkIntention() {
 }
 
 RunResult Episode::takeResult() {
+  if (m_recorder) {
+    m_recorder->finish(m_result);
+    m_recorder.reset();
+  }
   if (m_stack) {
     const control::SafetyLayer& sl = m_stack->safety();
     m_result.safetyEvents = sl.events();

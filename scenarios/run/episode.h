@@ -18,6 +18,7 @@
 #include "coupling/world.h"
 #include "human_model/motor_control.h"
 #include "scenarios/run/plan.h"
+#include "scenarios/run/run_recorder.h"
 #include "scenarios/run/run_result.h"
 
 namespace exo::scenarios {
@@ -55,7 +56,10 @@ class Episode {
 
  private:
   void beginInstant();
+  /// Fills m_sample with the instant's state and command (its applied torque comes after the step).
   void record(double t, const ExoVector& u, const Observation& obs);
+  /// Completes m_sample with the torque applied over the period and hands it to the recorder.
+  void emit();
   /// Ends the run with status human_off_intention when the human is further than the plan's
   /// deviation limit from its intended posture on any joint; true when it did.
   bool checkIntention();
@@ -73,6 +77,10 @@ class Episode {
   bool m_spasms{false};   ///< the run has spasm faults
   bool m_spasmOn{false};  ///< a spasm acted over the last period
   RunResult m_result;
+  std::unique_ptr<RunRecorder> m_recorder;  ///< null when the plan records nothing
+  RunSample m_sample;                       ///< this instant's, sized once
+  Eigen::MatrixXd m_Jstack;                 ///< stacked cuff Jacobians (null-space force), sized once
+  Eigen::VectorXd m_Wstack;                 ///< stacked cuff wrenches, sized once
   std::chrono::steady_clock::time_point m_wall0;
 };
 

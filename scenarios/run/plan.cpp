@@ -111,6 +111,7 @@ RunPlan compilePlan(const Scenario& s, PlanOptions opt) {
   p.policyPeriod = s.policyPeriod;
   p.periods = std::lround(duration / s.controlPeriod);
   p.record = opt.record;
+  p.recording = std::move(opt.recording);
 
   p.world = resolveWorldParams(s, withExo, withHuman);
   setInitialState(p, init.q, init.qdot);

@@ -24,6 +24,7 @@
 #include "human_model/motor_control.h"
 #include "scenarios/format/scenario.h"
 #include "scenarios/format/time_function.h"
+#include "scenarios/run/recorder.h"
 
 namespace exo::scenarios {
 
@@ -72,7 +73,10 @@ struct RunPlan {
   std::vector<LoadPlan> loads;       ///< one per WorldParams::loads entry, same order
   std::optional<HumanPlan> human;    ///< co-simulation only
   std::optional<ControllerPlan> controller;  ///< empty: the human alone (no exo)
-  bool record{true};                 ///< keep the RunSeries (training and benchmarks turn it off)
+  /// Record the run: its metrics online and what `recording` asks for (training and benchmarks
+  /// turn it off: nothing recorded, no metrics).
+  bool record{true};
+  RecordPlan recording;              ///< with `record`: the series, preview, trace and sinks kept
   coupling::ComfortThresholds comfort;  ///< the scenario's, for the comfort metrics
   /// The run ends with status human_off_intention when the human is further than this from its
   /// intended posture on any joint [rad] (scenario key human.deviation_limit).
@@ -86,6 +90,7 @@ struct PlanOptions {
   std::string gainSource;                    ///< aitsmc with `policy`: its name in the results
   std::optional<double> duration;            ///< [s]; default the scenario's
   bool record{true};
+  RecordPlan recording;                      ///< RunPlan::recording
 };
 
 /// The world of a scenario (exo adjusted to the subject and cuff placement, subject, cuffs,

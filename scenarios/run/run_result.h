@@ -1,6 +1,7 @@
 #pragma once
 /// What one run of the loop (scenarios/run/episode.h) leaves: its status and the recorded time
 /// series the metrics, the CSV files and the figures are made of.
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,8 @@
 #include "core/types.h"
 #include "coupling/coupling_params.h"
 #include "coupling/world.h"
+#include "scenarios/run/recorder.h"
+#include "scenarios/run/run_metrics.h"
 
 namespace exo::scenarios {
 
@@ -46,6 +49,17 @@ struct RunSeries {
   /// aitsmc only (empty otherwise): reaching-law gains in use over [t_k, t_k+1), per joint;
   /// K1 [N·m], K2 [N^0.5 m^0.5], K3 [-] (README, reaching law).
   std::vector<ExoVector> gainK1, gainK2, gainK3;
+
+  /// Sized for a run of this layout: the names set, one empty series per cuff.
+  RunSeries() = default;
+  explicit RunSeries(const RunLayout& layout);
+  /// Appends one sample to every series.
+  void append(const RunSample& s);
+  /// Appends t and the cuff vectors only (RecordPlan::strapSeries).
+  void appendCuffVectors(const RunSample& s);
+  /// Sample k as the loop recorded it (the inverse of append; k < t.size()).
+  RunSample sample(std::size_t k) const;
+  RunLayout layout(const std::string& controller) const { return {controller, exoJoints, cuffNames}; }
 };
 
 struct RunResult {
@@ -69,7 +83,15 @@ struct RunResult {
   std::string safetyState{"ok"};
   std::vector<JointRange> exoRanges;        ///< the plant exo's joint ranges (the fault metrics)
   std::vector<std::string> cuffFrames;      ///< per cuff, the exo frame its load cell is named after
+  /// The series RecordPlan::series asked for: every sample, only the cuff vectors
+  /// (RecordPlan::strapSeries), or only the names.
   RunSeries series;
+  /// With RecordPlan::previewPoints: the samples the figures draw (scenarios/reports/plots.h).
+  RunSeries preview;
+  /// Every metric of summary.json that needs the samples, accumulated online (RunPlan::record).
+  RunMetrics metrics;
+  /// With RecordPlan::humanTrace: the file holding t and the human's q of every sample.
+  std::filesystem::path humanTrace;
   bool completed() const { return status == "ok" || status == "safety_stop"; }
 };
 

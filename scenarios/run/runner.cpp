@@ -5,14 +5,16 @@
 
 namespace exo::scenarios {
 
-RunResult runController(const Scenario& s, const ControllerSpec& controller, std::optional<double> duration) {
+RunResult runController(const Scenario& s, const ControllerSpec& controller, std::optional<double> duration,
+                        RecordPlan recording) {
   PlanOptions opt;
+  opt.recording = std::move(recording);
   opt.controller = controller;
   opt.duration = duration;
   return runPlan(compilePlan(s, std::move(opt)));
 }
 
-RunResult runHumanOnly(const Scenario& s, std::optional<double> duration) {
+RunResult runHumanOnly(const Scenario& s, std::optional<double> duration, RecordPlan recording) {
   if (s.mode == RunMode::kExoOnly) {
     RunResult r;
     r.controller = "human_only";
@@ -23,6 +25,7 @@ RunResult runHumanOnly(const Scenario& s, std::optional<double> duration) {
   }
   PlanOptions opt;
   opt.duration = duration;
+  opt.recording = std::move(recording);
   return runPlan(compilePlan(s, std::move(opt)));
 }
 

@@ -259,6 +259,9 @@ TEST(Cli, EveryWrongOptionValueIsOneLineNamingTheOptionAndWhy) {
        "--upper-arm-length: expected a number in [0.15, 0.45] m, got 0.9"},
       {"export-urdf --exo anatomical --out /tmp/x.urdf --forearm-length x", "--forearm-length: expected a number, got 'x'"},
       {"compare " + sc + " --bogus", "--bogus"},
+      {"run " + sc + " --output-period 0.0015",
+       "--output-period 0.0015: key 'output.period': expected a whole multiple of control_period (0.001 s), got 0.0015 s"},
+      {"compare " + sc + " --output-period abc", "--output-period abc: key 'output.period': expected a number"},
   };
   for (const auto& [args, expect] : cases) {
     const Result r = run(args);
@@ -267,6 +270,24 @@ TEST(Cli, EveryWrongOptionValueIsOneLineNamingTheOptionAndWhy) {
     EXPECT_NE(r.out.find(expect), std::string::npos) << args << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": " << r.out;
   }
+}
+
+// Issue 33: --output-period thins the CSV rows, not the metrics (summary.json as without it).
+TEST(Cli, OutputPeriodThinsTheCsvRowsNotTheMetrics) {
+  const std::string sc = kSource + "/scenarios/paper_scenario1.yaml";
+  const std::string a = ::testing::TempDir() + "exozero_output_period_a", b = ::testing::TempDir() + "exozero_output_period_b";
+  for (const auto& d : {a, b}) std::filesystem::remove_all(d);
+  ASSERT_EQ(run("run " + sc + " --controller itsmc --duration 0.2 --no-plots --out " + a).status, 0);
+  ASSERT_EQ(run("run " + sc + " --controller itsmc --duration 0.2 --no-plots --output-period 0.02 --out " + b).status, 0);
+  auto lines = [](const std::string& text) { return std::count(text.begin(), text.end(), '\n'); };
+  EXPECT_EQ(lines(readText(a + "/itsmc.csv")), 1 + 201);
+  EXPECT_EQ(lines(readText(b + "/itsmc.csv")), 1 + 11);  // t = 0, 0.02, ..., 0.2
+  EXPECT_EQ(lines(readText(b + "/human_only.csv")), 1 + 11);
+  const auto ja = nlohmann::json::parse(readText(a + "/summary.json")), jb = nlohmann::json::parse(readText(b + "/summary.json"));
+  EXPECT_EQ(ja["controllers"]["itsmc"]["ISE"], jb["controllers"]["itsmc"]["ISE"]);
+  EXPECT_EQ(ja["controllers"]["itsmc"]["cuffs"].dump(), jb["controllers"]["itsmc"]["cuffs"].dump());
+  EXPECT_EQ(jb["scenario"]["output"]["period"], 0.02);
+  for (const auto& d : {a, b}) std::filesystem::remove_all(d);
 }
 
 /// A scenario beside `policy` whose only controller is aitsmc with that policy file.
