@@ -1,5 +1,7 @@
 #include "scenarios/run/run_result.h"
 
+#include <utility>
+
 #include "core/error.h"
 
 namespace exo::scenarios {
@@ -13,42 +15,72 @@ RunSeries::RunSeries(const RunLayout& layout) : exoJoints(layout.exoJoints), cuf
   cuffShear.resize(n);
 }
 
+namespace {
+
+// Each per-sample field beside its series, once for append() and sample().
+template <class T>
+using Field = std::pair<std::vector<T> RunSeries::*, T RunSample::*>;
+const Field<ExoVector> kExoFields[] = {{&RunSeries::exoQ, &RunSample::exoQ},
+                                       {&RunSeries::uCommand, &RunSample::uCommand},
+                                       {&RunSeries::uApplied, &RunSample::uApplied},
+                                       {&RunSeries::tauTrue, &RunSample::tauTrue},
+                                       {&RunSeries::tauMeasured, &RunSample::tauMeasured}};
+const Field<ExoVector> kGainFields[] = {
+    {&RunSeries::gainK1, &RunSample::gainK1}, {&RunSeries::gainK2, &RunSample::gainK2}, {&RunSeries::gainK3, &RunSample::gainK3}};
+const Field<Vector5> kHumanFields[] = {{&RunSeries::humanQ, &RunSample::humanQ}, {&RunSeries::desiredQ, &RunSample::desiredQ}};
+const Field<double> kScalarFields[] = {{&RunSeries::activationSq, &RunSample::activationSq},
+                                       {&RunSeries::torqueActivationSq, &RunSample::torqueActivationSq},
+                                       {&RunSeries::reserveSq, &RunSample::reserveSq},
+                                       {&RunSeries::reserveTorque, &RunSample::reserveTorque},
+                                       {&RunSeries::humanTorque, &RunSample::humanTorque}};
+// Per cuff: the series of each cuff beside the sample's per-cuff vector.
+template <class T>
+using CuffField = std::pair<std::vector<std::vector<T>> RunSeries::*, std::vector<T> RunSample::*>;
+const CuffField<Vector3> kCuffVectorFields[] = {{&RunSeries::cuffForce, &RunSample::cuffForce},
+                                                {&RunSeries::cuffForceG, &RunSample::cuffForceG},
+                                                {&RunSeries::cuffVelocityG, &RunSample::cuffVelocityG}};
+const CuffField<double> kCuffStressFields[] = {{&RunSeries::cuffPressure, &RunSample::cuffPressure},
+                                               {&RunSeries::cuffShear, &RunSample::cuffShear}};
+
+template <class Fields>
+void appendFields(RunSeries& ser, const RunSample& s, const Fields& fields) {
+  for (const auto& [series, field] : fields) (ser.*series).push_back(s.*field);
+}
+
+template <class Fields>
+void appendCuffFields(RunSeries& ser, const RunSample& s, const Fields& fields) {
+  for (const auto& [series, field] : fields)
+    for (std::size_t c = 0; c < (s.*field).size() && c < (ser.*series).size(); ++c) (ser.*series)[c].push_back((s.*field)[c]);
+}
+
+template <class Fields>
+void copyFields(const RunSeries& ser, std::size_t k, RunSample& s, const Fields& fields) {
+  for (const auto& [series, field] : fields) s.*field = (ser.*series)[k];
+}
+
+template <class Fields>
+void copyCuffFields(const RunSeries& ser, std::size_t k, RunSample& s, const Fields& fields) {
+  for (const auto& [series, field] : fields)
+    for (const auto& perCuff : ser.*series) (s.*field).push_back(perCuff[k]);
+}
+
+}  // namespace
+
 void RunSeries::append(const RunSample& s) {
   appendCuffVectors(s);  // t and the cuff vectors
-  if (s.hasGains) {
-    gainK1.push_back(s.gainK1);
-    gainK2.push_back(s.gainK2);
-    gainK3.push_back(s.gainK3);
-  }
-  exoQ.push_back(s.exoQ);
-  humanQ.push_back(s.humanQ);
-  desiredQ.push_back(s.desiredQ);
-  uCommand.push_back(s.uCommand);
-  uApplied.push_back(s.uApplied);
-  tauTrue.push_back(s.tauTrue);
-  tauMeasured.push_back(s.tauMeasured);
+  if (s.hasGains) appendFields(*this, s, kGainFields);
+  appendFields(*this, s, kExoFields);
+  appendFields(*this, s, kHumanFields);
+  appendFields(*this, s, kScalarFields);
   if (s.hasCuffs) {
-    for (std::size_t c = 0; c < s.cuffPressure.size() && c < cuffPressure.size(); ++c) {
-      cuffPressure[c].push_back(s.cuffPressure[c]);
-      cuffShear[c].push_back(s.cuffShear[c]);
-    }
+    appendCuffFields(*this, s, kCuffStressFields);
     nullSpaceForce.push_back(s.nullSpaceForce);
   }
-  activationSq.push_back(s.activationSq);
-  torqueActivationSq.push_back(s.torqueActivationSq);
-  reserveSq.push_back(s.reserveSq);
-  reserveTorque.push_back(s.reserveTorque);
-  humanTorque.push_back(s.humanTorque);
 }
 
 void RunSeries::appendCuffVectors(const RunSample& s) {
   t.push_back(s.t);
-  if (!s.hasCuffs) return;
-  for (std::size_t c = 0; c < s.cuffForce.size() && c < cuffForce.size(); ++c) {
-    cuffForce[c].push_back(s.cuffForce[c]);
-    cuffForceG[c].push_back(s.cuffForceG[c]);
-    cuffVelocityG[c].push_back(s.cuffVelocityG[c]);
-  }
+  if (s.hasCuffs) appendCuffFields(*this, s, kCuffVectorFields);
 }
 
 RunSample RunSeries::sample(std::size_t k) const {
@@ -56,35 +88,17 @@ RunSample RunSeries::sample(std::size_t k) const {
   RunSample s;
   s.k = static_cast<long>(k);
   s.t = t[k];
-  s.exoQ = exoQ[k];
-  s.humanQ = humanQ[k];
-  s.desiredQ = desiredQ[k];
-  s.uCommand = uCommand[k];
-  s.uApplied = uApplied[k];
-  s.tauTrue = tauTrue[k];
-  s.tauMeasured = tauMeasured[k];
+  copyFields(*this, k, s, kExoFields);
+  copyFields(*this, k, s, kHumanFields);
+  copyFields(*this, k, s, kScalarFields);
   s.hasCuffs = !cuffNames.empty() && k < nullSpaceForce.size();
   if (s.hasCuffs) {
-    for (std::size_t c = 0; c < cuffNames.size(); ++c) {
-      s.cuffForce.push_back(cuffForce[c][k]);
-      s.cuffForceG.push_back(cuffForceG[c][k]);
-      s.cuffVelocityG.push_back(cuffVelocityG[c][k]);
-      s.cuffPressure.push_back(cuffPressure[c][k]);
-      s.cuffShear.push_back(cuffShear[c][k]);
-    }
+    copyCuffFields(*this, k, s, kCuffVectorFields);
+    copyCuffFields(*this, k, s, kCuffStressFields);
     s.nullSpaceForce = nullSpaceForce[k];
   }
-  s.activationSq = activationSq[k];
-  s.torqueActivationSq = torqueActivationSq[k];
-  s.reserveSq = reserveSq[k];
-  s.reserveTorque = reserveTorque[k];
-  s.humanTorque = humanTorque[k];
   s.hasGains = k < gainK1.size();
-  if (s.hasGains) {
-    s.gainK1 = gainK1[k];
-    s.gainK2 = gainK2[k];
-    s.gainK3 = gainK3[k];
-  }
+  if (s.hasGains) copyFields(*this, k, s, kGainFields);
   return s;
 }
 

@@ -261,7 +261,7 @@ TEST(Cli, EveryWrongOptionValueIsOneLineNamingTheOptionAndWhy) {
       {"compare " + sc + " --bogus", "--bogus"},
       {"run " + sc + " --output-period 0.0015",
        "--output-period 0.0015: key 'output.period': expected a whole multiple of control_period (0.001 s), got 0.0015 s"},
-      {"compare " + sc + " --output-period abc", "--output-period abc: key 'output.period': expected a number"},
+      {"compare " + sc + " --output-period abc", "--output-period abc: key 'output.period': expected a finite number, got 'abc'"},
   };
   for (const auto& [args, expect] : cases) {
     const Result r = run(args);
