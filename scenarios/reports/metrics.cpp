@@ -13,20 +13,37 @@ void checkSizes(const std::vector<double>& t, std::size_t n) {
   EXO_THROW_UNLESS(!t.empty() && t.size() == n, "metric: {} times for {} samples", t.size(), n);
 }
 double span(const std::vector<double>& t) { return t.back() - t.front(); }
+
+/// a b rounded to a double: the compiler may not fuse it into the add that follows.
+double roundedProduct(double a, double b) {
+  volatile double p = a * b;
+  return p;
+}
+
+/// sum_k a(k) b(k) for k = 1..n-1, in order, with a rounding written out rather than left to the
+/// compiler: rounded products, except the last (n-1) mod 4 terms, which are fused multiply-adds.
+/// That is what GCC 12 made of the plain loop under -march=native (a vectorised body, a scalar
+/// tail), so the numbers stay what they were there, and every build, portable or native, now
+/// gives them; the online sums (scenarios/run/run_metrics.h, BatchProductSum) round the same way.
+template <class A, class B>
+double productSum(std::size_t n, A a, B b) {
+  double sum = 0;
+  const std::size_t terms = n > 0 ? n - 1 : 0, fusedFrom = 1 + terms - terms % 4;
+  for (std::size_t k = 1; k < n; ++k) sum = k >= fusedFrom ? std::fma(a(k), b(k), sum) : sum + roundedProduct(a(k), b(k));
+  return sum;
+}
 }  // namespace
 
 double integrateTrapezoid(const std::vector<double>& t, const std::vector<double>& f) {
   checkSizes(t, f.size());
-  double sum = 0;
-  for (std::size_t k = 1; k < t.size(); ++k) sum += 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1]);
-  return sum;
+  return productSum(
+      t.size(), [&](std::size_t k) { return 0.5 * (f[k] + f[k - 1]); }, [&](std::size_t k) { return t[k] - t[k - 1]; });
 }
 
 double integrateZeroOrderHold(const std::vector<double>& t, const std::vector<double>& f) {
   checkSizes(t, f.size());
-  double sum = 0;
-  for (std::size_t k = 1; k < t.size(); ++k) sum += f[k - 1] * (t[k] - t[k - 1]);
-  return sum;
+  return productSum(
+      t.size(), [&](std::size_t k) { return f[k - 1]; }, [&](std::size_t k) { return t[k] - t[k - 1]; });
 }
 
 ErrorMetrics calcErrorMetrics(const std::vector<double>& t, const std::vector<ExoVector>& E) {

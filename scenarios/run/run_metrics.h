@@ -44,13 +44,12 @@ struct StressMetrics {
   double timeAboveDiscomfort{0}, timeAbovePain{0};
 };
 
-/// sum_{k=1..c} a_k b_k with the rounding of the batch integrals' loop as this build compiles it
-/// (scenarios/reports/metrics.cpp integrateTrapezoid, integrateZeroOrderHold; GCC 12, -O3,
-/// -march=native with AVX-512): the loop body is vectorised, so its products are rounded and
-/// then added in order, and the scalar tail, the last c mod kBatchTail terms, adds them as fused
-/// multiply-adds. Reproducing both keeps the online sums equal to the batch ones to the last bit
-/// (a plain a*b + s, contracted or not, differs from them by an ulp now and then);
-/// tests/scenarios/test_streaming.cpp checks it, and fails on a build that vectorises otherwise.
+/// sum_{k=1..c} a_k b_k with the rounding the batch integrals write out
+/// (scenarios/reports/metrics.cpp productSum: integrateTrapezoid, integrateZeroOrderHold): the
+/// products rounded and added in order, except the last c mod kBatchTail terms, added as fused
+/// multiply-adds (what GCC 12 made of the plain loop under -march=native, so today's numbers did
+/// not move). Both sides spell it out, so they agree to the last bit on every build;
+/// tests/scenarios/test_streaming.cpp checks it.
 class BatchProductSum {
  public:
   static constexpr long kBatchTail = 4;
