@@ -87,6 +87,10 @@ find_package(CLI11 REQUIRED)
 # targets urdfdom::urdfdom_model; tinyxml2 (line numbers for errors) ships tinyxml2::tinyxml2.
 find_package(urdfdom REQUIRED CONFIG)
 find_package(tinyxml2 REQUIRED CONFIG)
+# HDF5 time series (scenarios/reports/series_h5.h): Debian's serial libhdf5-dev, by its pkg-config
+# name (a machine may also have an MPI build, which the plain name `hdf5` can point to).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 
 include(cmake/exozero_helpers.cmake)
 

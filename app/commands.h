@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/types.h"
+#include "scenarios/format/scenario.h"
 
 namespace exo::app {
 
@@ -82,6 +83,7 @@ struct EvaluateArgs {
   double duration{0};                  ///< > 0 overrides the scenarios'
   int threads{1};
   std::string out;
+  bool keepSeries{false};              ///< --keep-series: out/series.h5
   bool json{false};
 };
 /// `exozero evaluate`.
@@ -100,9 +102,17 @@ struct SweepCommandOptions {
   std::vector<double> frequencies;       ///< [Hz]: sinusoid segments at each
   std::optional<double> threshold, cutoff;  ///< strap analysis [N], [Hz]
   bool resume{false};                    ///< require checkpoints to resume from
+  bool keepSeries{false};                ///< --keep-series: out/series.h5
+  std::string outputPeriod;              ///< --output-period S (output.period of the kept series)
   bool json{false};
 };
 int runSweepCommand(const SweepCommandOptions& opt);
+
+/// The scenario with --set overrides and the output options --output-period and
+/// --output-format (overrides of output.period and output.format, reported as the option when a
+/// value is bad; empty: not given).
+scenarios::Scenario loadScenarioWithOutput(const std::string& file, std::vector<std::string> sets,
+                                           const std::string& outputPeriod, const std::string& outputFormat);
 
 /// `exozero faults` (commands_scenarios.cpp): the fault campaign.
 struct FaultsCommandOptions {

@@ -75,6 +75,7 @@ int runEvaluateCommand(const EvaluateArgs& a) {
   if (a.duration > 0) o.duration = a.duration;
   o.threads = a.threads;
   o.out = a.out;
+  o.keepSeries = a.keepSeries;
   const std::unique_ptr<learning::Communicator> comm = makeLaunchCommunicator();
   const bool report = runShares(comm.get(), [&](int rank, int ranks) {
     scenarios::EvaluateOptions share = o;

@@ -17,6 +17,7 @@
 #include "scenarios/experiments/sweep.h"
 #include "scenarios/run/plan.h"
 #include "scenarios/reports/report_html.h"
+#include "scenarios/reports/series_h5.h"
 
 namespace exo::app {
 
@@ -108,9 +109,29 @@ fs::path checkpointsOf(const std::string& out, bool resume, const char* command)
 
 }  // namespace
 
+/// The scenario with --set overrides and the output options (overrides of output.period and
+/// output.format, reported as the option when a value is bad).
+scenarios::Scenario loadScenarioWithOutput(const std::string& file, std::vector<std::string> sets,
+                                                const std::string& outputPeriod, const std::string& outputFormat) {
+  std::vector<std::pair<std::string, std::string>> options;  // (option, its --set)
+  if (!outputPeriod.empty()) options.emplace_back("--output-period " + outputPeriod, "output.period=" + outputPeriod);
+  if (!outputFormat.empty()) options.emplace_back("--output-format " + outputFormat, "output.format=" + outputFormat);
+  for (const auto& [option, set] : options) sets.push_back(set);
+  try {
+    return scenarios::loadScenario(file, sets);
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    for (const auto& [option, set] : options) {
+      const std::string prefix = "--set " + set;
+      if (msg.rfind(prefix, 0) == 0) throw Error(option + msg.substr(prefix.size()));
+    }
+    throw;
+  }
+}
+
 int runSweepCommand(const SweepCommandOptions& o) {
   // Everything is read and checked before any output exists.
-  const scenarios::Scenario sc = scenarios::loadScenario(o.scenario, o.sets);
+  const scenarios::Scenario sc = loadScenarioWithOutput(o.scenario, o.sets, o.outputPeriod, "");
   nlohmann::json info;
   const auto subjects = readSubjects(o.subjects, o.seed, info);
   scenarios::SweepOptions so;
@@ -124,6 +145,10 @@ int runSweepCommand(const SweepCommandOptions& o) {
   if (o.duration) EXO_THROW_UNLESS(*o.duration > 0 && *o.duration <= 3600, "--duration must be in (0, 3600] s, got {}", *o.duration);
   const fs::path out(o.out);
   so.checkpointDir = checkpointsOf(o.out, o.resume, "sweep");
+  if (o.keepSeries) {
+    EXO_THROW_UNLESS(!o.out.empty(), "--keep-series needs --out DIR (the series go to DIR/{})", scenarios::kSeriesFile);
+    so.seriesFile = out / scenarios::kSeriesFile;
+  }
   ProgressBar bar(o.frequencies.empty() ? "subjects" : "subject x frequency runs");
   so.progress = [&bar](std::size_t done, std::size_t total, std::size_t resumed) { bar.update(done, total, resumed); };
   const auto t0 = std::chrono::steady_clock::now();
@@ -143,6 +168,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
   info["threshold"] = so.analysis.threshold;
   info["cutoff"] = so.analysis.cutoff;
   info["set"] = o.sets;
+  if (o.keepSeries) info["series"] = {{"file", scenarios::kSeriesFile}, {"output_period", sc.outputPeriod > 0 ? sc.outputPeriod : sc.controlPeriod}};
   const auto rep = scenarios::makeSweepReport(sc, jobs, info);
   std::size_t resumed = 0;
   for (const auto& j : jobs) resumed += j.resumed ? 1 : 0;
@@ -151,6 +177,10 @@ int runSweepCommand(const SweepCommandOptions& o) {
     writeFileAtomically(out / "summary.json", summary.dump(2) + "\n");
     writeFileAtomically(out / "subjects.csv", rep.csv);
     writeFileAtomically(out / "table.txt", rep.table);
+    if (o.keepSeries) {
+      const std::uint64_t bytes = scenarios::writeSweepSeries(so, jobs, summary);
+      std::cerr << fmt::format("sweep: kept series in {} ({:.1f} MB)\n", so.seriesFile.string(), static_cast<double>(bytes) / 1e6);
+    }
     scenarios::writeReport(out);
   }
   if (o.json) std::cout << rep.summary.dump(2) << '\n';

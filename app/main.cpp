@@ -403,32 +403,27 @@ struct CompareArgs {
   std::string file, controllers, out;
   std::vector<std::string> sets;  ///< --set KEY=VALUE
   std::string outputPeriod;       ///< --output-period S (the scenario's output.period)
+  std::string outputFormat;       ///< --output-format csv|hdf5|both (the scenario's output.format)
   double duration{0};
   int threads{1};
   bool json{false};
   bool noPlots{false};
 };
 
-/// The scenario with the command's --set overrides and --output-period (an override of
-/// output.period, reported as the option when its value is bad).
 exo::scenarios::Scenario loadCompareScenario(const CompareArgs& a) {
-  std::vector<std::string> sets = a.sets;
-  if (a.outputPeriod.empty()) return exo::scenarios::loadScenario(a.file, sets);
-  const std::string set = "output.period=" + a.outputPeriod;
-  sets.push_back(set);
-  try {
-    return exo::scenarios::loadScenario(a.file, sets);
-  } catch (const exo::Error& e) {
-    const std::string msg = e.what(), prefix = "--set " + set;
-    if (msg.rfind(prefix, 0) != 0) throw;
-    throw exo::Error(fmt::format("--output-period {}{}", a.outputPeriod, msg.substr(prefix.size())));
-  }
+  return loadScenarioWithOutput(a.file, a.sets, a.outputPeriod, a.outputFormat);
 }
 
 void addOutputPeriodOption(CLI::App* cmd, std::string& value) {
   cmd->add_option("--output-period", value,
-                  "seconds between written CSV rows, a whole multiple of the control period (the scenario's "
-                  "output.period; default every control period); metrics use every period");
+                  "seconds between written rows of the time series, a whole multiple of the control period (the "
+                  "scenario's output.period; default every control period); metrics use every period");
+}
+
+void addOutputFormatOption(CLI::App* cmd, std::string& value) {
+  cmd->add_option("--output-format", value,
+                  "csv (one CSV per run, the default), hdf5 (one series.h5 for the directory) or both (the "
+                  "scenario's output.format)");
 }
 
 /// Shared by `compare` and `run` (one controller).
@@ -447,9 +442,13 @@ void runCompareCommand(const CompareArgs& a, bool durationSet) {
   const auto rep = exo::scenarios::runCompare(sc, o, a.json ? nullptr : &std::cerr);
   if (a.json) std::cout << rep.summary.dump(2) << '\n';
   else std::cout << rep.table;
-  if (!a.out.empty() && !a.json)
-    std::cout << "wrote " << a.out << "/summary.json, one CSV per controller"
+  if (!a.out.empty() && !a.json) {
+    const std::string series = sc.outputFormat == "csv"    ? "one CSV per controller"
+                               : sc.outputFormat == "hdf5" ? "series.h5"
+                                                           : "one CSV per controller, series.h5";
+    std::cout << "wrote " << a.out << "/summary.json, " << series
               << (a.noPlots ? "" : ", plots/ (PNG, SVG, gnuplot scripts)") << " and report.html\n";
+  }
 }
 
 /// `exozero compare SCENARIO.yaml [--controllers LIST] [--out DIR] [--duration S] [--threads N] [--json]`
@@ -469,6 +468,7 @@ void addCompareCommand(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   addOutputPeriodOption(cmd, a->outputPeriod);
+  addOutputFormatOption(cmd, a->outputFormat);
   cmd->callback([a, cmd] { runCompareCommand(*a, cmd->count("--duration") > 0); });
 }
 
@@ -486,6 +486,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->add_flag("--no-plots", a->noPlots, "do not write plots/");
   addOutputPeriodOption(cmd, a->outputPeriod);
+  addOutputFormatOption(cmd, a->outputFormat);
   cmd->callback([a, name, cmd] {
     CompareArgs b = *a;
     b.controllers = name->empty() ? loadCompareScenario(*a).controllers.front().name : *name;
@@ -531,6 +532,9 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_option("--cutoff", (*num)[2], "cut-off of the high-frequency power share [Hz] (default 5)")->check(positive(" Hz"));
   addSetOption(cmd, o->sets);
   cmd->add_flag("--resume", o->resume, "resume an interrupted sweep from DIR/checkpoints (also automatic)");
+  cmd->add_flag("--keep-series", o->keepSeries, "keep every run's time series in DIR/series.h5, one group per "
+                                                "subject and run, at the output rate (needs --out)");
+  addOutputPeriodOption(cmd, o->outputPeriod);
   cmd->add_flag("--json", o->json, "print summary.json instead of the table");
   cmd->callback([o, ctrl, freqs, num, cmd] {
     SweepCommandOptions x = *o;
@@ -650,6 +654,8 @@ void addEvaluateCommand(CLI::App& app) {
       ->check(numberIn(0, 3600, true, " s"));
   cmd->add_option("--threads", a->threads, "parallel runs (default 1)")->check(countFrom(1));
   cmd->add_option("--out", a->out, "output directory: summary.json, jobs/ (an interrupted run resumes)");
+  cmd->add_flag("--keep-series", a->keepSeries, "keep every run's time series in DIR/series.h5, one group per "
+                                                "scenario, subject and run, at each scenario's output rate");
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->callback([a] { runEvaluateCommand(*a); });
 }

@@ -5,6 +5,7 @@ command line runs.
     import exozero
     r = exozero.run("scenarios/paper_scenario1.yaml", controller="itsmc", duration=2.0)
     r["metrics"]["ISE"], r["series"]["tau_int_true_elbow_flexion"]
+    r = exozero.load_run("runs/paper1")  # what `exozero run ... --out runs/paper1` wrote
     env = exozero.make("gain", scenario="scenarios/paper_scenario1.yaml")
     obs, info = env.reset(seed=1)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
@@ -19,7 +20,7 @@ from .envs import KINDS, ExozeroEnv, VecEnv
 from .spaces import HAVE_GYMNASIUM, Box
 
 __version__ = _core.__version__
-__all__ = ["run", "compare", "make", "make_vec", "write_sto", "format_sto", "controller_names",
+__all__ = ["run", "compare", "load_run", "make", "make_vec", "write_sto", "format_sto", "controller_names",
            "ExozeroEnv", "VecEnv", "Box", "HAVE_GYMNASIUM", "KINDS"]
 
 
@@ -78,6 +79,59 @@ def run(scenario, controller=None, duration=None, overrides=None, threads=1):
     (name,) = _args.controller_names("controller", controller, single=True)
     res = compare(scenario, [name], duration, overrides, threads)
     return res[name]
+
+
+def _job_metrics(directory, summary, group, name):
+    """A kept series' metrics: the sweep job's record, or the evaluation job's file."""
+    if summary.get("kind") == "sweep":
+        for job in summary.get("jobs", []):
+            if job.get("series_group") == group:
+                return job["human_only"] if name == "human_only" else job["controllers"].get(name)
+        raise ValueError(f"load_run: {directory}: no sweep job with series group '{group}'")
+    job_file = _core.series_attribute(os.path.join(directory, "series.h5"), group, "job_file")
+    if job_file is None:
+        return None
+    with open(os.path.join(directory, job_file)) as f:
+        return json.load(f)["metrics"].get(name)
+
+
+def load_run(directory, controller=None, group=None):
+    """A run read back from the directory `exozero run/compare --out DIR` wrote: the same dict as
+    exozero.run ({"metrics", "series", "units", "summary"}). The series come from DIR/series.h5
+    (output.format hdf5 or both: every number as computed, to the last bit) or else from
+    DIR/<controller>.csv (the CSV's 9 significant digits). controller defaults to the first of
+    summary.json's controller_order; "human_only" is the baseline. With `group`, a run kept by
+    `exozero sweep/evaluate --keep-series` (e.g. group="male50" or
+    group="paper_scenario1/preset male50"): its metrics are the job's, its summary the sweep's."""
+    directory = os.fspath(directory)
+    summary_file = os.path.join(directory, "summary.json")
+    if not os.path.isfile(summary_file):
+        raise ValueError(f"load_run: {directory}: no summary.json (expected a run, sweep or evaluation directory)")
+    with open(summary_file) as f:
+        summary = json.load(f)
+    if controller is None:
+        order = summary.get("controller_order") or summary.get("options", {}).get("controllers") or []
+        if not order:
+            raise ValueError(f"load_run: {summary_file}: no controller_order (pass controller=)")
+        controller = order[0]
+    name = str(controller)
+    h5 = os.path.join(directory, "series.h5")
+    path = name if group is None else f"{group}/{name}"
+    if os.path.isfile(h5) and _core.series_has(h5, path):
+        columns = _core.read_series(h5, path)
+    elif group is None and os.path.isfile(os.path.join(directory, name + ".csv")):
+        columns = _core.read_csv_series(os.path.join(directory, name + ".csv"))
+    else:
+        where = f"{h5} (group '{path}')" if group is not None else f"{h5} or {name}.csv"
+        raise ValueError(f"load_run: {directory}: no series of run '{name}' in {where}")
+    series, units = _series(columns)
+    if group is not None:
+        metrics = _job_metrics(directory, summary, group, name)
+    elif name == "human_only":
+        metrics = summary.get("human_only")
+    else:
+        metrics = summary.get("controllers", {}).get(name)
+    return {"metrics": metrics, "series": series, "units": units, "summary": summary}
 
 
 def make(kind, scenario=None, **options):

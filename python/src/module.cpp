@@ -16,7 +16,9 @@
 #include "python/src/environments.h"
 #include "scenarios/experiments/compare.h"
 #include "scenarios/experiments/training.h"
+#include "scenarios/reports/csv_table.h"
 #include "scenarios/reports/run_columns.h"
+#include "scenarios/reports/series_h5.h"
 
 namespace py = pybind11;
 using namespace exo;
@@ -262,6 +264,42 @@ PYBIND11_MODULE(_core, m) {
     std::vector<std::string> names;
     for (const auto& c : s.controllers) names.push_back(c.name);
     return py::make_tuple(s.name, names);
+  });
+  // The series of a run directory read back (exozero.load_run): columns of a series.h5 group,
+  // or of a run CSV, as [(name, unit, values)].
+  m.def("read_series", [](const std::string& file, const std::string& group) {
+    std::vector<scenarios::RunColumn> cols;
+    {
+      py::gil_scoped_release release;
+      cols = scenarios::readH5Columns(file, group);
+    }
+    py::list out;
+    for (const auto& c : cols) out.append(py::make_tuple(c.name, c.unit, toArray(c.values)));
+    return out;
+  });
+  m.def("read_csv_series", [](const std::string& file) {
+    scenarios::CsvTable t;
+    {
+      py::gil_scoped_release release;
+      t = scenarios::readCsvTable(file);
+    }
+    py::list out;
+    for (std::size_t i = 0; i < t.header.size(); ++i) {
+      const std::string& h = t.header[i];
+      const auto open = h.rfind(" [");
+      const bool unit = open != std::string::npos && h.back() == ']';
+      std::vector<double> v;
+      v.reserve(t.rows.size());
+      for (const auto& r : t.rows) v.push_back(r[i]);
+      out.append(py::make_tuple(unit ? h.substr(0, open) : h, unit ? h.substr(open + 2, h.size() - open - 3) : "",
+                                toArray(v)));
+    }
+    return out;
+  });
+  m.def("series_groups", [](const std::string& file, const std::string& group) { return scenarios::h5Children(file, group); });
+  m.def("series_has", [](const std::string& file, const std::string& path) { return scenarios::h5Exists(file, path); });
+  m.def("series_attribute", [](const std::string& file, const std::string& path, const std::string& name) {
+    return scenarios::h5TextAttribute(file, path, name);
   });
   m.def("sto_column_names", &scenarios::stoColumnNames);
   m.def("format_sto", [](const std::string& name, const Array& time, const std::vector<std::string>& labels,

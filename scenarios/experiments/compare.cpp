@@ -21,6 +21,7 @@
 #include "scenarios/reports/plots.h"
 #include "scenarios/reports/report_html.h"
 #include "scenarios/reports/run_csv.h"
+#include "scenarios/reports/series_h5.h"
 
 namespace exo::scenarios {
 
@@ -423,13 +424,18 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   // deviation (docs/outputs.md "Streaming"); CompareOptions::keepRuns keeps the whole series.
   std::optional<AtomicDirectory> scratch = makeTraceScratch(sc, dir);
   const long stride = outputStride(sc);
+  // output.format hdf5 or both: every run streams into one series.h5 (scenarios/reports/series_h5.h).
+  std::optional<H5SeriesFile> h5;
+  if (dir && sc.writesHdf5()) h5.emplace(dir->path() / kSeriesFile);
   auto recording = [&](std::size_t j, const std::string& name) {
     RecordPlan rec;
     rec.series = opt.keepRuns;
     rec.previewPoints = dir && opt.plots && j > 0 ? kMaxPlotPoints : 0;
     if (scratch && !opt.keepRuns) rec.humanTrace = scratch->path() / fmt::format("run{}.trace", j);
-    if (dir) rec.sinks.push_back(std::make_shared<CsvRunWriter>(dir->path() / (name + ".csv"), stride,
-                                                                CsvColumns{sc.outputColumns}));
+    if (dir && sc.writesCsv())
+      rec.sinks.push_back(std::make_shared<CsvRunWriter>(dir->path() / (name + ".csv"), stride,
+                                                         CsvColumns{sc.outputColumns}));
+    if (h5) rec.sinks.push_back(h5->runWriter(name, stride, sc.controlPeriod, CsvColumns{sc.outputColumns}));
     return rec;
   };
   std::vector<RunResult> results(specs.size() + 1);
@@ -497,6 +503,11 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
   if (dir) {
     writeFileAtomically(dir->path() / "table.txt", rep.table);
     writeFileAtomically(dir->path() / "summary.json", summary.dump(2) + "\n");
+    if (h5) {
+      h5->setAttribute("/", "scenario", summary["scenario"].dump(2));
+      h5->setAttribute("/", "summary", summary.dump(2) + "\n");
+      h5->commit();
+    }
     // The page reads the files just written, as `exozero view` does, inside the same atomic directory.
     if (opt.report) writeReport(dir->path());
     dir->commit();

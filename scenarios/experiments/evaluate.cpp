@@ -13,6 +13,7 @@
 #include "core/statistics.h"
 #include "human_model/population.h"
 #include "scenarios/experiments/compare.h"
+#include "scenarios/reports/series_h5.h"
 #include "scenarios/run/learned_policy.h"
 #include "scenarios/run/runner.h"
 #include "scenarios/reports/report_html.h"
@@ -207,11 +208,24 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
   EXO_THROW_UNLESS(o.shardCount == 1 || !o.out.empty(),
                    "a distributed evaluation needs --out DIR (the ranks share its jobs/ files)");
   const auto shards = static_cast<std::size_t>(o.shardCount);
+  EXO_THROW_UNLESS(!o.keepSeries || !o.out.empty(), "--keep-series needs --out DIR (the series go to DIR/{})", kSeriesFile);
+  const fs::path seriesFile = o.out / kSeriesFile;
+  // A job's group in series.h5 and its identity (its scenario and subject; the options are
+  // checked as a whole by evaluate_options.json).
+  auto seriesPart = [&](std::size_t k) {
+    const std::size_t si = k / subjects.size(), ji = k % subjects.size();
+    std::string subject = subjects[ji].source;
+    std::replace(subject.begin(), subject.end(), '/', '_');
+    const std::string group = scenarios[si].name + "/" + subject;
+    return SeriesPart{jobsDir / fmt::format("s{}_{}.h5", si, ji), group, group,
+                      {{"scenario", scenarios[si].file}, {"subject", subjects[ji].source},
+                       {"job_file", fmt::format("jobs/s{}_{}.json", si, ji)}}};
+  };
   parallelFor(nJobs, o.threads, [&](std::size_t k) {
     if (k % shards != static_cast<std::size_t>(o.shardRank)) return;  // another rank's job
     const std::size_t si = k / subjects.size(), ji = k % subjects.size();
     const fs::path jobFile = jobsDir / fmt::format("s{}_{}.json", si, ji);
-    if (!o.out.empty() && fs::exists(jobFile)) {
+    if (!o.out.empty() && fs::exists(jobFile) && (!o.keepSeries || haveSeriesPart(seriesPart(k), seriesFile))) {
       jobs[k] = json::parse(readFile(jobFile));
     } else {
       Scenario s = scenarios[si];
@@ -219,10 +233,13 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
       s.subjectParams = subjects[ji].params;
       // Metrics online, the human's posture on disk for the tracking deviation.
       const std::optional<AtomicDirectory> scratch = makeTraceScratch(s, std::nullopt);
+      std::optional<H5SeriesFile> h5;
+      if (o.keepSeries) h5.emplace(seriesPart(k).file);
       auto recording = [&](const std::string& name) {
         RecordPlan rec;
         rec.series = false;
         if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
+        if (h5) rec.sinks.push_back(h5->runWriter(name, outputStride(s), s.controlPeriod, CsvColumns{s.outputColumns}));
         return rec;
       };
       const RunResult base = runHumanOnly(s, o.duration, recording("human_only"));
@@ -233,6 +250,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
         if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
       }
       jobs[k] = {{"scenario", s.name}, {"subject", subjects[ji].source}, {"metrics", metrics}};
+      if (h5) h5->commit();  // before the job's file: a finished job's series are on disk
       if (!o.out.empty()) writeFileAtomically(jobFile, jobs[k].dump() + "\n");
     }
     const std::size_t n = ++done;
@@ -400,8 +418,15 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
   sum["subjects"] = json::array();
   for (const auto& s : subjects) sum["subjects"].push_back({{"name", s.params.name}, {"source", s.source},
                                                             {"mass", s.params.body_mass}, {"height", s.params.height}});
+  if (o.keepSeries) sum["series"] = {{"file", kSeriesFile}, {"groups", "<scenario>/<subject source>/<run>"}};
   if (!o.out.empty()) {
     writeFileAtomically(o.out / "summary.json", sum.dump(2) + "\n");
+    if (o.keepSeries) {
+      std::vector<SeriesPart> parts;
+      for (std::size_t k = 0; k < nJobs; ++k) parts.push_back(seriesPart(k));
+      const std::uint64_t bytes = mergeSeriesParts(seriesFile, parts, json(o.scenarios).dump(), sum.dump(2) + "\n");
+      if (progress) *progress << fmt::format("kept series in {} ({:.1f} MB)\n", seriesFile.string(), static_cast<double>(bytes) / 1e6);
+    }
     writeReport(o.out);
   }
   return rep;

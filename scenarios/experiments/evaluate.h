@@ -57,6 +57,10 @@ struct EvaluateOptions {
   /// every job loads from its file, so the numbers are those of one process.
   int shardRank{0};
   int shardCount{1};
+  /// `--keep-series` (needs `out`): every job's runs, at each scenario's output rate, to
+  /// out/jobs/s<S>_<J>.h5, merged at the end into out/series.h5, one group per scenario and
+  /// subject (`<scenario>/<subject source>/<run>`; scenarios/reports/series_h5.h).
+  bool keepSeries{false};
 };
 
 struct EvaluateReport {

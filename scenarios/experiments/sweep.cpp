@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "core/atomic_file.h"
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "core/version.h"
 #include "scenarios/experiments/compare.h"
+#include "scenarios/reports/series_h5.h"
 #include "scenarios/run/runner.h"
 
 namespace exo::scenarios {
@@ -25,16 +27,25 @@ namespace {
 /// A checkpoint's fingerprint: FNV-1a 64 of the job's description (it only tells sweeps apart).
 std::string fingerprint(const std::string& text) { return fmt::format("{:016x}", fnv1a64(text)); }
 
+fs::path jobSeriesFile(const SweepOptions& opt, std::size_t j) {
+  return opt.checkpointDir / "series" / fmt::format("job_{:05d}.h5", j);
+}
+
 json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const SweepOptions& opt,
-            const human::HumanParams& subject, std::optional<double> frequency) {
+            const human::HumanParams& subject, std::optional<double> frequency, std::size_t j,
+            const std::string& fingerprint) {
   // Metrics online; the strap analysis keeps t and the cuff vectors (its spectrum needs the whole
-  // |f|); the human's posture goes to disk for the tracking deviation.
+  // |f|); the human's posture goes to disk for the tracking deviation; --keep-series streams every
+  // run into the job's series file.
   const std::optional<AtomicDirectory> scratch = makeTraceScratch(sc, std::nullopt);
+  std::optional<H5SeriesFile> h5;
+  if (!opt.seriesFile.empty()) h5.emplace(jobSeriesFile(opt, j));
   auto recording = [&](const std::string& name, bool strap) {
     RecordPlan rec;
     rec.series = false;
     rec.strapSeries = strap;
     if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
+    if (h5) rec.sinks.push_back(h5->runWriter(name, outputStride(sc), sc.controlPeriod, CsvColumns{sc.outputColumns}));
     return rec;
   };
   const RunResult base = runHumanOnly(sc, opt.duration, recording("human_only", false));
@@ -48,6 +59,10 @@ json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const 
   }
   json human = humanOnlySummary(base);
   human.erase("status_message");
+  if (h5) {
+    h5->setAttribute("/", "fingerprint", fingerprint);
+    h5->commit();  // before the checkpoint: a checkpointed job's series are on disk
+  }
   return {{"subject", subjectFeatures(subject)},
           {"frequency", frequency ? json(*frequency) : json(nullptr)},
           {"human_only", human},
@@ -99,6 +114,23 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
     prints.push_back(fingerprint(key.dump()));
   }
 
+  for (std::size_t j = 0; j < jobs.size(); ++j) jobs[j].fingerprint = prints[j];
+  EXO_THROW_UNLESS(opt.seriesFile.empty() || !opt.checkpointDir.empty(), "--keep-series needs --out DIR");
+  if (!opt.seriesFile.empty()) {
+    std::set<std::string> used;
+    for (std::size_t j = 0; j < jobs.size(); ++j) {
+      std::string g = subjects[jobs[j].subject].name;
+      if (jobs[j].frequency) g += fmt::format("_{:g}Hz", *jobs[j].frequency);
+      if (g.empty() || g.find('/') != std::string::npos || g == "." || !used.insert(g).second)
+        g = fmt::format("job_{:05d}_{}", j, g);
+      std::replace(g.begin(), g.end(), '/', '_');
+      used.insert(g);
+      jobs[j].seriesGroup = g;
+    }
+  }
+  auto seriesPart = [&](std::size_t j) {
+    return SeriesPart{jobSeriesFile(opt, j), jobs[j].seriesGroup, prints[j], {}};
+  };
   auto checkpointFile = [&](std::size_t j) { return opt.checkpointDir / fmt::format("job_{:05d}.json", j); };
   std::size_t resumed = 0;
   std::vector<bool> pending(jobs.size(), true);
@@ -107,6 +139,7 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       const fs::path f = checkpointFile(j);
       if (!fs::exists(f)) continue;
+      if (!opt.seriesFile.empty() && !haveSeriesPart(seriesPart(j), opt.seriesFile)) continue;  // runs again
       json c;
       try {
         c = json::parse(readFile(f));
@@ -137,7 +170,7 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
   // On an error no further job starts; the finished ones stay checkpointed.
   parallelFor(todo.size(), opt.threads, [&](std::size_t i) {
     const std::size_t j = todo[i];
-    json rec = runJob(scenarios[j], specs, opt, subjects[jobs[j].subject], jobs[j].frequency);
+    json rec = runJob(scenarios[j], specs, opt, subjects[jobs[j].subject], jobs[j].frequency, j, prints[j]);
     // Through text and back, so a fresh job and a resumed one hold the very same doubles.
     const std::string text = json{{"fingerprint", prints[j]}, {"job", j}, {"record", rec}}.dump();
     if (!opt.checkpointDir.empty()) writeFileAtomically(checkpointFile(j), text + "\n");
@@ -147,6 +180,19 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
     if (opt.progress) opt.progress(done, jobs.size(), resumed);
   });
   return jobs;
+}
+
+std::uint64_t writeSweepSeries(const SweepOptions& opt, const std::vector<SweepJob>& jobs, const json& summary) {
+  EXO_DEMAND(!opt.seriesFile.empty(), "writeSweepSeries without SweepOptions::seriesFile");
+  std::vector<SeriesPart> parts;
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    const json& rec = jobs[j].record;
+    parts.push_back({jobSeriesFile(opt, j), jobs[j].seriesGroup, jobs[j].fingerprint,
+                     {{"subject", rec.at("subject").at("name").get<std::string>()},
+                      {"job", std::to_string(j)},
+                      {"frequency", jobs[j].frequency ? fmt::format("{:g}", *jobs[j].frequency) : std::string()}}});
+  }
+  return mergeSeriesParts(opt.seriesFile, parts, summary.at("scenario").dump(2), summary.dump(2) + "\n");
 }
 
 std::vector<std::pair<std::string, std::string>> sweepMetricPointers(const std::vector<std::string>& cuffs) {
@@ -231,7 +277,10 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
     }
   }
   json records = json::array();
-  for (const auto& j : jobs) records.push_back(j.record);
+  for (const auto& j : jobs) {
+    records.push_back(j.record);
+    if (!j.seriesGroup.empty()) records.back()["series_group"] = j.seriesGroup;
+  }
   rep.summary = {{"kind", "sweep"},        {"scenario", toJson(s)}, {"info", info},
                  {"controller_order", ordered}, {"cuff_order", cuffs}, {"distributions", dist},
                  {"protective_stops", stops},

@@ -42,6 +42,11 @@ struct SweepOptions {
   /// from its checkpoint, so the numbers are those of one process.
   int shardRank{0};
   int shardCount{1};
+  /// `--keep-series`: every job's runs (the human alone and each controller) are written, at the
+  /// scenario's output rate and columns, to checkpointDir/series/job_NNNNN.h5 (required:
+  /// checkpointDir), and writeSweepSeries merges them into this file, one group per job
+  /// (SweepJob::seriesGroup). A resumed job whose series are in neither runs again.
+  std::filesystem::path seriesFile;
 };
 
 struct SweepJob {
@@ -51,11 +56,20 @@ struct SweepJob {
   ///  "controllers": {NAME: calcRunSummary(...) without wall_time, + "strap_analysis"}}
   nlohmann::json record;
   bool resumed{false};                 ///< loaded from a checkpoint
+  std::string fingerprint;             ///< the job's identity (its checkpoint's)
+  /// With SweepOptions::seriesFile: the job's group there, the subject's name (with the
+  /// frequency, "male50_1.5Hz"; "job_00007_male50" when an earlier job has the name).
+  std::string seriesGroup;
 };
 
 /// The jobs in order: subject-major, frequency-minor.
 std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::HumanParams>& subjects,
                                const SweepOptions& opt);
+
+/// Merges the jobs' series files into SweepOptions::seriesFile (scenarios/reports/series_h5.h
+/// mergeSeriesParts) with the sweep's summary; returns its size in bytes.
+std::uint64_t writeSweepSeries(const SweepOptions& opt, const std::vector<SweepJob>& jobs,
+                               const nlohmann::json& summary);
 
 /// What `exozero sweep` writes: summary.json (the scenario, the sweep settings in `info`, per
 /// controller the distribution of every metric over the jobs, and every job's record),

@@ -589,7 +589,12 @@ coupling::FaultSpec readFault(const YamlView& v, const Scenario& s) {
 }
 
 void readOutput(const YamlView& v, Scenario& s) {
-  v.requireKnownKeys({"period", "columns"});
+  v.requireKnownKeys({"period", "columns", "format"});
+  if (auto f = v.find("format")) {
+    s.outputFormat = f->asString();
+    if (s.outputFormat != "csv" && s.outputFormat != "hdf5" && s.outputFormat != "both")
+      f->fail(fmt::format("expected csv, hdf5 or both, got '{}'", s.outputFormat));
+  }
   if (auto p = v.find("period")) {
     s.outputPeriod = p->asDouble(s.controlPeriod, 3600.0, "s");
     const double every = s.outputPeriod / s.controlPeriod;
@@ -1222,10 +1227,11 @@ nlohmann::json toJson(const Scenario& s) {
   j["controllers"] = ctrl;
   if (!s.faults.empty()) j["faults"] = faultsJson(s.faults);
   // Only when set, so that a scenario without it reads as before (summary.json unchanged).
-  if (s.outputPeriod > 0 || !s.outputColumns.empty()) {
+  if (s.outputPeriod > 0 || !s.outputColumns.empty() || s.outputFormat != "csv") {
     j["output"] = json::object();
     if (s.outputPeriod > 0) j["output"]["period"] = s.outputPeriod;
     if (!s.outputColumns.empty()) j["output"]["columns"] = s.outputColumns;
+    if (s.outputFormat != "csv") j["output"]["format"] = s.outputFormat;
   }
   if (!s.paperTable.empty()) {
     json rows = json::object();

@@ -155,6 +155,12 @@ struct Scenario {
   /// never what is computed: the metrics use every control instant.
   double outputPeriod{0};
   std::vector<std::string> outputColumns;
+  /// `output.format`: where the time series go (docs/outputs.md): "csv" (the default, one
+  /// `<run>.csv` each), "hdf5" (one `series.h5` for the directory, scenarios/reports/series_h5.h)
+  /// or "both".
+  std::string outputFormat{"csv"};
+  bool writesCsv() const { return outputFormat != "hdf5"; }
+  bool writesHdf5() const { return outputFormat != "csv"; }
   /// Optional: the paper's table for this scenario, keyed by our controller name.
   std::string paperTableName;
   std::map<std::string, PaperRow> paperTable;

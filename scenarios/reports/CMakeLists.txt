@@ -28,9 +28,10 @@ add_custom_command(
   COMMENT "Embedding the report page bundle")
 
 add_library(exozero_reports metrics.cpp csv_table.cpp plots.cpp strap_analysis.cpp analyze.cpp export_gltf.cpp
-            subject_features.cpp run_columns.cpp run_csv.cpp report_html.cpp fault_metrics.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+            subject_features.cpp run_columns.cpp run_csv.cpp series_h5.cpp report_html.cpp fault_metrics.cpp ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_include_directories(exozero_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(exozero_reports PUBLIC exozero_run exozero_scenario_format exozero_coupling exozero_meshes
                       nlohmann_json::nlohmann_json)
+target_link_libraries(exozero_reports PRIVATE PkgConfig::HDF5)
 target_precompile_headers(exozero_reports REUSE_FROM exozero_exo_model)

@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "scenarios/reports/csv_table.h"
+#include "scenarios/reports/series_h5.h"
 #include "scenarios/reports/plots.h"
 #include "scenarios/format/scenario.h"
 #include "scenarios/reports/subject_features.h"
@@ -54,8 +55,8 @@ Output analyzeRunDir(const fs::path& dir, const json& summary, const StrapAnalys
       res[name] = nullptr;
       continue;
     }
-    const fs::path file = dir / (name + ".csv");
-    const CsvTable csv = readCsvTable(file);
+    const fs::path file = runTableSource(dir, name);  // <name>.csv, else series.h5 (output.format: hdf5)
+    const CsvTable csv = readRunTable(dir, name);
     std::vector<double> t;
     for (const auto& r : csv.rows) t.push_back(r[0]);
     const auto drive = findDriveWindow(sc, t.back());

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "scenarios/reports/csv_table.h"
+#include "scenarios/reports/series_h5.h"
 #include "scenarios/reports/export_gltf.h"
 
 namespace exo::scenarios {
@@ -270,9 +272,9 @@ json runPage(const fs::path& dir, const json& summary) {
   std::vector<CsvScan> scans;
   std::size_t rows = 0;
   for (const auto& c : controllers) {
-    const fs::path csv = dir / (c + ".csv");
-    EXO_THROW_UNLESS(fs::exists(csv), "{}: missing (expected the time series of controller '{}')", csv.string(), c);
-    scans.push_back(scanCsv(csv));
+    // <controller>.csv, else its group of series.h5 (output.format: hdf5).
+    const fs::path csv = runTableSource(dir, c);
+    scans.push_back(scanRunTable(dir, c));
     const CsvScan& sc0 = scans.back();
     EXO_THROW_UNLESS(std::any_of(sc0.header.begin(), sc0.header.end(), [](const std::string& h) { return h.rfind("t ", 0) == 0; }),
                      "{}: expected a header with 't [s]' and at least one row", csv.string());
@@ -285,7 +287,7 @@ json runPage(const fs::path& dir, const json& summary) {
   std::vector<std::size_t> frames;
   std::vector<RunCsv> runs;
   for (std::size_t i = 0; i < controllers.size(); ++i) {
-    const fs::path csv = dir / (controllers[i] + ".csv");
+    const fs::path csv = runTableSource(dir, controllers[i]);
     const std::size_t n = scans[i].rows;
     auto listed = [](const std::vector<std::size_t>& v, std::size_t k) { return std::binary_search(v.begin(), v.end(), k); };
     double next = -1e300;
@@ -302,7 +304,7 @@ json runPage(const fs::path& dir, const json& summary) {
       }
       return frame || k + 1 == n || listed(shown, k);
     };
-    runs.push_back({controllers[i], readCsvTable(csv, keep), csv});
+    runs.push_back({controllers[i], readRunTable(dir, controllers[i], keep), csv});
   }
   json page;
   page["kind"] = "run";
@@ -332,6 +334,53 @@ json runPage(const fs::path& dir, const json& summary) {
 }
 
 // ---- sweep directories ---------------------------------------------------------------------
+
+/// From a sweep's kept series (series.h5): the cuff force |f| over time of every controller on
+/// the job with the largest ISE (of any controller), at most kMaxPlotPoints per curve.
+std::optional<json> sweepSeriesFigure(const fs::path& h5, const json& summary, const std::vector<std::string>& controllers) {
+  const json& jobs = summary.at("jobs");
+  const std::vector<std::string> cuffs = strings(summary.value("cuff_order", json::array()));
+  std::optional<std::size_t> worst;
+  double worstIse = -1;
+  for (std::size_t j = 0; j < jobs.size(); ++j)
+    for (const auto& c : controllers) {
+      const json v = at(jobs[j].value("controllers", json::object()).value(c, json::object()), "/ISE");
+      if (v.is_number() && v.get<double>() > worstIse && jobs[j].contains("series_group")) {
+        worstIse = v.get<double>();
+        worst = j;
+      }
+    }
+  if (!worst || cuffs.empty()) return std::nullopt;
+  const std::string group = jobs[*worst]["series_group"].get<std::string>();
+  std::vector<RunCsv> runs;
+  std::size_t rows = 0;
+  for (const auto& c : controllers) rows = std::max(rows, scanH5Table(h5, group + "/" + c).rows);
+  const std::vector<std::size_t> shown = plotRows(rows);
+  for (const auto& c : controllers)
+    runs.push_back({c, readH5Table(h5, group + "/" + c, [&](std::size_t k, double) {
+                      return std::binary_search(shown.begin(), shown.end(), k);
+                    }), h5});
+  json t = json::array();
+  const RunCsv& first = runs.front();
+  for (std::size_t k : shown) t.push_back(k < first.rows() ? rounded(first.value(k, first.column("t")), 7) : json(nullptr));
+  json panels = json::array();
+  for (const auto& cuff : cuffs) {
+    json series = json::array();
+    for (const auto& r : runs) {
+      const int fx = r.column("cuff_" + cuff + "_fx"), fy = r.column("cuff_" + cuff + "_fy"), fz = r.column("cuff_" + cuff + "_fz");
+      if (fx < 0 || fy < 0 || fz < 0) continue;
+      json v = json::array();
+      for (std::size_t k : shown)
+        v.push_back(k < r.rows() ? rounded(std::hypot(r.value(k, fx), r.value(k, fy), r.value(k, fz))) : json(nullptr));
+      series.push_back({{"name", r.controller}, {"values", v}});
+    }
+    if (!series.empty()) panels.push_back({{"title", cuff}, {"series", series}});
+  }
+  if (panels.empty()) return std::nullopt;
+  return json{{"title", fmt::format("Cuff force |f| of {} (the job with the largest ISE, {:.4g} N^2 m^2 s), from {}",
+                                    jobs[*worst]["subject"].value("name", group), worstIse, kSeriesFile)},
+              {"unit", "N"}, {"x", "t [s]"}, {"t", t}, {"panels", panels}};
+}
 
 json sweepPage(const fs::path& dir, const json& summary) {
   const fs::path file = dir / "summary.json";
@@ -388,7 +437,17 @@ json sweepPage(const fs::path& dir, const json& summary) {
   page["x_labels"] = labels;
   page["figures"] = json::array({{{"title", "Per job (one point per subject and controller)"}, {"unit", ""},
                                   {"x", "job"}, {"points", true}, {"panels", panels}}});
-  page["notes"] = json::array({"A sweep keeps each run's metrics, not its time series: no 3D viewer."});
+  page["notes"] = json::array();
+  const fs::path h5 = dir / kSeriesFile;
+  const json info = summary.value("info", json::object());
+  if (info.contains("series") && fs::exists(h5)) {
+    if (auto fig = sweepSeriesFigure(h5, summary, controllers)) page["figures"].push_back(*fig);
+    page["notes"].push_back(fmt::format("Every run's time series is kept in {} (one group per subject and run; "
+                                        "exozero.load_run(DIR, controller, group=...)); no 3D viewer.", kSeriesFile));
+  } else {
+    page["notes"].push_back("A sweep keeps each run's metrics, not its time series (run it with --keep-series to "
+                            "keep them): no 3D viewer.");
+  }
   return page;
 }
 

@@ -279,7 +279,7 @@ function makePlots() {
           }],
         },
       };
-      const u = new uPlot(opts, [x, ...panel.series.map(s => s.values)], holder);
+      const u = new uPlot(opts, [fig.t || x, ...panel.series.map(s => s.values)], holder);
       if (fig.x === 't [s]') {
         u.over.addEventListener('click', () => {
           if (u.cursor.left == null || u.cursor.left < 0) return;
