@@ -252,6 +252,51 @@ Output analyzeSweepDir(const fs::path& dir, const json& summary) {
   return out;
 }
 
+/// A sweep whose series were kept (--keep-series): each job's strap analysis again, from the
+/// kept series at their output rate, at the options `o`.
+json reanalyzeSweep(const fs::path& dir, json summary, const StrapAnalysisOptions& o) {
+  const fs::path h5 = dir / kSeriesFile;
+  const Scenario base = loadScenarioString(summary.at("scenario").dump(), (dir / "summary.json").string());
+  for (json& job : summary.at("jobs")) {
+    EXO_THROW_UNLESS(job.contains("series_group"), "{}: a job without 'series_group' (expected every job's series in {})",
+                     (dir / "summary.json").string(), kSeriesFile);
+    const std::string group = job["series_group"].get<std::string>();
+    Scenario sc = base;  // the job's scenario: its sinusoids at the job's frequency (sweep --frequencies)
+    if (job["frequency"].is_number())
+      for (TaskSegment& seg : sc.task)
+        if (seg.kind == TaskSegment::Kind::kSinusoid) seg.frequency = job["frequency"].get<double>();
+    for (auto& [name, m] : job.at("controllers").items()) {
+      if (!m.contains("strap_analysis") || m["strap_analysis"].empty()) continue;  // the run did not complete
+      const CsvTable csv = readH5Table(h5, group + "/" + name);
+      std::vector<double> t;
+      for (const auto& r : csv.rows) t.push_back(r[0]);
+      if (t.size() < 2) continue;
+      const auto drive = findDriveWindow(sc, t.back());
+      json a = json::object();
+      for (const auto& [cuff, _] : m["strap_analysis"].items()) {
+        auto vec3 = [&](const std::string& prefix) {
+          std::vector<Vector3> v;
+          const int k = csv.findColumn(prefix + " ");
+          if (k < 0) return v;
+          const auto i = static_cast<std::size_t>(k);
+          for (const auto& r : csv.rows) v.emplace_back(r[i], r[i + 1], r[i + 2]);
+          return v;
+        };
+        const auto f = vec3(fmt::format("cuff_{}_fx", cuff));
+        EXO_THROW_UNLESS(!f.empty(), "{}: group '{}/{}' has no column 'cuff_{}_fx' (the sweep's output.columns left it out)",
+                         h5.string(), group, name, cuff);
+        const auto fG = vec3(fmt::format("cuff_{}_fGx", cuff)), vG = vec3(fmt::format("cuff_{}_vGx", cuff));
+        const bool withG = !fG.empty() && !vG.empty();
+        a[cuff] = analyzeCuff({cuff, &t, &f, withG ? &fG : nullptr, withG ? &vG : nullptr}, o, drive);
+      }
+      m["strap_analysis"] = a;
+    }
+  }
+  summary["info"]["threshold"] = o.threshold;
+  summary["info"]["cutoff"] = o.cutoff;
+  return summary;
+}
+
 }  // namespace
 
 AnalyzeReport analyzeDirectory(const fs::path& dir, const AnalyzeOptions& opt) {
@@ -270,14 +315,27 @@ AnalyzeReport analyzeDirectory(const fs::path& dir, const AnalyzeOptions& opt) {
   EXO_THROW_UNLESS(o.cutoff > 0, "--cutoff must be > 0 Hz, got {}", o.cutoff);
   Output out;
   if (summary.value("kind", "") == "sweep") {
-    // The series are not kept by a sweep: its strap analysis was computed at its own settings.
+    // The strap analysis was computed at the sweep's settings while it ran. Other settings need
+    // the series: kept (--keep-series), they are analysed again; else the sweep must run again.
     const json& info = summary.at("info");
+    const bool kept = info.contains("series") && fs::exists(dir / kSeriesFile);
+    bool other = false;
     for (const auto& [given, key, flag] : {std::tuple{opt.threshold, "threshold", "--threshold"},
-                                           std::tuple{opt.cutoff, "cutoff", "--cutoff"}})
-      EXO_THROW_UNLESS(!given || *given == info.at(key).get<double>(),
+                                           std::tuple{opt.cutoff, "cutoff", "--cutoff"}}) {
+      other = other || (given && *given != info.at(key).get<double>());
+      EXO_THROW_UNLESS(kept || !given || *given == info.at(key).get<double>(),
                        "{}: this sweep was analysed at {} {} while it ran (its time series are not kept); "
-                       "rerun the sweep with {} {}", dir.string(), key, info.at(key).get<double>(), flag, *given);
+                       "rerun the sweep with {} {} (or with --keep-series)", dir.string(), key,
+                       info.at(key).get<double>(), flag, *given);
+    }
+    if (other) {
+      StrapAnalysisOptions so;
+      so.threshold = opt.threshold.value_or(info.at("threshold").get<double>());
+      so.cutoff = opt.cutoff.value_or(info.at("cutoff").get<double>());
+      summary = reanalyzeSweep(dir, summary, so);
+    }
     out = analyzeSweepDir(dir, summary);
+    if (other) out.result["from_series"] = kSeriesFile;
   } else {
     out = analyzeRunDir(dir, summary, o);
   }

@@ -287,6 +287,56 @@ TEST(SeriesH5, ASweepKeepsEveryJobsRunsAndAResumeKeepsThem) {
   fs::remove_all(dir);
 }
 
+TEST(SeriesH5, AnalyzeOfAKeptSweepAtOtherSettingsEqualsASweepRunAtThem) {
+  // A frequency sweep (the impedance path, groups named by frequency) kept at full rate, analysed
+  // afterwards at another threshold and cut-off, against the same sweep run at those settings.
+  const Scenario sc = loadScenario((kScenarios / "elbow_sinusoid_1hz.yaml").string());
+  const human::PopulationSampler sampler(11);
+  const std::vector<human::HumanParams> subjects = {sampler.sample(0), sampler.sample(1)};
+  auto sweepInto = [&](const fs::path& dir, double threshold, double cutoff, bool keep) {
+    SweepOptions o;
+    o.controllers = {"itsmc"};
+    o.duration = 2.5;
+    o.threads = 2;
+    o.frequencies = {0.8, 1.6};
+    o.analysis.threshold = threshold;
+    o.analysis.cutoff = cutoff;
+    o.checkpointDir = dir / "checkpoints";
+    if (keep) o.seriesFile = dir / kSeriesFile;
+    const auto jobs = runSweep(sc, subjects, o);
+    json info = {{"threshold", threshold}, {"cutoff", cutoff}, {"frequencies", o.frequencies}};
+    if (keep) info["series"] = {{"file", kSeriesFile}};
+    const SweepReport rep = makeSweepReport(sc, jobs, info);
+    writeFileAtomically(dir / "summary.json", rep.summary.dump(2) + "\n");
+    if (keep) writeSweepSeries(o, jobs, rep.summary);
+    return jobs;
+  };
+  const fs::path kept = freshDir("kept"), fresh = freshDir("fresh");
+  const auto jobs = sweepInto(kept, 10, 5, true);
+  EXPECT_EQ(jobs[1].seriesGroup, subjects[0].name + "_1.6Hz");
+  sweepInto(fresh, 4, 2.5, false);
+  AnalyzeOptions a;
+  a.write = false;
+  const json reference = analyzeDirectory(fresh, a).result;
+  a.threshold = 4;
+  a.cutoff = 2.5;
+  const json again = analyzeDirectory(kept, a).result;
+  EXPECT_EQ(again.value("from_series", ""), kSeriesFile);
+  EXPECT_EQ(again.at("distributions"), reference.at("distributions"));
+  EXPECT_EQ(again.at("impedance"), reference.at("impedance"));
+  EXPECT_EQ(again.at("threshold"), reference.at("threshold"));
+  // Without kept series other settings are refused, naming the way out.
+  a.threshold = 7;
+  try {
+    analyzeDirectory(fresh, a);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(or with --keep-series)"), std::string::npos) << e.what();
+  }
+  fs::remove_all(kept);
+  fs::remove_all(fresh);
+}
+
 TEST(SeriesH5, AnalyzeReadsAnHdf5OnlyDirectoryAsItReadsTheCsvs) {
   // The same run written twice, as CSV and as HDF5: the strap analysis agrees to the CSV's nine
   // significant digits (its only difference: the CSV rounds).
