@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "human_model/population.h"
 #include "scenarios/experiments/compare.h"
+#include "scenarios/experiments/evaluate.h"
 #include "scenarios/experiments/sweep.h"
 #include "scenarios/reports/analyze.h"
 #include "scenarios/reports/run_columns.h"
@@ -284,6 +285,50 @@ TEST(SeriesH5, ASweepKeepsEveryJobsRunsAndAResumeKeepsThem) {
   const auto third = sweep();
   EXPECT_FALSE(third[0].resumed || third[1].resumed || third[2].resumed);
   EXPECT_EQ(h5Children(h5, "/").size(), 3u);
+  fs::remove_all(dir);
+}
+
+TEST(SeriesH5, AnEvaluationKeepsEveryScenarioAndSubjectsRuns) {
+  const fs::path dir = freshDir("evaluate");
+  EvaluateOptions o;
+  o.scenarios = {kScenarios / "paper_scenario1.yaml", kScenarios / "elbow_sinusoid_1hz.yaml"};
+  o.sampledSubjects = 2;
+  o.seed = 9000;
+  o.presets = false;
+  o.controllers = {"itsmc"};
+  o.duration = 0.4;
+  o.threads = 2;
+  o.out = dir;
+  o.keepSeries = true;
+  runEvaluate(o, nullptr);
+  const fs::path h5 = dir / kSeriesFile;
+  EXPECT_EQ(h5Children(h5, "/"), (std::vector<std::string>{"paper_scenario1", "elbow_sinusoid_1hz"}));
+  const human::PopulationSampler sampler(9000);
+  for (const char* scenario : {"paper_scenario1", "elbow_sinusoid_1hz"}) {
+    const std::vector<std::string> subjects = h5Children(h5, scenario);
+    ASSERT_EQ(subjects.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      const human::HumanParams p = sampler.sample(i);
+      ASSERT_EQ(subjects[i], p.name);
+      const std::string group = fmt::format("{}/{}", scenario, p.name);
+      EXPECT_EQ(h5Children(h5, group), (std::vector<std::string>{"human_only", "itsmc"}));
+      EXPECT_TRUE(fs::exists(dir / h5TextAttribute(h5, group, "job_file").value()));
+      // The kept run is that subject's run of the scenario on its own, to the last bit.
+      CompareOptions c;
+      c.controllers = {"itsmc"};
+      c.duration = o.duration;
+      c.keepRuns = true;
+      const Scenario sc = withSubject(loadScenario((kScenarios / (std::string(scenario) + ".yaml")).string()), p);
+      const CompareReport alone = runCompare(sc, c, nullptr);
+      for (const RunResult& r : alone.runs) expectSameColumns(runColumns(r), readH5Columns(h5, group + "/" + r.controller), 1, group);
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "jobs" / "s0_0.h5")) << "merged, then removed";
+  // Resumed: every job from its file, its series from the merged file.
+  const auto before = readH5Columns(h5, fmt::format("elbow_sinusoid_1hz/{}/itsmc", sampler.sample(1).name));
+  fs::remove(dir / "jobs" / "s1_0.json");
+  runEvaluate(o, nullptr);
+  expectSameColumns(before, readH5Columns(h5, fmt::format("elbow_sinusoid_1hz/{}/itsmc", sampler.sample(1).name)), 1, "resumed");
   fs::remove_all(dir);
 }
 
