@@ -91,6 +91,7 @@ find_package(tinyxml2 REQUIRED CONFIG)
 # name (a machine may also have an MPI build, which the plain name `hdf5` can point to).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
+find_package(ZLIB REQUIRED)  # series.h5's chunks are deflated before they reach the library
 
 include(cmake/exozero_helpers.cmake)
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "app/commands.h"
@@ -54,6 +55,25 @@ class ProgressBar {
   bool m_tty;
   std::chrono::steady_clock::time_point m_t0{std::chrono::steady_clock::now()};
 };
+
+/// A resumable command's jobs over the launch's ranks (`mpirun -np N`): each rank runs its share
+/// of the pending jobs into the shared checkpoints; then rank 0 (or a process alone) runs once
+/// more unsharded, every job loaded from its checkpoint or run here, and gets the results; the
+/// other ranks get nothing. The progress bar shows only without ranks (one rank's would mislead).
+template <class Options, class Run>
+auto runShardedWithProgress(Options opt, ProgressBar& bar, Run&& run) -> std::optional<decltype(run(opt))> {
+  opt.progress = [&bar](std::size_t done, std::size_t total, std::size_t resumed) { bar.update(done, total, resumed); };
+  const std::unique_ptr<learning::Communicator> comm = makeLaunchCommunicator();
+  if (comm && comm->size() > 1) opt.progress = nullptr;
+  if (!runShares(comm.get(), [&](int rank, int ranks) {
+        Options share = opt;
+        share.shardRank = rank;
+        share.shardCount = ranks;
+        run(share);
+      }))
+    return std::nullopt;
+  return run(opt);
+}
 
 /// `--subjects N` (sampled) or a file listing one subject per line (preset, sample:SEED:INDEX or
 /// a subject .yaml relative to the list; '#' starts a comment).
@@ -150,18 +170,12 @@ int runSweepCommand(const SweepCommandOptions& o) {
     so.seriesFile = out / scenarios::kSeriesFile;
   }
   ProgressBar bar(o.frequencies.empty() ? "subjects" : "subject x frequency runs");
-  so.progress = [&bar](std::size_t done, std::size_t total, std::size_t resumed) { bar.update(done, total, resumed); };
   const auto t0 = std::chrono::steady_clock::now();
-  const std::unique_ptr<learning::Communicator> comm = makeLaunchCommunicator();
-  if (comm && comm->size() > 1) so.progress = nullptr;  // the bar of one rank would mislead
-  if (!runShares(comm.get(), [&](int rank, int ranks) {
-        scenarios::SweepOptions share = so;
-        share.shardRank = rank;
-        share.shardCount = ranks;
-        scenarios::runSweep(sc, subjects, share);
-      }))
-    return 0;  // rank 0 writes the report
-  const auto jobs = scenarios::runSweep(sc, subjects, so);
+  const auto ran = runShardedWithProgress(so, bar, [&](const scenarios::SweepOptions& x) {
+    return scenarios::runSweep(sc, subjects, x);
+  });
+  if (!ran) return 0;  // rank 0 writes the report
+  const auto& jobs = *ran;
   info["controllers"] = so.controllers.empty() ? nlohmann::json(nullptr) : nlohmann::json(so.controllers);
   info["duration"] = o.duration ? nlohmann::json(*o.duration) : nlohmann::json(sc.duration);
   info["frequencies"] = o.frequencies;
@@ -226,18 +240,12 @@ int runFaultsCommand(const FaultsCommandOptions& o) {
   const fs::path out(o.out);
   fo.checkpointDir = checkpointsOf(o.out, o.resume, "faults");
   ProgressBar bar("fault runs (subject x case)");
-  fo.progress = [&bar](std::size_t done, std::size_t total, std::size_t resumed) { bar.update(done, total, resumed); };
   const auto t0 = std::chrono::steady_clock::now();
-  const std::unique_ptr<learning::Communicator> comm = makeLaunchCommunicator();
-  if (comm && comm->size() > 1) fo.progress = nullptr;
-  if (!runShares(comm.get(), [&](int rank, int ranks) {
-        scenarios::FaultCampaignOptions share = fo;
-        share.shardRank = rank;
-        share.shardCount = ranks;
-        scenarios::runFaultCampaign(sc, subjects, share);
-      }))
-    return 0;  // rank 0 writes the report
-  const auto cases = scenarios::runFaultCampaign(sc, subjects, fo);
+  const auto ran = runShardedWithProgress(fo, bar, [&](const scenarios::FaultCampaignOptions& x) {
+    return scenarios::runFaultCampaign(sc, subjects, x);
+  });
+  if (!ran) return 0;  // rank 0 writes the report
+  const auto& cases = *ran;
   info["controllers"] = fo.controllers;
   info["duration"] = o.duration ? nlohmann::json(*o.duration) : nlohmann::json(sc.duration);
   info["set"] = o.sets;

@@ -20,7 +20,7 @@ packages=(
   libopenmpi-dev openmpi-bin gnuplot-nox
   pybind11-dev python3-dev python3-numpy
   liburdfdom-dev libtinyxml2-dev liborocos-kdl-dev
-  libhdf5-dev python3-h5py
+  libhdf5-dev zlib1g-dev python3-h5py
 )
 for arg in "$@"; do
   case "$arg" in

@@ -435,7 +435,8 @@ CompareReport runCompare(const Scenario& sc, const CompareOptions& opt, std::ost
     if (dir && sc.writesCsv())
       rec.sinks.push_back(std::make_shared<CsvRunWriter>(dir->path() / (name + ".csv"), stride,
                                                          CsvColumns{sc.outputColumns}));
-    if (h5) rec.sinks.push_back(h5->runWriter(name, stride, sc.controlPeriod, CsvColumns{sc.outputColumns}));
+    if (h5)
+      rec.sinks.push_back(h5->runWriter(name, stride, sc.controlPeriod, CsvColumns{sc.outputColumns}, sc.outputCompression));
     return rec;
   };
   std::vector<RunResult> results(specs.size() + 1);

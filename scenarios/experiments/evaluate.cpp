@@ -239,7 +239,9 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
         RecordPlan rec;
         rec.series = false;
         if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
-        if (h5) rec.sinks.push_back(h5->runWriter(name, outputStride(s), s.controlPeriod, CsvColumns{s.outputColumns}));
+        if (h5)
+          rec.sinks.push_back(
+              h5->runWriter(name, outputStride(s), s.controlPeriod, CsvColumns{s.outputColumns}, s.outputCompression));
         return rec;
       };
       const RunResult base = runHumanOnly(s, o.duration, recording("human_only"));

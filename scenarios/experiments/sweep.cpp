@@ -45,7 +45,9 @@ json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const 
     rec.series = false;
     rec.strapSeries = strap;
     if (scratch) rec.humanTrace = scratch->path() / (name + ".trace");
-    if (h5) rec.sinks.push_back(h5->runWriter(name, outputStride(sc), sc.controlPeriod, CsvColumns{sc.outputColumns}));
+    if (h5)
+      rec.sinks.push_back(
+          h5->runWriter(name, outputStride(sc), sc.controlPeriod, CsvColumns{sc.outputColumns}, sc.outputCompression));
     return rec;
   };
   const RunResult base = runHumanOnly(sc, opt.duration, recording("human_only", false));

@@ -589,7 +589,12 @@ coupling::FaultSpec readFault(const YamlView& v, const Scenario& s) {
 }
 
 void readOutput(const YamlView& v, Scenario& s) {
-  v.requireKnownKeys({"period", "columns", "format"});
+  v.requireKnownKeys({"period", "columns", "format", "compression"});
+  if (auto c = v.find("compression")) {
+    const double level = c->asDouble(0, 9, "");
+    if (level != std::round(level)) c->fail(fmt::format("expected a whole number in [0, 9], got {}", level));
+    s.outputCompression = static_cast<int>(level);
+  }
   if (auto f = v.find("format")) {
     s.outputFormat = f->asString();
     if (s.outputFormat != "csv" && s.outputFormat != "hdf5" && s.outputFormat != "both")
@@ -1227,11 +1232,12 @@ nlohmann::json toJson(const Scenario& s) {
   j["controllers"] = ctrl;
   if (!s.faults.empty()) j["faults"] = faultsJson(s.faults);
   // Only when set, so that a scenario without it reads as before (summary.json unchanged).
-  if (s.outputPeriod > 0 || !s.outputColumns.empty() || s.outputFormat != "csv") {
+  if (s.outputPeriod > 0 || !s.outputColumns.empty() || s.outputFormat != "csv" || s.outputCompression != 1) {
     j["output"] = json::object();
     if (s.outputPeriod > 0) j["output"]["period"] = s.outputPeriod;
     if (!s.outputColumns.empty()) j["output"]["columns"] = s.outputColumns;
     if (s.outputFormat != "csv") j["output"]["format"] = s.outputFormat;
+    if (s.outputCompression != 1) j["output"]["compression"] = s.outputCompression;
   }
   if (!s.paperTable.empty()) {
     json rows = json::object();

@@ -161,6 +161,8 @@ struct Scenario {
   std::string outputFormat{"csv"};
   bool writesCsv() const { return outputFormat != "hdf5"; }
   bool writesHdf5() const { return outputFormat != "csv"; }
+  /// `output.compression`: series.h5's zlib level, 0 (no filter) to 9; default 1.
+  int outputCompression{1};
   /// Optional: the paper's table for this scenario, keyed by our controller name.
   std::string paperTableName;
   std::map<std::string, PaperRow> paperTable;

@@ -33,5 +33,5 @@ set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp PROPER
 target_include_directories(exozero_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(exozero_reports PUBLIC exozero_run exozero_scenario_format exozero_coupling exozero_meshes
                       nlohmann_json::nlohmann_json)
-target_link_libraries(exozero_reports PRIVATE PkgConfig::HDF5)
+target_link_libraries(exozero_reports PRIVATE PkgConfig::HDF5 ZLIB::ZLIB)
 target_precompile_headers(exozero_reports REUSE_FROM exozero_exo_model)

@@ -1,10 +1,12 @@
 #include "scenarios/reports/series_h5.h"
 
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <mutex>
 #include <type_traits>
 
@@ -194,7 +196,11 @@ OpenRun openRun(const fs::path& file, const std::string& group) {
     check(H5Oget_info_by_name(r.group.get(), name.c_str(), &info, H5P_DEFAULT), file,
           fmt::format("cannot inspect '{}/{}'", group, name));
     if (info.type != H5O_TYPE_DATASET) continue;
-    Handle d(check(H5Dopen2(r.group.get(), name.c_str(), H5P_DEFAULT), file, fmt::format("cannot open '{}/{}'", group, name)));
+    // No chunk cache (the library's default keeps 1 MiB per open dataset): the readers read each
+    // chunk once, a block of rows of every column at a time.
+    Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
+    H5Pset_chunk_cache(dapl.get(), 0, 0, 1.0);
+    Handle d(check(H5Dopen2(r.group.get(), name.c_str(), dapl.get()), file, fmt::format("cannot open '{}/{}'", group, name)));
     Handle space(H5Dget_space(d.get()));
     hsize_t dims[1] = {0};
     EXO_THROW_UNLESS(H5Sget_simple_extent_ndims(space.get()) == 1, "{}: dataset '{}/{}': expected one dimension",
@@ -225,13 +231,38 @@ void readRows(hid_t dataset, std::size_t first, std::size_t n, double* out, cons
         "cannot read " + what);
 }
 
-/// Writes one run into its group, a chunk of rows at a time.
+/// One chunk of doubles as HDF5's shuffle filter leaves it (byte b of element i at b n + i) and,
+/// with level > 0, deflated (zlib format, as HDF5's deflate filter stores it) into `out`.
+void filterChunk(const std::vector<double>& values, int level, std::vector<unsigned char>& shuffled,
+                 std::vector<unsigned char>& out) {
+  const std::size_t n = values.size(), bytes = n * sizeof(double);
+  const auto* src = reinterpret_cast<const unsigned char*>(values.data());
+  if (level == 0) {
+    out.assign(src, src + bytes);
+    return;
+  }
+  shuffled.resize(bytes);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t b = 0; b < sizeof(double); ++b) shuffled[b * n + i] = src[i * sizeof(double) + b];
+  uLongf size = compressBound(static_cast<uLong>(bytes));
+  out.resize(size);
+  EXO_DEMAND(compress2(out.data(), &size, shuffled.data(), static_cast<uLong>(bytes), level) == Z_OK,
+             "zlib compress2 failed");
+  out.resize(size);
+}
+
+/// Writes one run into its group, a chunk of rows at a time. The chunks are filtered (shuffled
+/// and deflated) in the run's own thread and written as they are (H5Dwrite_chunk), so runs in
+/// parallel threads compress in parallel and hold the library's lock only to write bytes.
 class H5RunWriter : public RowSink {
  public:
-  H5RunWriter(hid_t file, fs::path path, std::string group, long stride, double controlPeriod, CsvColumns columns)
+  H5RunWriter(hid_t file, fs::path path, std::string group, long stride, double controlPeriod, CsvColumns columns,
+              int level)
       : m_file(file), m_path(std::move(path)), m_group(std::move(group)), m_stride(stride),
-        m_controlPeriod(controlPeriod), m_columns(std::move(columns)) {
+        m_controlPeriod(controlPeriod), m_columns(std::move(columns)), m_level(level) {
     EXO_THROW_UNLESS(m_stride >= 1, "{}: output stride must be >= 1, got {}", m_path.string(), m_stride);
+    EXO_THROW_UNLESS(m_level >= 0 && m_level <= 9, "{}: compression level must be in [0, 9], got {}", m_path.string(),
+                     m_level);
   }
 
   void begin(const RunLayout& layout) override {
@@ -283,13 +314,18 @@ class H5RunWriter : public RowSink {
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
     const hsize_t chunk[1] = {H5SeriesFile::kChunkRows};
     H5Pset_chunk(dcpl.get(), 1, chunk);
-    H5Pset_shuffle(dcpl.get());
-    H5Pset_deflate(dcpl.get(), 4);
+    if (m_level > 0) {  // the filters the chunks were put through (filterChunk), for the readers
+      H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), static_cast<unsigned>(m_level));
+    }
+    // No chunk cache: every chunk is written once, whole, by H5Dwrite_chunk.
+    Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
+    H5Pset_chunk_cache(dapl.get(), 0, 0, 1.0);
     const hsize_t zero[1] = {0}, unlimited[1] = {H5S_UNLIMITED};
     Handle space(H5Screate_simple(1, zero, unlimited));
     for (const auto& [name, unit] : columns) {
       Handle d(check(H5Dcreate2(m_groupId.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(),
-                                H5P_DEFAULT),
+                                dapl.get()),
                      m_path, fmt::format("cannot create dataset '{}/{}'", m_group, name)));
       writeTextAttribute(d.get(), "unit", unit, m_path);
       m_datasets.push_back(std::move(d));
@@ -298,20 +334,25 @@ class H5RunWriter : public RowSink {
     for (auto& b : m_buffer) b.reserve(H5SeriesFile::kChunkRows);
   }
 
+  /// Writes the buffered rows as one chunk per column: a whole chunk (kChunkRows) every time but
+  /// the last, which is padded with zeros past the dataset's extent.
   void flush() {
     const std::size_t n = m_buffer.front().size();
     if (n == 0) return;
+    static_assert(std::endian::native == std::endian::little, "the datasets are little-endian doubles");
+    m_filtered.resize(m_buffer.size());
+    for (std::size_t i = 0; i < m_buffer.size(); ++i) {
+      m_buffer[i].resize(H5SeriesFile::kChunkRows, 0.0);
+      filterChunk(m_buffer[i], m_level, m_shuffled, m_filtered[i]);
+      m_buffer[i].clear();
+    }
     const auto lock = lockHdf5();
-    const hsize_t extent[1] = {m_rows + n}, start[1] = {m_rows}, count[1] = {n};
-    Handle memSpace(H5Screate_simple(1, count, nullptr));
+    const hsize_t extent[1] = {m_rows + n}, offset[1] = {m_rows};
     for (std::size_t i = 0; i < m_datasets.size(); ++i) {
       const hid_t d = m_datasets[i].get();
       check(H5Dset_extent(d, extent), m_path, fmt::format("cannot extend a dataset of '{}'", m_group));
-      Handle fileSpace(H5Dget_space(d));
-      H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-      check(H5Dwrite(d, H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), H5P_DEFAULT, m_buffer[i].data()), m_path,
+      check(H5Dwrite_chunk(d, H5P_DEFAULT, 0, offset, m_filtered[i].size(), m_filtered[i].data()), m_path,
             fmt::format("cannot write a dataset of '{}' (disk full?)", m_group));
-      m_buffer[i].clear();
     }
     m_rows += n;
   }
@@ -322,12 +363,15 @@ class H5RunWriter : public RowSink {
   long m_stride;
   double m_controlPeriod;
   CsvColumns m_columns;
+  int m_level;
   RunLayout m_layout;
   std::vector<RunColumnSpec> m_specs;
   bool m_gains{false};
   Handle m_groupId;
   std::vector<Handle> m_datasets;
   std::vector<std::vector<double>> m_buffer;
+  std::vector<std::vector<unsigned char>> m_filtered;
+  std::vector<unsigned char> m_shuffled;
   hsize_t m_rows{0};
 };
 
@@ -361,9 +405,9 @@ H5SeriesFile::~H5SeriesFile() {
 }
 
 std::shared_ptr<RowSink> H5SeriesFile::runWriter(const std::string& group, long stride, double controlPeriod,
-                                                 CsvColumns columns) {
+                                                 CsvColumns columns, int compression) {
   EXO_DEMAND(m_file >= 0, "H5SeriesFile::runWriter after commit");
-  return std::make_shared<H5RunWriter>(m_file, m_path, group, stride, controlPeriod, std::move(columns));
+  return std::make_shared<H5RunWriter>(m_file, m_path, group, stride, controlPeriod, std::move(columns), compression);
 }
 
 void H5SeriesFile::setAttribute(const std::string& path, const std::string& name, const std::string& text) {
@@ -479,7 +523,7 @@ CsvTable readH5Table(const fs::path& file, const std::string& group, const std::
   for (std::size_t i = 0; i < r.names.size(); ++i) out.header.push_back(fmt::format("{} [{}]", r.names[i], r.units[i]));
   out.totalRows = r.rows;
   // A block of rows of every column at a time: memory bounded by the block, not the run.
-  const std::size_t block = 8 * H5SeriesFile::kChunkRows;
+  const std::size_t block = H5SeriesFile::kChunkRows;
   std::vector<std::vector<double>> cols(r.names.size(), std::vector<double>(block));
   for (std::size_t first = 0; first < r.rows; first += block) {
     const std::size_t n = std::min(block, r.rows - first);

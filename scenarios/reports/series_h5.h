@@ -4,7 +4,7 @@
 /// kept series `/<subject>/<controller>`) holding a 1-D float64 dataset per column of the run
 /// CSV (the same names, scenarios/reports/run_csv.h runColumnSpecs; aitsmc adds its gains as
 /// scenarios/reports/run_columns.h names them) with its unit as the attribute `unit`, chunked
-/// and compressed (shuffle + deflate). The file's root holds the attributes `format`
+/// and compressed (shuffle + deflate, `output.compression`). The file's root holds the attributes `format`
 /// ("exozero-series 1"), `exozero_version`, `scenario` (the resolved scenario, JSON) and
 /// `summary` (summary.json's text), as variable-length UTF-8 strings; each run group `rows`,
 /// `stride` (samples between rows) and `control_period` [s].
@@ -44,9 +44,11 @@ class H5SeriesFile {
   H5SeriesFile& operator=(const H5SeriesFile&) = delete;
 
   /// A sink writing one run into group `group` ("itsmc", "male50/itsmc"; parents created): every
-  /// `stride`-th sample, the column groups `columns`. The file must outlive the run.
+  /// `stride`-th sample, the column groups `columns`, each chunk shuffled and deflated at
+  /// `compression` (zlib level 1-9; 0: neither filter). The file must outlive the run.
   std::shared_ptr<RowSink> runWriter(const std::string& group, long stride, double controlPeriod,
-                                     CsvColumns columns = {});
+                                     CsvColumns columns = {}, int compression = kDefaultCompression);
+  static constexpr int kDefaultCompression = 1;
   /// A text (variable-length UTF-8 string) or number attribute of the object at `path` ("/",
   /// "male50", ...). Throws exo::Error.
   void setAttribute(const std::string& path, const std::string& name, const std::string& text);

@@ -71,6 +71,21 @@ class Hdf5Series(unittest.TestCase):
                         self.assertIsNotNone(group[column].compression)
                     self.assertEqual(group.attrs["rows"], len(series["t"]))
 
+    @unittest.skipIf(h5py is None, "h5py (python3-h5py) not installed")
+    def test_h5py_reads_every_compression_level(self):
+        fresh = exozero.run(ELBOW, "itsmc", duration=0.5)["series"]
+        for level in (0, 1, 9):
+            out = self.write(ELBOW, f"level{level}", "--controllers", "itsmc", "--duration", "0.5",
+                             "--output-format", "hdf5", "--set", f"output.compression={level}")
+            with h5py.File(os.path.join(out, "series.h5"), "r") as f:
+                d = f["itsmc/tau_int_true_elbow_flexion"]
+                self.assertEqual(d.compression, None if level == 0 else "gzip")
+                if level:
+                    self.assertEqual(d.compression_opts, level)
+                    self.assertTrue(d.shuffle)
+                for column, values in fresh.items():
+                    self.assertTrue(np.array_equal(f["itsmc"][column][:], values), (level, column))
+
     def test_load_run_returns_what_run_returns(self):
         out = self.write(SCENARIO1, "hdf5_only", "--controllers", "itsmc,aitsmc", "--duration", "0.6",
                          "--output-format", "hdf5")

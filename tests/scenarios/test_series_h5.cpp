@@ -131,14 +131,17 @@ TEST(SeriesH5, ChunkBoundariesAndAwkwardValuesSurvive) {
   const double awkward[] = {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                             std::numeric_limits<double>::denorm_min(), -0.0, std::numeric_limits<double>::max(),
                             -std::numeric_limits<double>::lowest(), 1e-310};
+  // The chunks are shuffled and deflated by our writer and decoded by HDF5's own filters on
+  // reading: every compression level, no filter at all (0) among them.
   const fs::path dir = freshDir("chunks");
-  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{4095}, std::size_t{4096}, std::size_t{4097},
-                              std::size_t{3 * 4096 + 11}}) {
+  for (const auto& [n, level] : {std::pair{std::size_t{0}, 1}, std::pair{std::size_t{1}, 1}, std::pair{std::size_t{4095}, 0},
+                                 std::pair{std::size_t{4096}, 9}, std::pair{std::size_t{4097}, 1},
+                                 std::pair{std::size_t{3 * 4096 + 11}, 4}, std::pair{std::size_t{2 * 4096}, 0}}) {
     const fs::path file = dir / fmt::format("n{}.h5", n);
     std::vector<std::vector<double>> expected;
     {
       H5SeriesFile h5(file);
-      const auto sink = h5.runWriter("a/b", 1, 1e-3);
+      const auto sink = h5.runWriter("a/b", 1, 1e-3, {}, level);
       sink->begin(humanLayout());
       const auto specs = runColumnSpecs(humanLayout());
       expected.assign(specs.size(), {});
@@ -162,8 +165,9 @@ TEST(SeriesH5, ChunkBoundariesAndAwkwardValuesSurvive) {
     const auto got = readH5Columns(file, "a/b");
     ASSERT_EQ(got.size(), expected.size());
     for (std::size_t i = 0; i < got.size(); ++i) {
-      ASSERT_EQ(got[i].values.size(), n) << got[i].name;
-      for (std::size_t k = 0; k < n; ++k) ASSERT_TRUE(sameBits(got[i].values[k], expected[i][k])) << got[i].name << " " << k;
+      ASSERT_EQ(got[i].values.size(), n) << got[i].name << " level " << level;
+      for (std::size_t k = 0; k < n; ++k)
+        ASSERT_TRUE(sameBits(got[i].values[k], expected[i][k])) << got[i].name << " " << k << " level " << level;
     }
     // The table form (the report page's and analyze's reader) keeps the rows asked for.
     const CsvTable t = readH5Table(file, "a/b", [](std::size_t k, double) { return k % 1000 == 3; });
