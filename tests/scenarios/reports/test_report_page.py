@@ -157,7 +157,7 @@ class ReportPage(unittest.TestCase):
                                       ("{", "not valid JSON"),
                                       ('{"a": 1}', "not a run, sweep or evaluation summary"),
                                       ('{"controller_order": ["itsmc"], "controllers": {}, "scenario": {}}',
-                                       "missing (expected the time series of controller 'itsmc')")):
+                                       "itsmc.csv: missing, and no series.h5 beside it (expected the time series of 'itsmc')")):
                 if summary is not None:
                     (pathlib.Path(tmp) / "summary.json").write_text(summary)
                 r = subprocess.run([CLI, "view", tmp], capture_output=True, text=True)
