@@ -103,6 +103,7 @@ struct SweepCommandOptions {
   std::optional<double> threshold, cutoff;  ///< strap analysis [N], [Hz]
   bool resume{false};                    ///< require checkpoints to resume from
   bool keepSeries{false};                ///< --keep-series: out/series.h5
+  int repeats{1};                        ///< --repeats K
   std::string outputPeriod;              ///< --output-period S (output.period of the kept series)
   bool json{false};
 };

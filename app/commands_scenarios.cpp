@@ -159,6 +159,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
   so.threads = o.threads;
   so.duration = o.duration;
   so.frequencies = o.frequencies;
+  so.repeats = o.repeats;
   if (o.threshold) so.analysis.threshold = *o.threshold;
   if (o.cutoff) so.analysis.cutoff = *o.cutoff;
   EXO_THROW_UNLESS(so.analysis.threshold >= 0 && so.analysis.cutoff > 0, "--threshold must be >= 0 N and --cutoff > 0 Hz");
@@ -182,6 +183,7 @@ int runSweepCommand(const SweepCommandOptions& o) {
   info["threshold"] = so.analysis.threshold;
   info["cutoff"] = so.analysis.cutoff;
   info["set"] = o.sets;
+  if (o.repeats > 1) info["repeats"] = o.repeats;
   if (o.keepSeries) info["series"] = {{"file", scenarios::kSeriesFile}, {"output_period", sc.outputPeriod > 0 ? sc.outputPeriod : sc.controlPeriod}};
   const auto rep = scenarios::makeSweepReport(sc, jobs, info);
   std::size_t resumed = 0;

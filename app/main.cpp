@@ -534,6 +534,9 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_flag("--resume", o->resume, "resume an interrupted sweep from DIR/checkpoints (also automatic)");
   cmd->add_flag("--keep-series", o->keepSeries, "keep every run's time series in DIR/series.h5, one group per "
                                                 "subject and run, at the output rate (needs --out)");
+  cmd->add_option("--repeats", o->repeats, "runs per subject (and frequency), each with the human's motor noise "
+                                           "reseeded (needs human.motor_noise > 0 to differ); default 1")
+      ->check(CLI::Range(1, 1000));
   addOutputPeriodOption(cmd, o->outputPeriod);
   cmd->add_flag("--json", o->json, "print summary.json instead of the table");
   cmd->callback([o, ctrl, freqs, num, cmd] {

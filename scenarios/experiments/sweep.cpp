@@ -73,8 +73,10 @@ json runJob(const Scenario& sc, const std::vector<ControllerSpec>& specs, const 
 
 }  // namespace
 
-Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency) {
+Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency,
+                         int repeat) {
   Scenario out = withSubject(s, subject);
+  out.trial = repeat;
   if (frequency)
     for (TaskSegment& seg : out.task)
       if (seg.kind == TaskSegment::Kind::kSinusoid) seg.frequency = *frequency;
@@ -99,20 +101,24 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
   EXO_THROW_UNLESS(!specs.empty(), "sweep: no controllers to run");
   checkPlans(s, specs, opt.duration);  // every policy verified before a checkpoint or a run exists
 
+  EXO_THROW_UNLESS(opt.repeats >= 1 && opt.repeats <= 1000, "--repeats must be in [1, 1000], got {}", opt.repeats);
   const std::size_t nf = std::max<std::size_t>(1, opt.frequencies.size());
-  std::vector<SweepJob> jobs(subjects.size() * nf);
+  const auto nr = static_cast<std::size_t>(opt.repeats);
+  std::vector<SweepJob> jobs(subjects.size() * nf * nr);
   std::vector<Scenario> scenarios;
   std::vector<std::string> prints;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    jobs[j].subject = j / nf;
-    if (!opt.frequencies.empty()) jobs[j].frequency = opt.frequencies[j % nf];
-    scenarios.push_back(makeJobScenario(s, subjects[jobs[j].subject], jobs[j].frequency));
+    jobs[j].subject = j / (nf * nr);
+    if (!opt.frequencies.empty()) jobs[j].frequency = opt.frequencies[j / nr % nf];
+    jobs[j].repeat = static_cast<int>(j % nr);
+    scenarios.push_back(makeJobScenario(s, subjects[jobs[j].subject], jobs[j].frequency, jobs[j].repeat));
     json names = json::array();
     for (const auto& c : specs) names.push_back({{"name", c.name}, {"params", c.params}, {"safety", c.safety}});
-    const json key = {{"scenario", toJson(scenarios.back())}, {"controllers", names},
+    json key = {{"scenario", toJson(scenarios.back())}, {"controllers", names},
                       {"duration", opt.duration ? json(*opt.duration) : json(nullptr)},
                       {"threshold", opt.analysis.threshold}, {"cutoff", opt.analysis.cutoff},
                       {"exozero", kVersion}};
+    if (jobs[j].repeat > 0) key["repeat"] = jobs[j].repeat;
     prints.push_back(fingerprint(key.dump()));
   }
 
@@ -123,6 +129,7 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
     for (std::size_t j = 0; j < jobs.size(); ++j) {
       std::string g = subjects[jobs[j].subject].name;
       if (jobs[j].frequency) g += fmt::format("_{:g}Hz", *jobs[j].frequency);
+      if (opt.repeats > 1) g += fmt::format("_r{}", jobs[j].repeat);
       if (g.empty() || g.find('/') != std::string::npos || g == "." || !used.insert(g).second)
         g = fmt::format("job_{:05d}_{}", j, g);
       std::replace(g.begin(), g.end(), '/', '_');
@@ -182,6 +189,36 @@ std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::Human
     if (opt.progress) opt.progress(done, jobs.size(), resumed);
   });
   return jobs;
+}
+
+json repeatVariability(const std::vector<SweepJob>& jobs, const std::string& controller, const std::string& pointer) {
+  // Groups: the jobs of one (subject, frequency), in job order (repeats are adjacent).
+  std::vector<std::vector<double>> groups;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (i == 0 || jobs[i].repeat == 0) groups.emplace_back();
+    const json& m = jobs[i].record.at("controllers").at(controller);
+    const json::json_pointer p(pointer);
+    if (m.contains(p) && m.at(p).is_number() && std::isfinite(m.at(p).get<double>())) groups.back().push_back(m.at(p).get<double>());
+  }
+  double variance = 0;
+  int withSpread = 0;
+  std::vector<double> means;
+  for (const auto& g : groups) {
+    if (g.empty()) continue;
+    double mean = 0;
+    for (double x : g) mean += x;
+    mean /= static_cast<double>(g.size());
+    means.push_back(mean);
+    if (g.size() < 2) continue;
+    double ss = 0;
+    for (double x : g) ss += (x - mean) * (x - mean);
+    variance += ss / static_cast<double>(g.size() - 1);
+    ++withSpread;
+  }
+  const Distribution between = calcDistribution(means);
+  return {{"within_subject_sd", withSpread ? json(std::sqrt(variance / withSpread)) : json(nullptr)},
+          {"between_subject_sd", between.n >= 2 ? json(between.sd) : json(nullptr)},
+          {"groups", static_cast<int>(means.size())}};
 }
 
 std::uint64_t writeSweepSeries(const SweepOptions& opt, const std::vector<SweepJob>& jobs, const json& summary) {
@@ -244,6 +281,9 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
   const auto metrics = sweepMetricPointers(cuffs);
 
   SweepReport rep;
+  int repeats = 1;
+  for (const auto& j : jobs) repeats = std::max(repeats, j.repeat + 1);
+  const bool repeated = repeats > 1;
   json dist = json::object();
   std::string table = fmt::format("sweep of {} ({}): {} jobs ({} subjects{}); distribution over jobs per controller; "
                                   "worst = the job with the largest value\n",
@@ -268,6 +308,7 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
         const SweepJob& w = jobs[d.argmax];
         worst = {{"job", d.argmax}, {"subject", w.subject}, {"name", w.record["subject"]["name"]},
                  {"frequency", w.record["frequency"]}, {"value", d.max}};
+        if (repeated) worst["repeat"] = w.repeat;
       }
       dist[c][name] = {{"unit", unit}, {"n", d.n}, {"mean", d.n ? json(d.mean) : json(nullptr)},
                        {"sd", d.n ? json(d.sd) : json(nullptr)}, {"min", d.n ? json(d.min) : json(nullptr)},
@@ -282,17 +323,36 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
   for (const auto& j : jobs) {
     records.push_back(j.record);
     if (!j.seriesGroup.empty()) records.back()["series_group"] = j.seriesGroup;
+    if (repeated) records.back()["repeat"] = j.repeat;
+  }
+  json variability = json::object();
+  if (repeated) {
+    table += fmt::format("\nrepeats: {} per subject{} (the human's motor noise reseeded); within = the SD over a subject's repeats "
+                         "(pooled: sqrt of the mean variance), between = the SD of the subjects' means\n"
+                         "{:<10} {:<40} {:>11} {:>11} {:>7}\n",
+                         repeats, info.contains("frequencies") && !info["frequencies"].empty() ? " and frequency" : "",
+                         "controller", "metric [unit]", "within sd", "between sd", "groups");
+    for (const auto& c : ordered)
+      for (const auto& [ptr, unit] : metrics) {
+        const json v = repeatVariability(jobs, c, ptr);
+        variability[c][ptr.substr(1)] = v;
+        auto g = [](const json& x) { return x.is_number() ? fmt::format("{:>11.4g}", x.get<double>()) : fmt::format("{:>11}", "-"); };
+        table += fmt::format("{:<10} {:<40} {} {} {:>7}\n", c, fmt::format("{} [{}]", ptr.substr(1), unit),
+                             g(v["within_subject_sd"]), g(v["between_subject_sd"]), v["groups"].get<int>());
+      }
   }
   rep.summary = {{"kind", "sweep"},        {"scenario", toJson(s)}, {"info", info},
                  {"controller_order", ordered}, {"cuff_order", cuffs}, {"distributions", dist},
                  {"protective_stops", stops},
                  {"jobs", records}};
+  if (repeated) rep.summary["repeat_variability"] = variability;
 
   std::string csv = "job,subject_index,frequency [Hz],name,sex";
   for (const auto& k : subjectFeatureKeys()) csv += "," + k;
   csv += ",spastic,controller,status";
   for (const auto& [ptr, unit] : metrics) csv += fmt::format(",{} [{}]", ptr.substr(1), unit);
   for (const auto& c : cuffs) csv += fmt::format(",strap_analysis/{0}/impedance [N s/m],strap_analysis/{0}/phase [deg]", c);
+  if (repeated) csv += ",repeat";  // last: the columns before keep their places
   csv += '\n';
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const json& r = jobs[i].record;
@@ -306,6 +366,7 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
       for (const auto& cu : cuffs)
         csv += fmt::format(",{},{}", cell(numberAt(m, "/strap_analysis/" + cu + "/impedance/magnitude")),
                            cell(numberAt(m, "/strap_analysis/" + cu + "/impedance/phase")));
+      if (repeated) csv += fmt::format(",{}", jobs[i].repeat);
       csv += '\n';
     }
   }

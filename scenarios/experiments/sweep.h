@@ -28,6 +28,11 @@ struct SweepOptions {
   /// Non-empty: each subject runs once per frequency, with every sinusoid task segment at that
   /// frequency [Hz] (the apparent-impedance sweep).
   std::vector<double> frequencies;
+  /// `--repeats K`: each (subject, frequency) runs K times, repeat r with the human's motor
+  /// noise reseeded (Scenario::trial = r; the sensors and model errors are the seed's), so a
+  /// controller's result per subject is a distribution. Without motor noise
+  /// (human.motor_noise 0, the default) the repeats are identical.
+  int repeats{1};
   StrapAnalysisOptions analysis;
   /// Non-empty: each finished job is written there atomically (job_NNNNN.json); a job whose
   /// file exists with the same fingerprint is loaded instead of run (resume). A file with another
@@ -52,6 +57,7 @@ struct SweepOptions {
 struct SweepJob {
   std::size_t subject{0};              ///< index into the subject list
   std::optional<double> frequency;     ///< [Hz] when SweepOptions::frequencies is set
+  int repeat{0};                       ///< in [0, SweepOptions::repeats)
   /// {"subject": subjectFeatures, "frequency", "human_only": {status, effort, tracking_error},
   ///  "controllers": {NAME: calcRunSummary(...) without wall_time, + "strap_analysis"}}
   nlohmann::json record;
@@ -62,7 +68,7 @@ struct SweepJob {
   std::string seriesGroup;
 };
 
-/// The jobs in order: subject-major, frequency-minor.
+/// The jobs in order: subject-major, then frequency, then repeat.
 std::vector<SweepJob> runSweep(const Scenario& s, const std::vector<human::HumanParams>& subjects,
                                const SweepOptions& opt);
 
@@ -84,7 +90,16 @@ SweepReport makeSweepReport(const Scenario& s, const std::vector<SweepJob>& jobs
 /// ("/ISE", "/cuffs/forearm/rms", "/strap_analysis/forearm/hf_share", ...), with their units.
 std::vector<std::pair<std::string, std::string>> sweepMetricPointers(const std::vector<std::string>& cuffs);
 
-/// The scenario of one job: the subject set and, with a frequency, each sinusoid segment at it.
-Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency);
+/// The scenario of one job: the subject set, with a frequency each sinusoid segment at it, and
+/// the repeat as its trial.
+Scenario makeJobScenario(const Scenario& s, const human::HumanParams& subject, std::optional<double> frequency,
+                         int repeat = 0);
+
+/// The spread of a metric over the repeats of a sweep with SweepOptions::repeats > 1, per
+/// controller: `within_subject_sd` = sqrt of the mean over (subject, frequency) groups of the
+/// sample variance over their repeats (the human's and the sensors' trial-to-trial
+/// variability), `between_subject_sd` = the sample SD of the groups' means, `groups`.
+nlohmann::json repeatVariability(const std::vector<SweepJob>& jobs, const std::string& controller,
+                                 const std::string& pointer);
 
 }  // namespace exo::scenarios

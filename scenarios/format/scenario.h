@@ -81,6 +81,10 @@ struct Scenario {
   double controlPeriod{0.001};   ///< [s]
   double policyPeriod{0.010};    ///< [s]
   std::uint64_t seed{1};         ///< sensor noise stream
+  /// The repeat of a trial (`sweep --repeats`): > 0 reseeds the human's motor noise only
+  /// (fnv1a64 of "seed:trial"), so the sensors, their biases and the model errors stay those of
+  /// the seed. Not a scenario key; 0 = the seed's own stream.
+  int trial{0};
   /// The default: explicit midpoint, one step of two evaluations per control period unless its
   /// error estimate splits it (docs/performance.md).
   std::string integrator{"midpoint"};

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/hash.h"
 #include "scenarios/run/learned_policy.h"
 
 namespace exo::scenarios {
@@ -132,7 +133,7 @@ RunPlan compilePlan(const Scenario& s, PlanOptions opt) {
     const int every = static_cast<int>(std::lround(s.humanCommandPeriod / s.controlPeriod));
     HumanPlan h{makeMotion(s, init.q, duration), {}, true, every, {}, {}};
     h.motorControl.control_period = s.controlPeriod;
-    h.motorControl.noise_seed = s.seed;
+    h.motorControl.noise_seed = s.trial == 0 ? s.seed : fnv1a64(fmt::format("{}:{}", s.seed, s.trial));
     if (s.humanCocontraction) {
       // human.cocontraction: a constant or a time function (checked in [0, 1] when loaded).
       auto f = std::make_shared<const TimeFunction>(*s.humanCocontraction);

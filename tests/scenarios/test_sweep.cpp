@@ -2,6 +2,7 @@
 // resumed from its checkpoints equals an uninterrupted one, job by job and bit for bit.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.h"
@@ -139,6 +140,58 @@ TEST(Sweep, RunsPastTheEvaluationLimitEndWithTheirStatusAndTheSweepFinishes) {
   const auto ok = runSweep(normal, subjects(1), SweepOptions{});
   EXPECT_EQ(ok[0].record["controllers"]["itsmc"]["status"], "ok");
   EXPECT_TRUE(ok[0].record["controllers"]["itsmc"]["ISE"].is_number());
+}
+
+TEST(Sweep, RepeatsAreTheSubjectsTrialToTrialVariabilitySummarisedPerSubject) {
+  // Three repeats of three subjects with motor noise on: repeat 0 is the sweep without repeats,
+  // the repeats differ (their noise), the report's pooled within-subject SD is the one computed
+  // here from the records, and the whole sweep repeats bit for bit.
+  const Scenario sc = loadScenario(fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / "elbow_sinusoid_1hz.yaml",
+                                   {"duration=0.6", "controllers=[itsmc]", "human.motor_noise=0.05"});
+  SweepOptions o;
+  o.threads = 2;
+  const auto single = runSweep(sc, subjects(3), o);
+  o.repeats = 3;
+  const auto jobs = runSweep(sc, subjects(3), o);
+  ASSERT_EQ(jobs.size(), 9u);
+  std::vector<double> within;  // per subject, the sample variance of ISE over its repeats
+  std::vector<double> means;
+  for (std::size_t s = 0; s < 3; ++s) {
+    EXPECT_EQ(jobs[3 * s].record.dump(), single[s].record.dump()) << "repeat 0 of subject " << s;
+    std::vector<double> ise;
+    for (std::size_t r = 0; r < 3; ++r) {
+      EXPECT_EQ(jobs[3 * s + r].subject, s);
+      EXPECT_EQ(jobs[3 * s + r].repeat, static_cast<int>(r));
+      ise.push_back(jobs[3 * s + r].record["controllers"]["itsmc"]["ISE"].get<double>());
+    }
+    EXPECT_NE(ise[0], ise[1]);
+    EXPECT_NE(ise[1], ise[2]);
+    const double m = (ise[0] + ise[1] + ise[2]) / 3;
+    within.push_back(((ise[0] - m) * (ise[0] - m) + (ise[1] - m) * (ise[1] - m) + (ise[2] - m) * (ise[2] - m)) / 2);
+    means.push_back(m);
+  }
+  const double pooled = std::sqrt((within[0] + within[1] + within[2]) / 3);
+  const double gm = (means[0] + means[1] + means[2]) / 3;
+  const double between = std::sqrt(((means[0] - gm) * (means[0] - gm) + (means[1] - gm) * (means[1] - gm) +
+                                    (means[2] - gm) * (means[2] - gm)) / 2);
+  const SweepReport rep = makeSweepReport(sc, jobs, nlohmann::json{{"subjects", 3}});
+  const nlohmann::json& v = rep.summary.at("repeat_variability").at("itsmc").at("ISE");
+  EXPECT_NEAR(v.at("within_subject_sd").get<double>(), pooled, 1e-12 * pooled);
+  EXPECT_NEAR(v.at("between_subject_sd").get<double>(), between, 1e-12 * between);
+  EXPECT_EQ(v.at("groups").get<int>(), 3);
+  EXPECT_GT(pooled, 0.0);
+  EXPECT_EQ(rep.summary["jobs"][4]["repeat"], 1);
+  EXPECT_NE(rep.csv.substr(0, rep.csv.find('\n')).find(",repeat"), std::string::npos);
+  EXPECT_FALSE(makeSweepReport(sc, single, nlohmann::json{{"subjects", 3}}).summary.contains("repeat_variability"));
+  expectSameJobs(jobs, runSweep(sc, subjects(3), o));
+  // Only the human's motor noise is reseeded: without it the repeats are the same run.
+  const Scenario quiet = loadScenario(fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / "elbow_sinusoid_1hz.yaml",
+                                      {"duration=0.3", "controllers=[itsmc]"});
+  o.repeats = 2;
+  const auto same = runSweep(quiet, subjects(1), o);
+  EXPECT_EQ(same[0].record.dump(), same[1].record.dump());
+  o.repeats = 0;
+  EXPECT_THROW(runSweep(sc, subjects(1), o), exo::Error);
 }
 
 }  // namespace
