@@ -51,6 +51,7 @@ struct BenchWorldOptions {
   double duration{0};    ///< simulated seconds per row; 0 = 2 s (0.5 s with quick)
   std::string scenario;  ///< the default world's scenario; "" = scenarios/paper_scenario1.yaml
   bool defaultOnly{false};  ///< only the default world and its metric error, as JSON
+  std::vector<std::string> sets;  ///< KEY=VALUE overrides of every benchmarked scenario (e.g. human.tendon=compliant)
 };
 int runBenchWorld(const BenchWorldOptions& opt);
 /// `exozero bench mjcf`: the main job's default world as a MuJoCo MJCF model on stdout (for

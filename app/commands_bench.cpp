@@ -135,8 +135,9 @@ struct Config {
 
 class Bench {
  public:
-  Bench(const std::filesystem::path& file, double rowDuration) : m_T(rowDuration) {
-    m_scenario = scenarios::loadScenario(file);
+  Bench(const std::filesystem::path& file, double rowDuration, const std::vector<std::string>& sets = {})
+      : m_T(rowDuration) {
+    m_scenario = scenarios::loadScenario(file, sets);
     m_defaultIntegrator = coupling::parseIntegratorKind(m_scenario.integrator);
     m_defaultAccuracy = m_scenario.accuracy;
   }
@@ -252,7 +253,7 @@ int runBenchWorld(const BenchWorldOptions& opt) {
                                          ? std::filesystem::path(EXOZERO_SCENARIO_DIR) / "paper_scenario1.yaml"
                                          : std::filesystem::path(opt.scenario);
   const double T = opt.duration > 0 ? opt.duration : (opt.quick ? 0.5 : 2.0);
-  Bench bench(file, T);
+  Bench bench(file, T, opt.sets);
   const scenarios::Scenario& sc = bench.scenario();
   // The default world runs the scenario's duration (--quick: --duration, else 2 s).
   const double defaultT = opt.quick ? std::min(opt.duration > 0 ? opt.duration : 2.0, sc.duration) : sc.duration;
@@ -281,7 +282,9 @@ int runBenchWorld(const BenchWorldOptions& opt) {
       {scenarioDir / "urdf_self_aligning.yaml", {}},
       {scenarioDir / "paper_scenario1.yaml", {"exo={urdf: ../exos/anatomical.urdf}"}}};
   for (const auto& [urdfFile, sets] : opt.defaultOnly ? decltype(urdfRuns){} : urdfRuns) {
-    const scenarios::Scenario us = scenarios::loadScenario(urdfFile, sets);
+    std::vector<std::string> allSets = sets;
+    allSets.insert(allSets.end(), opt.sets.begin(), opt.sets.end());
+    const scenarios::Scenario us = scenarios::loadScenario(urdfFile, allSets);
     scenarios::PlanOptions po;
     po.controller = scenarios::findControllerSpec(us, "itsmc");
     po.duration = std::min(defaultT, us.duration);

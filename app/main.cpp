@@ -271,7 +271,7 @@ void addTuneCommand(CLI::App& app, const std::string& commandLine) {
   });
 }
 
-/// `exozero bench world [--json] [--quick] [--duration S] [--scenario FILE]`
+/// `exozero bench world [--json] [--quick] [--duration S] [--scenario FILE] [--set KEY=VALUE]...`
 void addBenchCommand(CLI::App& app) {
   auto o = std::make_shared<BenchWorldOptions>();
   auto* bench = app.add_subcommand("bench", "Built-in benchmarks");
@@ -285,6 +285,10 @@ void addBenchCommand(CLI::App& app) {
       ->check(numberIn(0, 3600, true, " s"));
   world->add_option("--scenario", o->scenario, "the default world's scenario (default scenarios/paper_scenario1.yaml)");
   world->add_flag("--default-only", o->defaultOnly, "only the default world and its metric error, as JSON");
+  world->add_option("--set", o->sets, "override a key of every benchmarked scenario: KEY=VALUE (as for run), "
+                                      "e.g. human.tendon=compliant")
+      ->expected(1)
+      ->take_all();
   world->callback([o] { runBenchWorld(*o); });
   auto m = std::make_shared<BenchMjcfOptions>();
   auto* mjcf = bench->add_subcommand("mjcf", "The default world as a MuJoCo MJCF model (for bench/world_vs_mujoco.sh)");

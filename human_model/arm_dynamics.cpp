@@ -70,7 +70,8 @@ void ArmDynamics::addPathBodyForces(const std::array<SimTK::SpatialVec, kNumPath
   F[kForearmBody] += (Eigen::Matrix<double, 6, 1>() << f[0][0], f[0][1], f[0][2], f[1][0], f[1][1], f[1][2]).finished();
 }
 
-void ArmDynamics::calcMomentArmsAndKinematics(MomentArmMatrix& r, std::array<MuscleKinematics, kNumMuscles>& k) const {
+void ArmDynamics::calcMomentArmsAndKinematics(MomentArmMatrix& r, std::array<MuscleKinematics, kNumMuscles>& k,
+                                              MuscleVector* lengths, MuscleVector* speeds) const {
   std::array<SimTK::SpatialVec, kNumPathBodies> Fp;
   Chain::BodyForces F;
   for (int i = 0; i < kNumMuscles; ++i) {
@@ -81,9 +82,11 @@ void ArmDynamics::calcMomentArmsAndKinematics(MomentArmMatrix& r, std::array<Mus
     addPathBodyForces(Fp, F);
     // The generalised force of a unit tension, J^T F: minus the static, weightless inverse dynamics.
     r.row(i) = -m_chain.calcInverseDynamics(m_q, Vector5::Zero(), Vector5::Zero(), &F, false).transpose();
+    const double v = calcPathLengtheningSpeed(m_path, m_k.X, m_k.V);
     k[static_cast<std::size_t>(i)] = human::calcMuscleKinematics(
-        params().muscles[static_cast<std::size_t>(i)], params().curves, m_model.max_force[i], m_path.length,
-        calcPathLengtheningSpeed(m_path, m_k.X, m_k.V));
+        params().muscles[static_cast<std::size_t>(i)], params().curves, m_model.max_force[i], m_path.length, v);
+    if (lengths) (*lengths)[i] = m_path.length;
+    if (speeds) (*speeds)[i] = v;
   }
 }
 

@@ -35,8 +35,11 @@ class ArmDynamics {
 
   MuscleVector calcMuscleLengths() const;
   MuscleVector calcMuscleLengtheningSpeeds() const;
-  /// Moment arms r = -dL/dq [m] (row = muscle) and each muscle's fibre state, each path once.
-  void calcMomentArmsAndKinematics(MomentArmMatrix& r, std::array<MuscleKinematics, kNumMuscles>& k) const;
+  /// Moment arms r = -dL/dq [m] (row = muscle) and each muscle's rigid-tendon fibre state, each
+  /// path once; optionally the musculotendon lengths [m] and lengthening speeds [m/s] too (what a
+  /// compliant tendon's equilibrium needs).
+  void calcMomentArmsAndKinematics(MomentArmMatrix& r, std::array<MuscleKinematics, kNumMuscles>& k,
+                                   MuscleVector* lengths = nullptr, MuscleVector* speeds = nullptr) const;
   Vector5 calcPassiveJointTorques() const;
   /// Inverse dynamics of the segments alone with gravity: M(q) q'' + C(q, q') q' + G(q) [N m].
   Vector5 calcInverseDynamics(const Vector5& qdd) const;

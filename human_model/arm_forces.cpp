@@ -55,9 +55,11 @@ void calcArmForces(const HumanArmModel& m, const ArmKinematics& k, const Activat
   for (int i = 0; i < kNumMuscles; ++i) {
     const MuscleParams& mp = m.params.muscles[static_cast<std::size_t>(i)];
     m.geometry.calcPath(i, k.X, path);
-    const MuscleKinematics mk = human::calcMuscleKinematics(
-        mp, m.params.curves, m.max_force[i], path.length, calcPathLengtheningSpeed(path, k.X, k.V));
     const double a = std::clamp(act[i], 0.0, 1.0);
+    // With the compliant tendon: the fibre in equilibrium with the tendon at this activation.
+    const MuscleKinematics mk = human::calcMuscleKinematics(
+        m.params.tendon, mp, m.params.curves, m.max_force[i], path.length,
+        calcPathLengtheningSpeed(path, k.X, k.V), a);
     double tension = a * mk.active_factor + mk.passive_force;
     if (withSrs)
       tension += shortRangeForce(srs, a * mk.isometric_factor, mp.optimal_fiber_length,

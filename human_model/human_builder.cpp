@@ -327,8 +327,15 @@ void HumanHandles::calcMomentArmsAndKinematics(const State& s, MomentArmMatrix& 
 }
 
 MuscleVector HumanHandles::calcMuscleForces(const State& s) const {
-  const auto k = calcMuscleKinematics(s);
   const MuscleVector a = getMuscleActivations(s);
+  std::array<MuscleKinematics, kNumMuscles> k = calcMuscleKinematics(s);
+  if (params().tendon == TendonModel::kCompliant) {  // the fibre in equilibrium at each activation
+    const MuscleVector L = calcMuscleLengths(s), v = calcMuscleLengtheningSpeeds(s);
+    for (int i = 0; i < kNumMuscles; ++i)
+      k[static_cast<std::size_t>(i)] = calcCompliantMuscleKinematics(
+          params().muscles[static_cast<std::size_t>(i)], params().curves, m_model->max_force[i], L[i], v[i],
+          std::clamp(a[i], 0.0, 1.0));
+  }
   const HumanControls c = getControls(s);
   const ShortRangeStiffnessParams& srs = params().short_range_stiffness;
   const MuscleVector L = c.has_reference && srs.enabled ? calcMuscleLengths(s) : MuscleVector::Zero();

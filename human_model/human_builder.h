@@ -66,13 +66,15 @@ class HumanHandles {
   /// the generalised force of a unit tension along the path (J^T of the segment forces).
   /// Stage::Position.
   MomentArmMatrix calcMomentArms(const SimTK::State& s) const;
-  /// Fibre state and force factors of each muscle (Stage::Velocity).
+  /// Fibre state and force factors of each muscle with the rigid tendon, whatever
+  /// HumanParams::tendon (the compliant tendon's depend on the activation: calcMuscleForces)
+  /// (Stage::Velocity).
   std::array<MuscleKinematics, kNumMuscles> calcMuscleKinematics(const SimTK::State& s) const;
   /// calcMomentArms and calcMuscleKinematics together, each path computed once (Stage::Velocity).
   void calcMomentArmsAndKinematics(const SimTK::State& s, MomentArmMatrix& r,
                                    std::array<MuscleKinematics, kNumMuscles>& k) const;
-  /// Tendon forces at the state's activations, with the short-range stiffness force of the
-  /// controls' reference [N] (Stage::Velocity).
+  /// Tendon forces at the state's activations (HumanParams::tendon's model), with the
+  /// short-range stiffness force of the controls' reference [N] (Stage::Velocity).
   MuscleVector calcMuscleForces(const SimTK::State& s) const;
   /// Passive joint torques (stiffness, damping, limits), convention order (Stage::Velocity).
   Vector5 calcPassiveJointTorques(const SimTK::State& s) const;

@@ -9,6 +9,7 @@
 namespace exo::human {
 
 const char* toString(Sex s) { return s == Sex::kMale ? "male" : "female"; }
+const char* toString(TendonModel t) { return t == TendonModel::kRigid ? "rigid" : "compliant"; }
 
 const DeLevaTable& deLevaTable(Sex sex) {
   // de Leva P. (1996) Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters.

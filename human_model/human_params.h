@@ -51,8 +51,9 @@ struct MuscleCurveParams {
   double fmax_muscle_strain{0.6}; ///< passive strain at which passive force = F0
   double af{0.3};                 ///< force-velocity shape factor
   double flen{1.8};               ///< eccentric plateau (normalised force)
-  /// Tendon strain at F0 (Thelen 2003, arm26's FmaxTendonStrain). The force path's tendon is
-  /// rigid; its stiffness enters only in series with the short-range stiffness.
+  /// Tendon strain at F0 (Thelen 2003, arm26's FmaxTendonStrain). With the rigid tendon
+  /// (HumanParams::tendon, the default) its stiffness enters only in series with the short-range
+  /// stiffness; with the compliant tendon the force path's tendon stretches along this curve.
   double fmax_tendon_strain{0.033};
 };
 
@@ -130,6 +131,11 @@ struct TremorParams {
 /// the delayed estimate then cancels the co-activated muscles' force-length stiffness too late.
 inline constexpr double kMaxCocontractionActivation = 0.1;
 
+/// The muscles' tendon (human_model/muscle_model.h): rigid (at its slack length; the default)
+/// or compliant (Thelen 2003's elastic tendon, the fibre solved in equilibrium with it).
+enum class TendonModel { kRigid, kCompliant };
+const char* toString(TendonModel t);
+
 struct HumanParams {
   std::string name{"male50"};
   Sex sex{Sex::kMale};
@@ -153,6 +159,9 @@ struct HumanParams {
   /// Signal-dependent motor noise: the SD of each muscle's (and torque actuator's) excitation
   /// noise is this coefficient times its mean excitation, band-limited (MotorController); 0 = off.
   double motor_noise{0.0};
+  /// The muscles' tendon: rigid (the default, the model before compliant tendons existed) or
+  /// compliant (subject key `tendon`, scenario key human.tendon).
+  TendonModel tendon{TendonModel::kRigid};
 };
 
 /// Throws exo::Error naming the field and the expected range.

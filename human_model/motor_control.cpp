@@ -251,12 +251,26 @@ Vector5 MotorController::nextTremor() {
 StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const Vector5& qd,
                                                          const Vector5& tau, double cocontraction) {
   m_arm.setConfiguration(q, qd);
-  return solveAtCurrentState(tau, m_arm.calcPassiveJointTorques(), cocontraction);
+  return solveConverged(tau, m_arm.calcPassiveJointTorques(), cocontraction);
+}
+
+StaticOptimizationResult MotorController::solveConverged(const Vector5& tau, const Vector5& passiveJointTorque,
+                                                         double cocontraction) {
+  StaticOptimizationResult so = solveAtCurrentState(tau, passiveJointTorque, cocontraction);
+  // Compliant tendon: re-solve with the secant through the solution's own activations until they
+  // stop changing (a fixed point: the muscles then make exactly the planned force).
+  for (int it = 0; m_subject.tendon == TendonModel::kCompliant && it < kMaxSecantIterations; ++it) {
+    const MuscleVector a = so.muscle_activation;
+    so = solveAtCurrentState(tau, passiveJointTorque, cocontraction, false, &a);
+    if ((so.muscle_activation - a).cwiseAbs().maxCoeff() < 1e-12) break;
+  }
+  return so;
 }
 
 StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau,
                                                               const Vector5& passiveJointTorque,
-                                                              double cocontraction, bool warmStart) {
+                                                              double cocontraction, bool warmStart,
+                                                              const MuscleVector* secantActivation) {
   StaticOptimizationInput in;
   EXO_THROW_UNLESS(cocontraction >= 0 && cocontraction <= 1, "co-contraction level must be in [0, 1], got {}",
                    cocontraction);
@@ -264,13 +278,35 @@ StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau
   if (warmStart && m_lastSolution.converged)
     in.warm_start << m_lastSolution.muscle_activation, m_lastSolution.torque_activation;
   std::array<MuscleKinematics, kNumMuscles> kin;
-  m_arm.calcMomentArmsAndKinematics(in.moment_arms, kin);
-  const MomentArmMatrix& r = in.moment_arms;
   MuscleVector passive;
-  for (int i = 0; i < kNumMuscles; ++i) {
-    in.active_factor[i] = kin[static_cast<std::size_t>(i)].active_factor;
-    passive[i] = kin[static_cast<std::size_t>(i)].passive_force;
+  if (m_subject.tendon == TendonModel::kRigid) {
+    m_arm.calcMomentArmsAndKinematics(in.moment_arms, kin);
+    for (int i = 0; i < kNumMuscles; ++i) {
+      in.active_factor[i] = kin[static_cast<std::size_t>(i)].active_factor;
+      passive[i] = kin[static_cast<std::size_t>(i)].passive_force;
+    }
+  } else {
+    // Compliant tendon: the tendon force F(a) of the fibre-tendon equilibrium is not linear in
+    // a. Static optimisation gets its secant through F(0) and F(a_s), a_s the activation this
+    // solution is expected near (the previous period's: exact when the plan does not move,
+    // second order in the change when it does): F(a) ~ F(0) + a (F(a_s) - F(0)) / a_s.
+    MuscleVector L, v;
+    m_arm.calcMomentArmsAndKinematics(in.moment_arms, kin, &L, &v);
+    const MuscleVector as = (secantActivation ? *secantActivation
+                             : warmStart && m_lastSolution.converged ? m_lastSolution.muscle_activation
+                                                                     : MuscleVector::Constant(kDefaultSecantActivation))
+                                .cwiseMax(kMinSecantActivation)
+                                .cwiseMin(1.0);
+    for (int i = 0; i < kNumMuscles; ++i) {
+      const MuscleParams& mp = m_subject.muscles[static_cast<std::size_t>(i)];
+      const double f0 = m_arm.model().max_force[i];
+      const MuscleKinematics k0 = calcCompliantMuscleKinematics(mp, m_subject.curves, f0, L[i], v[i], 0.0);
+      const MuscleKinematics ks = calcCompliantMuscleKinematics(mp, m_subject.curves, f0, L[i], v[i], as[i]);
+      passive[i] = k0.passive_force;
+      in.active_factor[i] = (as[i] * ks.active_factor + ks.passive_force - k0.passive_force) / as[i];
+    }
   }
+  const MomentArmMatrix& r = in.moment_arms;
   in.max_torque = m_arm.model().max_torque;
   in.reserve_max_torque = m_subject.reserve_max_torque;
   in.torque = tau - passiveJointTorque - r.transpose() * passive;
@@ -280,7 +316,7 @@ StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau
 StaticOptimizationResult MotorController::holdingSolution(const Vector5& q) {
   m_arm.setConfiguration(q, Vector5::Zero());
   const Vector5 tau = m_arm.calcInverseDynamics(Vector5::Zero());
-  return solveAtCurrentState(tau, m_arm.calcPassiveJointTorques(), cocontractionAt(0.0));
+  return solveConverged(tau, m_arm.calcPassiveJointTorques(), cocontractionAt(0.0));
 }
 
 Vector5 MotorController::estimateCurrentPosture(const Sample& sensed) const {

@@ -146,7 +146,8 @@ class MotorController {
                                           double cocontraction = 0.0);
   /// Activations that hold posture q at rest against gravity (internal model): the world sets
   /// these as the initial activation states so an episode starts in equilibrium (at the
-  /// co-contraction level of t = 0).
+  /// co-contraction level of t = 0). With a compliant tendon both iterate until the secant of
+  /// each muscle's force passes through its own activation (solveConverged).
   StaticOptimizationResult holdingSolution(const Vector5& q);
   /// The co-contraction level at time t [s], in [0, 1].
   double cocontractionAt(double t) const;
@@ -159,8 +160,18 @@ class MotorController {
   Sample delayed(double t, double delay) const;
   /// solveForTorque at the internal model's configuration as it is; update()
   /// warm-starts the QP from the previous period's activations.
+  /// With a compliant tendon the muscles' forces are linearised by the secant through a = 0 and
+  /// a = `secantActivation` (default: the previous solution's activations with warmStart, else
+  /// kDefaultSecantActivation), each at least kMinSecantActivation.
   StaticOptimizationResult solveAtCurrentState(const Vector5& tau, const Vector5& passiveJointTorque,
-                                               double cocontraction, bool warmStart = false);
+                                               double cocontraction, bool warmStart = false,
+                                               const MuscleVector* secantActivation = nullptr);
+  static constexpr double kDefaultSecantActivation = 0.05, kMinSecantActivation = 1e-4;
+  static constexpr int kMaxSecantIterations = 30;
+  /// solveAtCurrentState without a warm start; with a compliant tendon repeated with the secant
+  /// through its own solution until the activations change by < 1e-12 (at most
+  /// kMaxSecantIterations times). solveForTorque and holdingSolution use it.
+  StaticOptimizationResult solveConverged(const Vector5& tau, const Vector5& passiveJointTorque, double cocontraction);
   void nextMotorNoise();
   Vector5 estimateCurrentPosture(const Sample& sensed) const;
   Vector5 nextTremor();

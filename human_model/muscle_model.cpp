@@ -48,8 +48,117 @@ MuscleKinematics calcMuscleKinematics(const MuscleParams& m, const MuscleCurvePa
   return k;
 }
 
+namespace {
+constexpr double kToe = 3.0, kFToe = 0.33, kEToeFraction = 0.609, kLinearSlope = 1.712;  // Thelen 2003 / OpenSim Thelen2003Muscle
+
+// d fV / d v of forceVelocity.
+double forceVelocitySlope(double v, const MuscleCurveParams& c) {
+  if (v <= -1.0) return 0.0;
+  if (v <= 0.0) {
+    const double d = 1.0 - v / c.af;
+    return (1.0 + 1.0 / c.af) / (d * d);
+  }
+  const double k = (2.0 + 2.0 / c.af) / (c.flen - 1.0);
+  const double d = 1.0 + k * v;
+  return k * (c.flen - 1.0) / (d * d);
+}
+
+// d f_T / d e of tendonForceLength.
+double tendonForceSlope(double e, const MuscleCurveParams& c) {
+  if (e <= 0.0) return 0.0;
+  const double eToe = kEToeFraction * c.fmax_tendon_strain;
+  if (e <= eToe) return kFToe / (std::exp(kToe) - 1.0) * kToe / eToe * std::exp(kToe * e / eToe);
+  return kLinearSlope / c.fmax_tendon_strain;
+}
+}  // namespace
+
+double tendonForceLength(double e, const MuscleCurveParams& c) {
+  if (e <= 0.0) return 0.0;
+  const double eToe = kEToeFraction * c.fmax_tendon_strain;
+  if (e <= eToe) return kFToe / (std::exp(kToe) - 1.0) * (std::exp(kToe * e / eToe) - 1.0);
+  return kLinearSlope / c.fmax_tendon_strain * (e - eToe) + kFToe;
+}
+
+double tendonStrainAtForce(double fn, const MuscleCurveParams& c) {
+  if (fn <= 0.0) return 0.0;
+  const double eToe = kEToeFraction * c.fmax_tendon_strain;
+  if (fn <= kFToe) return eToe / kToe * std::log1p(fn * (std::exp(kToe) - 1.0) / kFToe);
+  return eToe + (fn - kFToe) * c.fmax_tendon_strain / kLinearSlope;
+}
+
+MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const MuscleCurveParams& c, double f0,
+                                               double mtLength, double mtVelocity, double activation) {
+  const double a = std::clamp(activation, 0.0, 1.0);
+  const double l0 = m.optimal_fiber_length, lts = m.tendon_slack_length;
+  const double w = l0 * std::sin(m.pennation_at_optimal);
+  const double vScale = mtVelocity / (m.max_contraction_velocity * l0);
+  const double xMin = 0.01 * l0;             // the rigid model's floor of the fibre's projection
+  const double xMax = mtLength - lts;        // the fibre's projection with the tendon at slack
+  if (xMax <= xMin) return calcMuscleKinematics(m, c, f0, mtLength, mtVelocity);  // as rigid
+  const double ePE1 = std::exp(c.kshape_passive) - 1.0;
+  // The fibre's force along the tendon at projection x (normalised by F0), and its slope.
+  struct Fibre {
+    double h, dh, l, cosA, fl, fv, fpe;
+  };
+  auto fibre = [&](double x) {
+    Fibre f;
+    f.l = std::sqrt(w * w + x * x);
+    f.cosA = x / f.l;
+    const double lam = f.l / l0, v = vScale * f.cosA;
+    f.fl = activeForceLength(lam, c);
+    f.fv = forceVelocity(v, c);
+    const double ePE = lam > 1.0 ? std::exp(c.kshape_passive * (lam - 1.0) / c.fmax_muscle_strain) : 1.0;
+    f.fpe = (ePE - 1.0) / ePE1;  // passiveForceLength
+    const double dfl = -2.0 * (lam - 1.0) / c.kshape_active * f.fl;
+    const double dfpe = lam > 1.0 ? c.kshape_passive / c.fmax_muscle_strain * ePE / ePE1 : 0.0;
+    const double dcos = w * w / (f.l * f.l * f.l);  // d cos(alpha) / dx
+    const double dlam = f.cosA / l0;                 // d lambda / dx
+    const double force = a * f.fl * f.fv + f.fpe;
+    f.h = force * f.cosA;
+    f.dh = ((a * dfl * f.fv + dfpe) * dlam + a * f.fl * forceVelocitySlope(v, c) * vScale * dcos) * f.cosA +
+           force * dcos;
+    return f;
+  };
+  // Residual r(x) = f_T((L - x - lts) / lts) - h(x): positive for a short fibre (stretched
+  // tendon), <= 0 at x = xMax (tendon at slack). Decreasing wherever the tendon is taut.
+  Fibre fx = fibre(xMax);
+  if (fx.h <= 0.0) return calcMuscleKinematics(m, c, f0, mtLength, mtVelocity);  // the tendon stays slack
+  double lo = xMin, hi = xMax;
+  // Start from the tendon strain of the rigid-tendon force (one fixed-point step).
+  double x = std::clamp(xMax - lts * tendonStrainAtForce(fx.h, c), lo, hi);
+  int it = 0;
+  for (; it < 60; ++it) {
+    fx = fibre(x);
+    const double e = (mtLength - x - lts) / lts;
+    const double r = tendonForceLength(e, c) - fx.h;
+    if (std::abs(r) < 1e-13) break;  // [F0]
+    if (r > 0) lo = x; else hi = x;
+    const double dr = -tendonForceSlope(e, c) / lts - fx.dh;
+    double xn = dr < 0 ? x - r / dr : 0.5 * (lo + hi);
+    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+    if (std::abs(xn - x) < 1e-14 || hi - lo < 1e-14) break;  // [m]: at round-off
+    x = xn;
+  }
+  MuscleKinematics k;
+  k.fiber_length = fx.l;
+  k.cos_pennation = fx.cosA;
+  k.norm_fiber_length = fx.l / l0;
+  k.norm_fiber_velocity = vScale * fx.cosA;
+  k.active_factor = f0 * fx.fl * fx.fv * fx.cosA;
+  k.isometric_factor = f0 * fx.fl * fx.cosA;
+  k.passive_force = f0 * fx.fpe * fx.cosA;
+  k.tendon_strain = (mtLength - x - lts) / lts;
+  k.iterations = it + 1;
+  return k;
+}
+
+MuscleKinematics calcMuscleKinematics(TendonModel tendon, const MuscleParams& m, const MuscleCurveParams& c,
+                                      double f0, double mtLength, double mtVelocity, double activation) {
+  return tendon == TendonModel::kRigid ? calcMuscleKinematics(m, c, f0, mtLength, mtVelocity)
+                                       : calcCompliantMuscleKinematics(m, c, f0, mtLength, mtVelocity, activation);
+}
+
 double tendonStiffness(const MuscleParams& m, const MuscleCurveParams& c, double f0, double force) {
-  constexpr double kToe = 3.0, kFToe = 0.33;  // Thelen 2003 / OpenSim Thelen2003Muscle
   const double eToe = 0.609 * c.fmax_tendon_strain;
   const double fn = std::max(force, 0.0) / f0;
   const double dfde = fn <= kFToe ? kToe / eToe * (fn + kFToe / (std::exp(kToe) - 1))

@@ -1,5 +1,6 @@
 #pragma once
-/// Hill-type muscle: Thelen (2003) curves with a rigid tendon, first-order activation dynamics.
+/// Hill-type muscle: Thelen (2003) curves with a rigid or a compliant tendon, first-order
+/// activation dynamics.
 /// Thelen DG (2003) Adjustment of muscle mechanics model parameters to simulate dynamic
 /// contractions in older adults. J Biomech Eng 125:70-77 (eqs. 1-6); shape constants as in
 /// OpenSim's Thelen2003Muscle and arm26 (KshapeActive 0.5, KshapePassive 4, FmaxMuscleStrain
@@ -11,6 +12,13 @@
 ///   F = F0 (a fL(l) fV(v) + fPE(l)) cos(alpha).
 /// Max contraction velocity is Vmax l0 (not Thelen's activation-dependent variant), which keeps
 /// F linear in a for static optimisation.
+///
+/// Compliant-tendon formulation (HumanParams::tendon = kCompliant): Thelen's (2003) tendon curve
+/// (tendonForceLength, strain fmax_tendon_strain ~3.3 % at F0) in series with the fibre, solved
+/// as an equilibrium each time the force is asked for (calcCompliantMuscleKinematics): the fibre
+/// length at which the fibre's force along the tendon equals the tendon's force, at the
+/// activation and musculotendon length and velocity. No state is added, so the world is no
+/// stiffer than with the rigid tendon (the series tendon makes the unit softer).
 #include "human_model/human_params.h"
 
 namespace exo::human {
@@ -28,7 +36,17 @@ double forceVelocity(double vNorm, const MuscleCurveParams& c);
 /// u > a, tau_deact / (0.5 + 1.5 a) otherwise.
 double activationDerivative(double excitation, double activation, double tauAct, double tauDeact);
 
+/// Normalised tendon force F_T / F0 of Thelen's (2003) tendon curve at tendon strain e
+/// (OpenSim Thelen2003Muscle): 0 for e <= 0; F_toe (e^(k_toe e / e_toe) - 1) / (e^k_toe - 1) in
+/// the toe up to e_toe = 0.609 e0 (F_toe = 0.33, k_toe = 3); then linear with slope
+/// k_lin = 1.712 / e0; e0 = fmax_tendon_strain (F_T(e0) = 0.99939 F0).
+double tendonForceLength(double strain, const MuscleCurveParams& c);
+/// The inverse: the tendon strain at normalised tendon force fn >= 0.
+double tendonStrainAtForce(double fn, const MuscleCurveParams& c);
+
 /// Fibre kinematics and force factors of one muscle at a musculotendon length and velocity.
+/// With a compliant tendon the factors are those of the equilibrium fibre length at one
+/// activation a, so a active_factor + passive_force is the tendon force at that a only.
 struct MuscleKinematics {
   double fiber_length{0};       ///< [m]
   double norm_fiber_length{0};  ///< / l0
@@ -37,12 +55,36 @@ struct MuscleKinematics {
   double active_factor{0};      ///< F0 fL fV cos(alpha): tendon force per unit activation [N]
   double isometric_factor{0};   ///< F0 fL cos(alpha): isometric tendon force per unit activation [N]
   double passive_force{0};      ///< F0 fPE cos(alpha) [N]
+  double tendon_strain{0};      ///< (tendon length - lts) / lts; 0 with the rigid tendon [-]
+  int iterations{0};            ///< Newton steps of the compliant equilibrium (0: rigid, or slack)
 };
 
 /// `maxIsometricForce` already includes the subject's strength factor.
 MuscleKinematics calcMuscleKinematics(const MuscleParams& m, const MuscleCurveParams& c,
                                       double maxIsometricForce, double mtLength,
                                       double mtVelocity);
+
+/// Compliant tendon: the equilibrium of fibre and tendon at musculotendon length `mtLength` [m],
+/// lengthening speed `mtVelocity` [m/s] and activation `activation` in [0, 1]: the fibre length
+/// l (constant thickness l0 sin(alpha0), so its projection on the tendon line is x = l cos(alpha))
+/// at which F0 (a fL(l) fV(v) + fPE(l)) cos(alpha) = F0 f_T((L - x - lts) / lts).
+/// The fibre velocity is the musculotendon velocity's projection, v = v_MT cos(alpha) (the
+/// tendon's lengthening rate is neglected in the force-velocity factor; a stated
+/// approximation, docs/models.md). Solved by Newton's method on x, safeguarded by bisection of
+/// the bracket [0.01 l0, L - lts] in which the residual changes sign, started from the tendon
+/// strain of the rigid-tendon force; converged to |dx| < 1e-13 m (the result is a function of the
+/// arguments alone: no warm start, so every engine gets the same force). When the fibre makes
+/// no force at the tendon's slack length (a = 0 below l0, or a musculotendon unit shorter than
+/// lts + 0.01 l0) the tendon is slack and the rigid-tendon kinematics are returned.
+MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const MuscleCurveParams& c,
+                                               double maxIsometricForce, double mtLength,
+                                               double mtVelocity, double activation);
+
+/// The kinematics of HumanParams::tendon's model: calcMuscleKinematics (rigid; `activation` is
+/// not used) or calcCompliantMuscleKinematics.
+MuscleKinematics calcMuscleKinematics(TendonModel tendon, const MuscleParams& m, const MuscleCurveParams& c,
+                                      double maxIsometricForce, double mtLength, double mtVelocity,
+                                      double activation);
 
 /// Tendon stiffness dF/dL [N/m] at tendon force `force` [N] of Thelen's (2003) tendon curve
 /// (OpenSim Thelen2003Muscle: exponential toe up to 0.609 e0 and 0.33 F0, then linear,

@@ -135,6 +135,7 @@ std::string toYaml(const HumanParams& p) {
   // stay as they were before these keys existed.
   if (p.cocontraction != 0.0) o += fmt::format("cocontraction: {}\n", num(p.cocontraction));
   if (p.motor_noise != 0.0) o += fmt::format("motor_noise: {}\n", num(p.motor_noise));
+  if (p.tendon != TendonModel::kRigid) o += fmt::format("tendon: {}\n", toString(p.tendon));
   return o;
 }
 
@@ -143,7 +144,7 @@ HumanParams subjectFromYaml(const YamlView& root) {
   root.requireKnownKeys({"name", "sex", "body_mass", "height", "strength_factor", "segments",
                          "joints", "muscles", "muscle_curves", "torque_actuators",
                          "reserve_max_torque", "sensory_delay", "feedback", "short_range_stiffness",
-                         "reflex", "tremor", "cocontraction", "motor_noise"});
+                         "reflex", "tremor", "cocontraction", "motor_noise", "tendon"});
   const Sex sex = root.at("sex").asEnum({"male", "female"}) == "male" ? Sex::kMale : Sex::kFemale;
   const double mass = root.at("body_mass").asDouble(20, 250, "kg");
   const double height = root.at("height").asDouble(1.0, 2.5, "m");
@@ -279,6 +280,8 @@ HumanParams subjectFromYaml(const YamlView& root) {
   }
   root.read("cocontraction", p.cocontraction, 0.0, 1.0);
   root.read("motor_noise", p.motor_noise, 0.0, 1.0);
+  if (auto t = root.find("tendon"))
+    p.tendon = t->asEnum({"rigid", "compliant"}) == "rigid" ? TendonModel::kRigid : TendonModel::kCompliant;
   try {
     validate(p);
   } catch (const Error& e) {

@@ -13,7 +13,7 @@
 ///   torque_actuators.<joint>.{max_torque,time_constant}, reserve_max_torque, sensory_delay,
 ///   reflex.{enabled,gain,velocity_threshold,delay},
 ///   tremor.{enabled,frequency,bandwidth,amplitude,seed}, cocontraction, motor_noise (both in
-///   [0, 1], written only when not 0).
+///   [0, 1], written only when not 0), tendon (rigid | compliant, written only when compliant).
 /// Errors say FILE:LINE:COL, the key and the expected range. toYaml() writes every field with
 /// round-trip precision, so load(toYaml(p)) == p.
 #include <filesystem>

@@ -715,7 +715,7 @@ Scenario readScenario(const YamlView& root) {
   }
   if (auto v = root.find("human")) {
     if (exoOnly) v->fail("expected no human settings in mode exo_only (no human)");
-    v->requireKnownKeys({"deviation_limit", "command_period", "cocontraction", "motor_noise"});
+    v->requireKnownKeys({"deviation_limit", "command_period", "cocontraction", "motor_noise", "tendon"});
     v->read("deviation_limit", s.humanDeviationLimit, 0.01, 3.2, "rad");
     v->read("command_period", s.humanCommandPeriod, 1e-4, 0.1, "s");
     const double every = s.humanCommandPeriod / s.controlPeriod;
@@ -749,6 +749,9 @@ Scenario readScenario(const YamlView& root) {
       v->read("motor_noise", k, 0.0, 1.0);
       s.humanMotorNoise = k;
     }
+    if (auto t = v->find("tendon"))
+      s.humanTendon = t->asEnum({"rigid", "compliant"}) == "rigid" ? human::TendonModel::kRigid
+                                                                   : human::TendonModel::kCompliant;
   }
   if (auto v = root.find("task")) {
     v->requireSequence();
@@ -1206,6 +1209,7 @@ nlohmann::json toJson(const Scenario& s) {
     j["human"] = {{"deviation_limit", s.humanDeviationLimit}, {"command_period", s.humanCommandPeriod}};
     if (s.humanCocontraction) j["human"]["cocontraction"] = *s.humanCocontraction;
     if (s.humanMotorNoise) j["human"]["motor_noise"] = *s.humanMotorNoise;
+    if (s.humanTendon) j["human"]["tendon"] = human::toString(*s.humanTendon);
   }
   j["task"] = task;  // empty: hold q(0) for the whole run
   json dist = json::array();

@@ -141,6 +141,9 @@ struct Scenario {
   std::optional<std::string> humanCocontraction;
   /// The human's motor-noise coefficient (key human.motor_noise, in [0, 1]); unset = the subject's.
   std::optional<double> humanMotorNoise;
+  /// The human's tendons (key human.tendon: rigid | compliant); unset = the subject's
+  /// (HumanParams::tendon, rigid for every preset).
+  std::optional<human::TendonModel> humanTendon;
   /// The human's intended motion from q(0); empty = hold q(0) for the whole run.
   std::vector<TaskSegment> task;
   std::vector<DisturbanceSpec> disturbances;

@@ -81,6 +81,7 @@ coupling::WorldParams resolveWorldParams(const Scenario& s, bool withExo, bool w
   if (withExo) wp.sensorKinematics = resolveNominalParams(s, wp.exo);
   wp.human = resolveSubject(s);
   if (s.humanMotorNoise) wp.human.motor_noise = *s.humanMotorNoise;
+  if (s.humanTendon) wp.human.tendon = *s.humanTendon;
   wp.withExo = withExo;
   wp.withHuman = withHuman;
   wp.straps = s.straps;

@@ -1,6 +1,6 @@
 find_package(nlohmann_json REQUIRED)
 exozero_add_test(NAME test_human_model
-  SOURCES test_anthropometry.cpp test_muscles.cpp test_motor_control.cpp test_population.cpp test_posture.cpp test_movement.cpp test_human_chain.cpp test_arm_dynamics.cpp test_variability.cpp
+  SOURCES test_anthropometry.cpp test_muscles.cpp test_motor_control.cpp test_population.cpp test_posture.cpp test_movement.cpp test_human_chain.cpp test_arm_dynamics.cpp test_variability.cpp test_tendon.cpp
   LIBS exozero_human_model nlohmann_json::nlohmann_json)
 
 # The `exozero human` subcommand end to end: JSON with the documented keys; a bad subject exits
