@@ -257,9 +257,9 @@ StaticOptimizationResult MotorController::solveForTorque(const Vector5& q, const
 StaticOptimizationResult MotorController::solveConverged(const Vector5& tau, const Vector5& passiveJointTorque,
                                                          double cocontraction) {
   StaticOptimizationResult so = solveAtCurrentState(tau, passiveJointTorque, cocontraction);
-  // Compliant tendon: re-solve with the secant through the solution's own activations until they
+  // Compliant tendon: re-solve with the tangent at the solution's own activations until they
   // stop changing (a fixed point: the muscles then make exactly the planned force).
-  for (int it = 0; m_subject.tendon == TendonModel::kCompliant && it < kMaxSecantIterations; ++it) {
+  for (int it = 0; m_subject.tendon == TendonModel::kCompliant && it < kMaxLinearisationIterations; ++it) {
     const MuscleVector a = so.muscle_activation;
     so = solveAtCurrentState(tau, passiveJointTorque, cocontraction, false, &a);
     if ((so.muscle_activation - a).cwiseAbs().maxCoeff() < 1e-12) break;
@@ -270,7 +270,7 @@ StaticOptimizationResult MotorController::solveConverged(const Vector5& tau, con
 StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau,
                                                               const Vector5& passiveJointTorque,
                                                               double cocontraction, bool warmStart,
-                                                              const MuscleVector* secantActivation) {
+                                                              const MuscleVector* linearisationActivation) {
   StaticOptimizationInput in;
   EXO_THROW_UNLESS(cocontraction >= 0 && cocontraction <= 1, "co-contraction level must be in [0, 1], got {}",
                    cocontraction);
@@ -287,23 +287,21 @@ StaticOptimizationResult MotorController::solveAtCurrentState(const Vector5& tau
     }
   } else {
     // Compliant tendon: the tendon force F(a) of the fibre-tendon equilibrium is not linear in
-    // a. Static optimisation gets its secant through F(0) and F(a_s), a_s the activation this
-    // solution is expected near (the previous period's: exact when the plan does not move,
-    // second order in the change when it does): F(a) ~ F(0) + a (F(a_s) - F(0)) / a_s.
+    // a. Static optimisation gets its tangent at a_s, the activation this solution is expected
+    // near (the previous period's: exact when the plan does not move, second order in the
+    // change when it does): F(a) ~ F(a_s) + F'(a_s) (a - a_s).
     MuscleVector L, v;
     m_arm.calcMomentArmsAndKinematics(in.moment_arms, kin, &L, &v);
-    const MuscleVector as = (secantActivation ? *secantActivation
+    const MuscleVector as = (linearisationActivation ? *linearisationActivation
                              : warmStart && m_lastSolution.converged ? m_lastSolution.muscle_activation
-                                                                     : MuscleVector::Constant(kDefaultSecantActivation))
-                                .cwiseMax(kMinSecantActivation)
+                                                                     : MuscleVector::Constant(kDefaultLinearisationActivation))
+                                .cwiseMax(0.0)
                                 .cwiseMin(1.0);
     for (int i = 0; i < kNumMuscles; ++i) {
-      const MuscleParams& mp = m_subject.muscles[static_cast<std::size_t>(i)];
-      const double f0 = m_arm.model().max_force[i];
-      const MuscleKinematics k0 = calcCompliantMuscleKinematics(mp, m_subject.curves, f0, L[i], v[i], 0.0);
-      const MuscleKinematics ks = calcCompliantMuscleKinematics(mp, m_subject.curves, f0, L[i], v[i], as[i]);
-      passive[i] = k0.passive_force;
-      in.active_factor[i] = (as[i] * ks.active_factor + ks.passive_force - k0.passive_force) / as[i];
+      const MuscleKinematics k = calcCompliantMuscleKinematics(
+          m_subject.muscles[static_cast<std::size_t>(i)], m_subject.curves, m_arm.model().max_force[i], L[i], v[i], as[i]);
+      in.active_factor[i] = k.force_activation_slope;
+      passive[i] = as[i] * k.active_factor + k.passive_force - as[i] * k.force_activation_slope;
     }
   }
   const MomentArmMatrix& r = in.moment_arms;

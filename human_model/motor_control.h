@@ -146,8 +146,8 @@ class MotorController {
                                           double cocontraction = 0.0);
   /// Activations that hold posture q at rest against gravity (internal model): the world sets
   /// these as the initial activation states so an episode starts in equilibrium (at the
-  /// co-contraction level of t = 0). With a compliant tendon both iterate until the secant of
-  /// each muscle's force passes through its own activation (solveConverged).
+  /// co-contraction level of t = 0). With a compliant tendon both iterate until the tangent of
+  /// each muscle's force is taken at its own activation (solveConverged).
   StaticOptimizationResult holdingSolution(const Vector5& q);
   /// The co-contraction level at time t [s], in [0, 1].
   double cocontractionAt(double t) const;
@@ -160,17 +160,17 @@ class MotorController {
   Sample delayed(double t, double delay) const;
   /// solveForTorque at the internal model's configuration as it is; update()
   /// warm-starts the QP from the previous period's activations.
-  /// With a compliant tendon the muscles' forces are linearised by the secant through a = 0 and
-  /// a = `secantActivation` (default: the previous solution's activations with warmStart, else
-  /// kDefaultSecantActivation), each at least kMinSecantActivation.
+  /// With a compliant tendon each muscle's force is linearised in the activation by its tangent
+  /// at `linearisationActivation` (default: the previous solution's activations with warmStart,
+  /// else kDefaultLinearisationActivation), MuscleKinematics::force_activation_slope.
   StaticOptimizationResult solveAtCurrentState(const Vector5& tau, const Vector5& passiveJointTorque,
                                                double cocontraction, bool warmStart = false,
-                                               const MuscleVector* secantActivation = nullptr);
-  static constexpr double kDefaultSecantActivation = 0.05, kMinSecantActivation = 1e-4;
-  static constexpr int kMaxSecantIterations = 30;
-  /// solveAtCurrentState without a warm start; with a compliant tendon repeated with the secant
-  /// through its own solution until the activations change by < 1e-12 (at most
-  /// kMaxSecantIterations times). solveForTorque and holdingSolution use it.
+                                               const MuscleVector* linearisationActivation = nullptr);
+  static constexpr double kDefaultLinearisationActivation = 0.05;
+  static constexpr int kMaxLinearisationIterations = 30;
+  /// solveAtCurrentState without a warm start; with a compliant tendon repeated with the tangent
+  /// at its own solution until the activations change by < 1e-12 (at most
+  /// kMaxLinearisationIterations times). solveForTorque and holdingSolution use it.
   StaticOptimizationResult solveConverged(const Vector5& tau, const Vector5& passiveJointTorque, double cocontraction);
   void nextMotorNoise();
   Vector5 estimateCurrentPosture(const Sample& sensed) const;

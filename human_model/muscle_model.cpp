@@ -45,6 +45,7 @@ MuscleKinematics calcMuscleKinematics(const MuscleParams& m, const MuscleCurvePa
   k.active_factor = f0 * fl * fv * k.cos_pennation;
   k.isometric_factor = f0 * fl * k.cos_pennation;
   k.passive_force = f0 * passiveForceLength(k.norm_fiber_length, c) * k.cos_pennation;
+  k.force_activation_slope = k.active_factor;
   return k;
 }
 
@@ -63,13 +64,6 @@ double forceVelocitySlope(double v, const MuscleCurveParams& c) {
   return k * (c.flen - 1.0) / (d * d);
 }
 
-// d f_T / d e of tendonForceLength.
-double tendonForceSlope(double e, const MuscleCurveParams& c) {
-  if (e <= 0.0) return 0.0;
-  const double eToe = kEToeFraction * c.fmax_tendon_strain;
-  if (e <= eToe) return kFToe / (std::exp(kToe) - 1.0) * kToe / eToe * std::exp(kToe * e / eToe);
-  return kLinearSlope / c.fmax_tendon_strain;
-}
 }  // namespace
 
 double tendonForceLength(double e, const MuscleCurveParams& c) {
@@ -82,7 +76,8 @@ double tendonForceLength(double e, const MuscleCurveParams& c) {
 double tendonStrainAtForce(double fn, const MuscleCurveParams& c) {
   if (fn <= 0.0) return 0.0;
   const double eToe = kEToeFraction * c.fmax_tendon_strain;
-  if (fn <= kFToe) return eToe / kToe * std::log1p(fn * (std::exp(kToe) - 1.0) / kFToe);
+  // std::log, not log1p: 3x faster in glibc, and the strain needs absolute, not relative, accuracy.
+  if (fn <= kFToe) return eToe / kToe * std::log(1.0 + fn * (std::exp(kToe) - 1.0) / kFToe);
   return eToe + (fn - kFToe) * c.fmax_tendon_strain / kLinearSlope;
 }
 
@@ -119,25 +114,31 @@ MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const Musc
            force * dcos;
     return f;
   };
-  // Residual r(x) = f_T((L - x - lts) / lts) - h(x): positive for a short fibre (stretched
-  // tendon), <= 0 at x = xMax (tendon at slack). Decreasing wherever the tendon is taut.
+  // Solved for the normalised tendon force f: the tendon's strain e(f) (tendonStrainAtForce, the
+  // curve inverted exactly) puts the fibre at x(f) = xMax - lts e(f), and the residual
+  // g(f) = f - h(x(f)) is nearly linear in f (Newton needs 2-4 steps from the rigid tendon's
+  // force, against 3-5 on x, where the toe's exponential bends the residual). g(0) = -h(xMax) < 0.
   Fibre fx = fibre(xMax);
-  if (fx.h <= 0.0) return calcMuscleKinematics(m, c, f0, mtLength, mtVelocity);  // the tendon stays slack
-  double lo = xMin, hi = xMax;
-  // Start from the tendon strain of the rigid-tendon force (one fixed-point step).
-  double x = std::clamp(xMax - lts * tendonStrainAtForce(fx.h, c), lo, hi);
+  double x = xMax, tendonSlope = 0;  // d f_T / d e at the solution
   int it = 0;
-  for (; it < 60; ++it) {
-    fx = fibre(x);
-    const double e = (mtLength - x - lts) / lts;
-    const double r = tendonForceLength(e, c) - fx.h;
-    if (std::abs(r) < 1e-13) break;  // [F0]
-    if (r > 0) lo = x; else hi = x;
-    const double dr = -tendonForceSlope(e, c) / lts - fx.dh;
-    double xn = dr < 0 ? x - r / dr : 0.5 * (lo + hi);
-    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
-    if (std::abs(xn - x) < 1e-14 || hi - lo < 1e-14) break;  // [m]: at round-off
-    x = xn;
+  if (fx.h > 0.0) {  // else no fibre force at the slack length: the tendon stays slack, as rigid
+    const double eToe = kEToeFraction * c.fmax_tendon_strain;
+    double lo = 0.0, hi = tendonForceLength((xMax - xMin) / lts, c);  // the fibre at its floor
+    double f = std::min(fx.h, hi);
+    for (; it < 60; ++it) {
+      x = xMax - lts * tendonStrainAtForce(f, c);
+      fx = fibre(x);
+      tendonSlope = f <= kFToe ? kToe / eToe * (f + kFToe / (std::exp(kToe) - 1.0)) : kLinearSlope / c.fmax_tendon_strain;
+      const double g = f - fx.h;
+      if (std::abs(g) < 1e-12) break;  // [F0]
+      if (g < 0) lo = f; else hi = f;
+      const double dg = 1.0 + fx.dh * lts / tendonSlope;  // dx/df = -lts / f_T'(e)
+      double fn = dg > 0 ? f - g / dg : 0.5 * (lo + hi);
+      if (!(fn > lo && fn < hi)) fn = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+      if (std::abs(fn - f) < 1e-15 || hi - lo < 1e-15) break;  // at round-off
+      f = fn;
+    }
+    ++it;
   }
   MuscleKinematics k;
   k.fiber_length = fx.l;
@@ -148,7 +149,12 @@ MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const Musc
   k.isometric_factor = f0 * fx.fl * fx.cosA;
   k.passive_force = f0 * fx.fpe * fx.cosA;
   k.tendon_strain = (mtLength - x - lts) / lts;
-  k.iterations = it + 1;
+  k.iterations = it;
+  // dF/da at the equilibrium (implicit function theorem on f_T(x) = h(x, a), k_t = f_T' / lts
+  // the tendon's and h_x the fibre's stiffness along the tendon): dF/da = h_a k_t / (k_t + h_x),
+  // h_a = fL fV cos(alpha), the two springs in series. At a slack tendon the fibre's own factor.
+  const double kt = tendonSlope / lts;
+  k.force_activation_slope = it > 0 && kt + fx.dh > 0 ? f0 * fx.fl * fx.fv * fx.cosA * kt / (kt + fx.dh) : k.active_factor;
   return k;
 }
 

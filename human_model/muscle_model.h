@@ -57,6 +57,9 @@ struct MuscleKinematics {
   double passive_force{0};      ///< F0 fPE cos(alpha) [N]
   double tendon_strain{0};      ///< (tendon length - lts) / lts; 0 with the rigid tendon [-]
   int iterations{0};            ///< Newton steps of the compliant equilibrium (0: rigid, or slack)
+  /// d(tendon force)/d(activation) at this state [N]: active_factor with the rigid tendon; with
+  /// the compliant one the equilibrium's (the fibre shortens as the activation rises).
+  double force_activation_slope{0};
 };
 
 /// `maxIsometricForce` already includes the subject's strength factor.

@@ -3,10 +3,12 @@
 // compiles scenarios/paper_scenario1.yaml with itsmc into a run plan and advances the loop
 // (scenarios/run/episode.h) N control periods after 10 warm-up periods, then prints the
 // integrator steps. Optional: an integrator name (replacing the plan's), then "simbody" for the
-// Simbody nominal model, then the motor command period in control periods.
+// Simbody nominal model, then the motor command period in control periods. Arguments of the form
+// KEY=VALUE anywhere are scenario overrides (as `exozero run --set`), e.g. human.tendon=compliant.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "scenarios/format/scenario.h"
 #include "scenarios/run/episode.h"
@@ -22,16 +24,19 @@ __attribute__((noinline)) void runPeriods(scenarios::Episode& e, int n) {
 
 int main(int argc, char** argv) {
   using namespace exo;
-  const int n = argc > 1 ? std::atoi(argv[1]) : 200;
-  const scenarios::Scenario s = scenarios::loadScenario(EXOZERO_SOURCE_DIR "/scenarios/paper_scenario1.yaml");
+  std::vector<std::string> args, sets;
+  for (int i = 1; i < argc; ++i) (std::string(argv[i]).find('=') != std::string::npos ? sets : args).push_back(argv[i]);
+  const auto narg = static_cast<std::size_t>(args.size());
+  const int n = narg > 0 ? std::atoi(args[0].c_str()) : 200;
+  const scenarios::Scenario s = scenarios::loadScenario(EXOZERO_SOURCE_DIR "/scenarios/paper_scenario1.yaml", sets);
   scenarios::PlanOptions po;
   po.controller = scenarios::findControllerSpec(s, "itsmc");
   po.duration = (n + 20) * s.controlPeriod;
   po.record = false;
   scenarios::RunPlan plan = scenarios::compilePlan(s, std::move(po));
-  if (argc > 2) plan.world.integrator.kind = coupling::parseIntegratorKind(argv[2]);
-  if (argc > 3 && std::string(argv[3]) == "simbody") plan.controller->config.nominal = NominalBackend::kSimbody;
-  if (argc > 4) plan.human->commandEvery = std::atoi(argv[4]);
+  if (narg > 1) plan.world.integrator.kind = coupling::parseIntegratorKind(args[1]);
+  if (narg > 2 && args[2] == "simbody") plan.controller->config.nominal = NominalBackend::kSimbody;
+  if (narg > 3) plan.human->commandEvery = std::atoi(args[3].c_str());
   scenarios::Episode e(std::move(plan));
   bench::runPeriods(e, 10);  // warm-up outside the profile window
   bench::runPeriods(e, n);

@@ -87,6 +87,12 @@ TEST(RecursivePlant, DerivativeEqualsSimbodysOverRandomStates) {
     std::printf("%s: largest relative difference of dy/dt %.2e\n", name, checkDerivatives(human::makeSubject(name), 5, 40));
   const human::PopulationSampler sampler(3);
   for (std::uint64_t i = 0; i < 3; ++i) checkDerivatives(sampler.sample(i), 40 + i, 20);
+  // With compliant tendons (the fibre-tendon equilibrium in both engines' force law).
+  for (const char* name : {"male50", "female05"}) {
+    human::HumanParams h = human::makeSubject(name);
+    h.tendon = human::TendonModel::kCompliant;
+    std::printf("%s, compliant tendons: largest relative difference of dy/dt %.2e\n", name, checkDerivatives(h, 50, 20));
+  }
 }
 
 

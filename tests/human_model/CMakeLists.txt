@@ -52,3 +52,14 @@ set_tests_properties(cli_scenario_motor_noise_deterministic PROPERTIES PASS_REGU
 add_test(NAME cli_scenario_subject_ideal
          COMMAND exozero scenario check ${PROJECT_SOURCE_DIR}/scenarios/paper_scenario1.yaml --set subject=ideal)
 set_tests_properties(cli_scenario_subject_ideal PROPERTIES PASS_REGULAR_EXPRESSION "ok \\(paper_scenario1.*subject ideal\\)")
+# human.tendon: a value other than rigid | compliant is one error naming the key; a run with
+# compliant tendons lists the key in its summary's scenario, a default run does not (its summary
+# is the rigid tendon's of before, docs/models.md "Compliant tendons").
+add_test(NAME cli_scenario_tendon_bad
+         COMMAND sh -c "$<TARGET_FILE:exozero> scenario check ${PROJECT_SOURCE_DIR}/scenarios/paper_scenario1.yaml --set human.tendon=stiff 2>&1; true")
+set_tests_properties(cli_scenario_tendon_bad PROPERTIES
+  PASS_REGULAR_EXPRESSION "key 'human.tendon': expected one of: rigid, compliant; got 'stiff'")
+add_test(NAME cli_scenario_tendon_listed_when_set
+         COMMAND sh -c "run() { $<TARGET_FILE:exozero> run ${PROJECT_SOURCE_DIR}/scenarios/paper_scenario1.yaml --controller itsmc --duration 0.05 --json \"$@\"; }; \
+run --set human.tendon=compliant | grep -q '\"tendon\": \"compliant\"' && ! run | grep -q '\"tendon\"' && echo listed-only-when-set")
+set_tests_properties(cli_scenario_tendon_listed_when_set PROPERTIES PASS_REGULAR_EXPRESSION "listed-only-when-set")

@@ -13,6 +13,7 @@
 #include "human_model/arm_dynamics.h"
 #include "human_model/muscle_model.h"
 #include "human_model/population.h"
+#include "human_model/subject_io.h"
 #include "tests/human_model/human_alone.h"
 
 using namespace exo::human;
@@ -218,6 +219,37 @@ TEST(CompliantTendon, TheFibreIsShorterByTheTendonsStretch) {
   }
 }
 
+// The tendon force's slope in the activation (what static optimisation linearises with) against
+// central differences of the equilibrium's force, over postures, subjects, activations and speeds.
+TEST(CompliantTendon, ForceActivationSlopeIsTheEquilibriumsDerivative) {
+  double worst = 0;
+  for (const auto& [label, subject] : gridSubjects()) {
+    const HumanParams p = compliant(subject);
+    ArmDynamics arm(p);
+    for (const Vector5& q : test::workspaceGrid(p, 10)) {
+      arm.setConfiguration(q, Vector5::Zero());
+      const MuscleVector L = arm.calcMuscleLengths();
+      for (int i = 0; i < kNumMuscles; ++i) {
+        const MuscleParams& m = p.muscles[static_cast<std::size_t>(i)];
+        const double f0 = arm.model().max_force[i];
+        for (double v : {-0.5, 0.0, 0.3})
+          for (double a : {0.01, 0.1, 0.5, 0.9}) {
+            auto force = [&](double x) {
+              const MuscleKinematics k = calcCompliantMuscleKinematics(m, p.curves, f0, L[i], v * m.optimal_fiber_length, x);
+              return x * k.active_factor + k.passive_force;
+            };
+            const double h = 1e-5;
+            const double fd = (force(a + h) - force(a - h)) / (2 * h);
+            const MuscleKinematics k = calcCompliantMuscleKinematics(m, p.curves, f0, L[i], v * m.optimal_fiber_length, a);
+            EXPECT_NEAR(k.force_activation_slope, fd, 1e-6 * f0) << label << " muscle " << i << " a " << a << " v " << v;
+            worst = std::max(worst, std::abs(k.force_activation_slope - fd) / f0);
+          }
+      }
+    }
+  }
+  std::printf("dF/da against central differences within %.2e F0\n", worst);
+}
+
 // Static optimisation with compliant tendons: the activations the motor controller plans (the
 // secant iterated to its fixed point) make, through the plant's own force law at the
 // fibre-tendon equilibrium (HumanHandles::calcMuscleForces on the Simbody arm), exactly the torque
@@ -292,4 +324,23 @@ TEST(CompliantTendon, RunsAreDeterministicAndDifferFromTheRigidTendon) {
   const test::HumanAloneRun r = test::runHumanAlone(makeSubject("female05"), motion, o);
   EXPECT_NE(a.rmsDeviation, r.rmsDeviation);
   EXPECT_LT(a.maxDeviation, 3 * kDeg);
+}
+
+// Subject files: `tendon: compliant` round-trips, the rigid default is not written (files of
+// subjects without it stay as they were), and another value is an error naming the key.
+TEST(CompliantTendon, SubjectFilesCarryTheTendonModel) {
+  const HumanParams p = compliant(makeSubject("male95"));
+  const std::string yaml = toYaml(p);
+  EXPECT_NE(yaml.find("tendon: compliant"), std::string::npos);
+  const HumanParams back = subjectFromYaml(exo::YamlView::loadString(yaml, "subject.yaml"));
+  EXPECT_EQ(back.tendon, TendonModel::kCompliant);
+  EXPECT_TRUE(back == p);
+  EXPECT_EQ(toYaml(makeSubject("male95")).find("tendon:"), std::string::npos);
+  try {
+    (void)subjectFromYaml(exo::YamlView::loadString("sex: male\nbody_mass: 70\nheight: 1.7\ntendon: elastic\n", "s.yaml"));
+    ADD_FAILURE() << "tendon: elastic was accepted";
+  } catch (const exo::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("expected one of: rigid, compliant"), std::string::npos) << e.what();
+  }
 }
