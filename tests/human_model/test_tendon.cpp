@@ -256,7 +256,7 @@ TEST(CompliantTendon, ForceActivationSlopeIsTheEquilibriumsDerivative) {
 // asked for: the holding torque at every posture of the grid for the four subjects, at
 // co-contraction 0 and 0.5, to 1e-8 N m.
 TEST(CompliantTendon, StaticOptimisationPlansTheForceTheEquilibriumMakes) {
-  double worst = 0;
+  double worst = 0, strain = 0, activation = 0;
   for (const auto& [label, subject] : gridSubjects()) {
     const HumanParams p = compliant(subject);
     HumanOnlySystem sys(p);
@@ -281,10 +281,20 @@ TEST(CompliantTendon, StaticOptimisationPlansTheForceTheEquilibriumMakes) {
         EXPECT_LT((made - tau).cwiseAbs().maxCoeff(), 1e-8) << label << " C " << coco << " q " << q.transpose();
         EXPECT_LT(so.reserve_torque.cwiseAbs().maxCoeff(), 1e-9) << label << " " << q.transpose();
         worst = std::max(worst, (made - tau).cwiseAbs().maxCoeff());
+        // Holding a posture loads no tendon to F0 (its strain stays below e0).
+        const MuscleVector L = sys.handles().calcMuscleLengths(s);
+        for (int i = 0; i < kNumMuscles; ++i) {
+          const MuscleKinematics k = calcCompliantMuscleKinematics(p.muscles[static_cast<std::size_t>(i)], p.curves,
+                                                                   arm.model().max_force[i], L[i], 0.0, so.muscle_activation[i]);
+          EXPECT_LT(k.tendon_strain, p.curves.fmax_tendon_strain) << label << " muscle " << i;
+          strain = std::max(strain, k.tendon_strain);
+          activation = std::max(activation, so.muscle_activation[i]);
+        }
       }
     }
   }
-  std::printf("compliant tendons: planned against made torque within %.2e N m\n", worst);
+  std::printf("compliant tendons: planned against made torque within %.2e N m; holding, the largest tendon strain "
+              "%.2f %% (largest activation %.3f)\n", worst, 100 * strain, activation);
 }
 
 // The posture grid (test_posture.cpp) with compliant tendons: each of 50 postures over the joint
