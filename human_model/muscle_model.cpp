@@ -76,7 +76,8 @@ double tendonForceLength(double e, const MuscleCurveParams& c) {
 double tendonStrainAtForce(double fn, const MuscleCurveParams& c) {
   if (fn <= 0.0) return 0.0;
   const double eToe = kEToeFraction * c.fmax_tendon_strain;
-  // std::log, not log1p: 3x faster in glibc, and the strain needs absolute, not relative, accuracy.
+  // std::log, not log1p: cheaper in glibc (perf of the equilibrium), and the strain needs
+  // absolute, not relative, accuracy.
   if (fn <= kFToe) return eToe / kToe * std::log(1.0 + fn * (std::exp(kToe) - 1.0) / kFToe);
   return eToe + (fn - kFToe) * c.fmax_tendon_strain / kLinearSlope;
 }
@@ -116,8 +117,8 @@ MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const Musc
   };
   // Solved for the normalised tendon force f: the tendon's strain e(f) (tendonStrainAtForce, the
   // curve inverted exactly) puts the fibre at x(f) = xMax - lts e(f), and the residual
-  // g(f) = f - h(x(f)) is nearly linear in f (Newton needs 2-4 steps from the rigid tendon's
-  // force, against 3-5 on x, where the toe's exponential bends the residual). g(0) = -h(xMax) < 0.
+  // g(f) = f - h(x(f)) is nearly linear in f (the toe's exponential is inverted, not linearised):
+  // 2-4 evaluations from the rigid tendon's force over the tests' domain. g(0) = -h(xMax) < 0.
   Fibre fx = fibre(xMax);
   double x = xMax, tendonSlope = 0;  // d f_T / d e at the solution
   int it = 0;

@@ -56,7 +56,7 @@ struct MuscleKinematics {
   double isometric_factor{0};   ///< F0 fL cos(alpha): isometric tendon force per unit activation [N]
   double passive_force{0};      ///< F0 fPE cos(alpha) [N]
   double tendon_strain{0};      ///< (tendon length - lts) / lts; 0 with the rigid tendon [-]
-  int iterations{0};            ///< Newton steps of the compliant equilibrium (0: rigid, or slack)
+  int iterations{0};            ///< residual evaluations of the compliant equilibrium (0: rigid, or slack)
   /// d(tendon force)/d(activation) at this state [N]: active_factor with the rigid tendon; with
   /// the compliant one the equilibrium's (the fibre shortens as the activation rises).
   double force_activation_slope{0};
@@ -73,12 +73,13 @@ MuscleKinematics calcMuscleKinematics(const MuscleParams& m, const MuscleCurvePa
 /// at which F0 (a fL(l) fV(v) + fPE(l)) cos(alpha) = F0 f_T((L - x - lts) / lts).
 /// The fibre velocity is the musculotendon velocity's projection, v = v_MT cos(alpha) (the
 /// tendon's lengthening rate is neglected in the force-velocity factor; a stated
-/// approximation, docs/models.md). Solved by Newton's method on x, safeguarded by bisection of
-/// the bracket [0.01 l0, L - lts] in which the residual changes sign, started from the tendon
-/// strain of the rigid-tendon force; converged to |dx| < 1e-13 m (the result is a function of the
-/// arguments alone: no warm start, so every engine gets the same force). When the fibre makes
-/// no force at the tendon's slack length (a = 0 below l0, or a musculotendon unit shorter than
-/// lts + 0.01 l0) the tendon is slack and the rigid-tendon kinematics are returned.
+/// approximation, docs/models.md). Solved by Newton's method on the normalised tendon force f
+/// (the fibre at x(f) = L - lts (1 + e(f)), e the tendon curve's inverse), safeguarded by
+/// bisection of [0, f_T at the fibre's floor 0.01 l0], started from the rigid-tendon force, to
+/// |f - h(x(f))| < 1e-12 (in F0). No warm start: the result is a function of the arguments
+/// alone, so every engine and integrator stage gets the same force. When the fibre makes no force
+/// at the tendon's slack length (a = 0 below l0) the tendon is slack and the rigid-tendon
+/// kinematics are returned; likewise for a musculotendon unit shorter than lts + 0.01 l0.
 MuscleKinematics calcCompliantMuscleKinematics(const MuscleParams& m, const MuscleCurveParams& c,
                                                double maxIsometricForce, double mtLength,
                                                double mtVelocity, double activation);

@@ -298,24 +298,30 @@ TEST(CompliantTendon, StaticOptimisationPlansTheForceTheEquilibriumMakes) {
 }
 
 // The posture grid (test_posture.cpp) with compliant tendons: each of 50 postures over the joint
-// ranges, started 0.5 deg off, held within 2 deg from 0.5 s to 3 s by the grid's four subjects,
-// without the reserves.
-TEST(CompliantTendon, EveryGridPostureIsHeldWithinTwoDegrees) {
-  for (const auto& [label, subject] : gridSubjects()) {
-    const HumanParams p = compliant(subject);
-    const auto grid = test::workspaceGrid(p, 50);
-    double worst = 0;
-    for (std::size_t i = 0; i < grid.size(); ++i) {
-      test::HumanAloneOptions o;
-      for (int j = 0; j < exo::kNumJoints; ++j) o.startOffset[j] = ((i + j) % 2 ? 0.5 : -0.5) * kDeg;
-      const test::HumanAloneRun r = test::runHumanAlone(p, IntendedMotion(grid[i]).hold(o.duration), o);
-      EXPECT_LT(r.maxDeviation, 2.0 * kDeg) << label << " posture " << i << ": " << grid[i].transpose();
-      EXPECT_LT(r.maxReserve, 1e-6) << label << " posture " << i;
-      worst = std::max(worst, r.maxDeviation);
-    }
-    std::printf("%s, compliant tendons: largest deviation after 0.5 s %.3f deg\n", label.c_str(), worst / kDeg);
+// ranges, started 0.5 deg off, held within 2 deg from 0.5 s to 3 s by each of the grid's four
+// subjects (one test each), without the reserves.
+class CompliantPostureGrid : public ::testing::TestWithParam<int> {};
+
+TEST_P(CompliantPostureGrid, EveryGridPostureIsHeldWithinTwoDegrees) {
+  const auto [label, subject] = gridSubjects()[static_cast<std::size_t>(GetParam())];
+  const HumanParams p = compliant(subject);
+  const auto grid = test::workspaceGrid(p, 50);
+  double worst = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    test::HumanAloneOptions o;
+    for (int j = 0; j < exo::kNumJoints; ++j) o.startOffset[j] = ((i + j) % 2 ? 0.5 : -0.5) * kDeg;
+    const test::HumanAloneRun r = test::runHumanAlone(p, IntendedMotion(grid[i]).hold(o.duration), o);
+    EXPECT_LT(r.maxDeviation, 2.0 * kDeg) << label << " posture " << i << ": " << grid[i].transpose();
+    EXPECT_LT(r.maxReserve, 1e-6) << label << " posture " << i;
+    worst = std::max(worst, r.maxDeviation);
   }
+  std::printf("%s, compliant tendons: largest deviation after 0.5 s %.3f deg\n", label.c_str(), worst / kDeg);
 }
+
+INSTANTIATE_TEST_SUITE_P(Subjects, CompliantPostureGrid, ::testing::Range(0, 4),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return gridSubjects()[static_cast<std::size_t>(i.param)].first;
+                         });
 
 // Deterministic: the same run twice is the same bit for bit (no warm start, no hidden state in
 // the equilibrium), and differs from the rigid tendon's.
