@@ -85,6 +85,7 @@ struct EvaluateArgs {
   int threads{1};
   std::string out;
   bool keepSeries{false};              ///< --keep-series: out/series.h5
+  int repeats{1};                      ///< --repeats K
   bool json{false};
 };
 /// `exozero evaluate`.

@@ -76,6 +76,7 @@ int runEvaluateCommand(const EvaluateArgs& a) {
   o.threads = a.threads;
   o.out = a.out;
   o.keepSeries = a.keepSeries;
+  o.repeats = a.repeats;
   const std::unique_ptr<learning::Communicator> comm = makeLaunchCommunicator();
   const bool report = runShares(comm.get(), [&](int rank, int ranks) {
     scenarios::EvaluateOptions share = o;

@@ -663,6 +663,9 @@ void addEvaluateCommand(CLI::App& app) {
   cmd->add_option("--out", a->out, "output directory: summary.json, jobs/ (an interrupted run resumes)");
   cmd->add_flag("--keep-series", a->keepSeries, "keep every run's time series in DIR/series.h5, one group per "
                                                 "scenario, subject and run, at each scenario's output rate");
+  cmd->add_option("--repeats", a->repeats, "runs per scenario and subject, each with the human's motor noise "
+                                           "reseeded (needs human.motor_noise > 0 to differ); default 1")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--json", a->json, "print summary.json instead of the table");
   cmd->callback([a] { runEvaluateCommand(*a); });
 }

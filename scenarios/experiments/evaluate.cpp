@@ -6,6 +6,7 @@
 #include <mutex>
 #include <numeric>
 #include <ostream>
+#include <tuple>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -102,6 +103,63 @@ std::vector<double> column(const std::vector<json>& jobs, const std::string& ctr
   return v;
 }
 
+/// One (scenario, subject)'s repeats as one job: every metric's mean over the repeats (null when
+/// a repeat lacks it), status "ok" only when every repeat finished (else the first other
+/// status), and each metric's values per repeat under "repeats" (for pooledSd).
+json collapseRepeats(const std::vector<json>& reps, const std::vector<std::string>& controllers) {
+  json out = reps.front();
+  out.erase("repeat");
+  for (const auto& c : controllers) {
+    json& m = out["metrics"][c];
+    for (const auto& metric : evaluateMetrics()) {
+      double sum = 0;
+      bool all = true;
+      json values = json::array();
+      for (const json& r : reps) {
+        const double v = numberOr(r["metrics"][c].value(metric, json(nullptr)), NAN);
+        all = all && std::isfinite(v);
+        sum += v;
+        values.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+      }
+      m[metric] = all ? json(sum / static_cast<double>(reps.size())) : json(nullptr);
+      m["repeats"][metric] = values;
+    }
+    for (const json& r : reps)
+      if (r["metrics"][c]["status"] != "ok") {
+        m["status"] = r["metrics"][c]["status"];
+        break;
+      }
+  }
+  return out;
+}
+
+/// sqrt of the mean over subjects of the sample variance over their repeats of metric `m` of
+/// controller `a` (of a - b with `b`), over the subjects where every repeat has the value(s);
+/// null with fewer than one such subject.
+json pooledSd(const std::vector<json>& jobs, const std::string& a, const std::string& m, const std::string& b = "") {
+  double variance = 0;
+  int n = 0;
+  for (const json& j : jobs) {
+    const json& ra = j["metrics"][a]["repeats"][m];
+    const json* rb = b.empty() ? nullptr : &j["metrics"][b]["repeats"][m];
+    std::vector<double> v;
+    bool all = ra.is_array() && ra.size() >= 2 && (!rb || (rb->is_array() && rb->size() == ra.size()));
+    for (std::size_t r = 0; all && r < ra.size(); ++r) {
+      all = ra[r].is_number() && (!rb || (*rb)[r].is_number());
+      if (all) v.push_back(ra[r].get<double>() - (rb ? (*rb)[r].get<double>() : 0.0));
+    }
+    if (!all) continue;
+    double mean = 0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double ss = 0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    variance += ss / static_cast<double>(v.size() - 1);
+    ++n;
+  }
+  return n > 0 ? json(std::sqrt(variance / n)) : json(nullptr);
+}
+
 }  // namespace
 
 bool finished(const json& job, const std::string& ctrl) { return job["metrics"][ctrl]["status"] == "ok"; }
@@ -183,6 +241,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
                       {"scenarios", json::array()}, {"sampled_subjects", o.sampledSubjects},
                       {"seed", o.seed}, {"presets", o.presets}, {"controllers", o.controllers},
                       {"duration", o.duration ? json(*o.duration) : json(nullptr)}};
+  if (o.repeats > 1) optionsJson["repeats"] = o.repeats;  // absent at 1: earlier evaluations resume
   for (const auto& p : o.scenarios) optionsJson["scenarios"].push_back(fs::absolute(p).lexically_normal().string());
   for (const auto& s : subjects) optionsJson["subjects"].push_back(s.source);
   const fs::path jobsDir = o.out / "jobs";
@@ -198,8 +257,19 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
     }
   }
 
-  const std::size_t nJobs = scenarios.size() * subjects.size();
+  EXO_THROW_UNLESS(o.repeats >= 1 && o.repeats <= 1000, "--repeats must be in [1, 1000], got {}", o.repeats);
+  const auto nr = static_cast<std::size_t>(o.repeats);
+  // Jobs: scenario-major, then subject, then repeat (the human's motor noise reseeded).
+  const std::size_t nJobs = scenarios.size() * subjects.size() * nr;
   std::vector<json> jobs(nJobs);
+  auto indices = [&](std::size_t k) {
+    const std::size_t r = k % nr, sj = k / nr;
+    return std::tuple{sj / subjects.size(), sj % subjects.size(), r};
+  };
+  auto jobName = [&](std::size_t k) {
+    const auto [si, ji, r] = indices(k);
+    return r == 0 ? fmt::format("s{}_{}", si, ji) : fmt::format("s{}_{}_r{}", si, ji, r);
+  };
   std::atomic<std::size_t> done{0};
   std::mutex printMutex;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -213,22 +283,23 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
   // A job's group in series.h5 and its identity (its scenario and subject; the options are
   // checked as a whole by evaluate_options.json).
   auto seriesPart = [&](std::size_t k) {
-    const std::size_t si = k / subjects.size(), ji = k % subjects.size();
+    const auto [si, ji, r] = indices(k);
     std::string subject = subjects[ji].source;
     std::replace(subject.begin(), subject.end(), '/', '_');
-    const std::string group = scenarios[si].name + "/" + subject;
-    return SeriesPart{jobsDir / fmt::format("s{}_{}.h5", si, ji), group, group,
+    const std::string group = scenarios[si].name + "/" + subject + (nr > 1 ? fmt::format("_r{}", r) : "");
+    return SeriesPart{jobsDir / (jobName(k) + ".h5"), group, group,
                       {{"scenario", scenarios[si].file}, {"subject", subjects[ji].source},
-                       {"job_file", fmt::format("jobs/s{}_{}.json", si, ji)}}};
+                       {"job_file", "jobs/" + jobName(k) + ".json"}}};
   };
   parallelFor(nJobs, o.threads, [&](std::size_t k) {
     if (k % shards != static_cast<std::size_t>(o.shardRank)) return;  // another rank's job
-    const std::size_t si = k / subjects.size(), ji = k % subjects.size();
-    const fs::path jobFile = jobsDir / fmt::format("s{}_{}.json", si, ji);
+    const auto [si, ji, r] = indices(k);
+    const fs::path jobFile = jobsDir / (jobName(k) + ".json");
     if (!o.out.empty() && fs::exists(jobFile) && (!o.keepSeries || haveSeriesPart(seriesPart(k), seriesFile))) {
       jobs[k] = json::parse(readFile(jobFile));
     } else {
       Scenario s = scenarios[si];
+      s.trial = static_cast<int>(r);
       s.subject = subjects[ji].params.name;
       s.subjectParams = subjects[ji].params;
       // Metrics online, the human's posture on disk for the tracking deviation.
@@ -252,6 +323,7 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
         if (c == "aitsmc") metrics[c]["gain_source"] = r.gainSource;
       }
       jobs[k] = {{"scenario", s.name}, {"subject", subjects[ji].source}, {"metrics", metrics}};
+      if (nr > 1) jobs[k]["repeat"] = r;
       if (h5) h5->commit();  // before the job's file: a finished job's series are on disk
       if (!o.out.empty()) writeFileAtomically(jobFile, jobs[k].dump() + "\n");
     }
@@ -266,7 +338,14 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
 
   if (o.shardCount > 1) return {};  // rank 0 aggregates once every rank has finished
 
-  // Aggregation.
+  // Aggregation, over subjects: with repeats, each subject's repeats as one job (collapseRepeats).
+  const std::vector<json> runsByRepeat = std::move(jobs);
+  jobs.clear();
+  for (std::size_t k = 0; k < nJobs; k += nr)
+    jobs.push_back(nr == 1 ? runsByRepeat[k]
+                           : collapseRepeats(std::vector<json>(runsByRepeat.begin() + static_cast<long>(k),
+                                                               runsByRepeat.begin() + static_cast<long>(k + nr)),
+                                             o.controllers));
   EvaluateReport rep;
   json& sum = rep.summary;
   sum["options"] = optionsJson;
@@ -325,6 +404,8 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
         cj[m]["finished"] = {{"mean", std::isfinite(st.mean) ? json(st.mean) : json(nullptr)},
                              {"sd", std::isfinite(st.sd) ? json(st.sd) : json(nullptr)}, {"n", st.n}};
       }
+      if (nr > 1)
+        for (const auto& m : evaluateMetrics()) cj[m]["within_subject_sd"] = pooledSd(js, c, m);
       cj.update(describeController(findControllerSpec(sc, c)));  // params, safety_params, tuning
       sj["controllers"][c] = cj;
       sj["wins"][c] = wins[c];
@@ -371,6 +452,14 @@ EvaluateReport runEvaluate(const EvaluateOptions& o, std::ostream* progress) {
                                  {"diff_sd", std::isfinite(sf.sd) ? json(sf.sd) : json(nullptr)}, {"n", sf.n}}}};
           pj[m].update(pairedTests(d));
           pj[m]["finished"].update(pairedTests(dFin));
+          if (nr > 1) {
+            // The human's own variability of the difference: its SD over a subject's repeats,
+            // pooled over the subjects where both finished every repeat.
+            const json w = pooledSd(js, "aitsmc", m, c);
+            pj[m]["finished"]["within_subject_sd"] = w;
+            pj[m]["finished"]["smaller_than_variability"] =
+                w.is_number() && std::isfinite(sf.mean) ? json(std::abs(sf.mean) < w.get<double>()) : json(nullptr);
+          }
         }
         sj["paired"][c] = pj;
         auto num = [](const json& v) { return v.is_number() ? v.get<double>() : NAN; };

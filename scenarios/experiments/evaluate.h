@@ -61,6 +61,11 @@ struct EvaluateOptions {
   /// out/jobs/s<S>_<J>.h5, merged at the end into out/series.h5, one group per scenario and
   /// subject (`<scenario>/<subject source>/<run>`; scenarios/reports/series_h5.h).
   bool keepSeries{false};
+  /// `--repeats K`: each (scenario, subject) runs K times with the human's motor noise reseeded
+  /// (Scenario::trial = r; out/jobs/s<S>_<J>_r<R>.json for r > 0). The statistics are over the
+  /// subjects, each the mean of its repeats; each metric gains `within_subject_sd`, and each
+  /// paired difference its `within_subject_sd` and `smaller_than_variability`.
+  int repeats{1};
 };
 
 struct EvaluateReport {

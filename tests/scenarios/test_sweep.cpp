@@ -7,6 +7,8 @@
 
 #include "core/error.h"
 #include "human_model/population.h"
+#include "core/atomic_file.h"
+#include "scenarios/experiments/evaluate.h"
 #include "scenarios/experiments/sweep.h"
 
 namespace {
@@ -192,6 +194,65 @@ TEST(Sweep, RepeatsAreTheSubjectsTrialToTrialVariabilitySummarisedPerSubject) {
   EXPECT_EQ(same[0].record.dump(), same[1].record.dump());
   o.repeats = 0;
   EXPECT_THROW(runSweep(sc, subjects(1), o), exo::Error);
+}
+
+TEST(Evaluate, RepeatsAverageEachSubjectAndPriceTheHumansVariability) {
+  // Two subjects with motor noise, three repeats, itsmc against aitsmc: the statistics are over
+  // the subjects' means of their repeats (recomputed here from the job files), each metric and
+  // paired difference carries its pooled within-subject SD, and repeat 0 is the run of an
+  // evaluation without repeats.
+  const fs::path dir = freshDir("evaluate_repeats"), single = freshDir("evaluate_single");
+  EvaluateOptions o;
+  o.policy = fs::path(EXOZERO_SOURCE_DIR) / "policies" / "aitsmc_default.policy";
+  o.scenarios = {fs::path(EXOZERO_SOURCE_DIR) / "scenarios" / "elbow_sinusoid_1hz.yaml"};
+  o.sampledSubjects = 0;
+  o.presets = false;
+  for (int i = 0; i < 2; ++i) {
+    exo::human::HumanParams h = subjects(2)[static_cast<std::size_t>(i)];
+    h.motor_noise = 0.05;
+    o.extraSubjects.push_back(h);
+  }
+  o.controllers = {"itsmc", "aitsmc"};
+  o.duration = 0.5;
+  o.threads = 2;
+  o.out = single;
+  const auto one = runEvaluate(o, nullptr);
+  EXPECT_FALSE(one.summary["scenarios"]["elbow_sinusoid_1hz"]["controllers"]["itsmc"]["ISE"].contains("within_subject_sd"));
+  o.out = dir;
+  o.repeats = 3;
+  const auto rep = runEvaluate(o, nullptr);
+  const nlohmann::json& sc = rep.summary.at("scenarios").at("elbow_sinusoid_1hz");
+  auto ise = [&](int subject, int r, const char* c) {
+    const fs::path f = dir / "jobs" / (r == 0 ? fmt::format("s0_{}.json", subject) : fmt::format("s0_{}_r{}.json", subject, r));
+    return nlohmann::json::parse(exo::readFile(f))["metrics"][c]["ISE"].get<double>();
+  };
+  for (int subject = 0; subject < 2; ++subject)
+    EXPECT_EQ(nlohmann::json::parse(exo::readFile(dir / "jobs" / fmt::format("s0_{}.json", subject)))["metrics"].dump(),
+              nlohmann::json::parse(exo::readFile(single / "jobs" / fmt::format("s0_{}.json", subject)))["metrics"].dump());
+  double meanOfMeans = 0, variance = 0, diffVariance = 0;
+  for (int subject = 0; subject < 2; ++subject) {
+    double m = 0, md = 0;
+    for (int r = 0; r < 3; ++r) m += ise(subject, r, "itsmc") / 3, md += (ise(subject, r, "aitsmc") - ise(subject, r, "itsmc")) / 3;
+    double ss = 0, ssd = 0;
+    for (int r = 0; r < 3; ++r) {
+      ss += std::pow(ise(subject, r, "itsmc") - m, 2);
+      ssd += std::pow(ise(subject, r, "aitsmc") - ise(subject, r, "itsmc") - md, 2);
+    }
+    meanOfMeans += m / 2;
+    variance += ss / 2 / 2;
+    diffVariance += ssd / 2 / 2;
+  }
+  const nlohmann::json& itsmc = sc.at("controllers").at("itsmc").at("ISE");
+  EXPECT_NEAR(itsmc.at("mean").get<double>(), meanOfMeans, 1e-12 * meanOfMeans);
+  EXPECT_NEAR(itsmc.at("within_subject_sd").get<double>(), std::sqrt(variance), 1e-9 * std::sqrt(variance));
+  EXPECT_GT(itsmc.at("within_subject_sd").get<double>(), 0.0);
+  const nlohmann::json& paired = sc.at("paired").at("itsmc").at("ISE").at("finished");
+  const double w = paired.at("within_subject_sd").get<double>();
+  EXPECT_NEAR(w, std::sqrt(diffVariance), 1e-9 * std::sqrt(diffVariance));
+  EXPECT_EQ(paired.at("smaller_than_variability").get<bool>(), std::abs(paired.at("diff_mean").get<double>()) < w);
+  EXPECT_EQ(itsmc.at("values").size(), 2u) << "one value per subject";
+  fs::remove_all(dir);
+  fs::remove_all(single);
 }
 
 }  // namespace
