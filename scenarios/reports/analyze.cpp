@@ -32,6 +32,17 @@ struct Output {
   std::vector<PlotFigure> figures;
 };
 
+/// The vectors of the three columns from `column` ("cuff_forearm_fx", then _fy, _fz) of a run's
+/// table; empty when the table lacks the column.
+std::vector<Vector3> cuffVectors(const CsvTable& csv, const std::string& column) {
+  std::vector<Vector3> v;
+  const int k = csv.findColumn(column + " ");
+  if (k < 0) return v;
+  const auto i = static_cast<std::size_t>(k);
+  for (const auto& r : csv.rows) v.emplace_back(r[i], r[i + 1], r[i + 2]);
+  return v;
+}
+
 /// A run directory: the CSVs of each controller.
 Output analyzeRunDir(const fs::path& dir, const json& summary, const StrapAnalysisOptions& o) {
   Output out;
@@ -63,17 +74,10 @@ Output analyzeRunDir(const fs::path& dir, const json& summary, const StrapAnalys
     std::vector<std::vector<double>> spectra;
     std::vector<double> freq;
     for (std::size_t c = 0; c < cuffs.size(); ++c) {
-      auto vec3 = [&](const std::string& prefix) {
-        std::vector<Vector3> v;
-        const int k = csv.findColumn(prefix);
-        if (k < 0) return v;
-        for (const auto& r : csv.rows) v.emplace_back(r[static_cast<std::size_t>(k)], r[static_cast<std::size_t>(k) + 1], r[static_cast<std::size_t>(k) + 2]);
-        return v;
-      };
-      const auto f = vec3(fmt::format("cuff_{}_fx", cuffs[c]));
+      const auto f = cuffVectors(csv, fmt::format("cuff_{}_fx", cuffs[c]));
       EXO_THROW_UNLESS(!f.empty(), "{}: no column 'cuff_{}_fx'", file.string(), cuffs[c]);
-      const auto fG = vec3(fmt::format("cuff_{}_fGx", cuffs[c]));
-      const auto vG = vec3(fmt::format("cuff_{}_vGx", cuffs[c]));
+      const auto fG = cuffVectors(csv, fmt::format("cuff_{}_fGx", cuffs[c]));
+      const auto vG = cuffVectors(csv, fmt::format("cuff_{}_vGx", cuffs[c]));
       const json a = analyzeCuff({cuffs[c], &t, &f, fG.empty() ? nullptr : &fG, vG.empty() ? nullptr : &vG}, o, drive);
       res[name][cuffs[c]] = a;
       const json z = a.contains("impedance") ? a["impedance"] : json::object();
@@ -274,18 +278,10 @@ json reanalyzeSweep(const fs::path& dir, json summary, const StrapAnalysisOption
       const auto drive = findDriveWindow(sc, t.back());
       json a = json::object();
       for (const auto& [cuff, _] : m["strap_analysis"].items()) {
-        auto vec3 = [&](const std::string& prefix) {
-          std::vector<Vector3> v;
-          const int k = csv.findColumn(prefix + " ");
-          if (k < 0) return v;
-          const auto i = static_cast<std::size_t>(k);
-          for (const auto& r : csv.rows) v.emplace_back(r[i], r[i + 1], r[i + 2]);
-          return v;
-        };
-        const auto f = vec3(fmt::format("cuff_{}_fx", cuff));
+        const auto f = cuffVectors(csv, fmt::format("cuff_{}_fx", cuff));
         EXO_THROW_UNLESS(!f.empty(), "{}: group '{}/{}' has no column 'cuff_{}_fx' (the sweep's output.columns left it out)",
                          h5.string(), group, name, cuff);
-        const auto fG = vec3(fmt::format("cuff_{}_fGx", cuff)), vG = vec3(fmt::format("cuff_{}_vGx", cuff));
+        const auto fG = cuffVectors(csv, fmt::format("cuff_{}_fGx", cuff)), vG = cuffVectors(csv, fmt::format("cuff_{}_vGx", cuff));
         const bool withG = !fG.empty() && !vG.empty();
         a[cuff] = analyzeCuff({cuff, &t, &f, withG ? &fG : nullptr, withG ? &vG : nullptr}, o, drive);
       }
